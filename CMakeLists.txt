@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(trussplan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(TRUSSPLAN_BUILD_TESTS "Build the test suite" ON)
+option(TRUSSPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false -Wrestrict positives inside libstdc++ string code at -O2.
+  add_compile_options(-Wno-restrict)
+endif()
+if(TRUSSPLAN_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # Boost.Graph is header-only
+find_package(CHOLMOD REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+# add_subdirectory(search)
+# add_subdirectory(costs)
+# add_subdirectory(io)
+# add_subdirectory(apps)
+
+if(TRUSSPLAN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TRUSSPLAN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+include(GoogleTest)
+
+# trussplan_add_test(NAME SOURCES... [LIBS libs...]): one GoogleTest executable, registered with ctest.
+function(trussplan_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE TRUSSPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                             TRUSSPLAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
