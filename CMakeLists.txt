@@ -32,9 +32,9 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
-# add_subdirectory(search)
+add_subdirectory(search)
 # add_subdirectory(costs)
-# add_subdirectory(io)
+add_subdirectory(io)
 # add_subdirectory(apps)
 
 if(TRUSSPLAN_BUILD_TESTS)

@@ -11,3 +11,4 @@ function(trussplan_add_test name)
 endfunction()
 
 trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
+trussplan_add_test(enumerate_test enumerate_test.cpp LIBS trussplan::search)

@@ -1,0 +1,113 @@
+// Assembly states as packed bitsets.
+//
+// Encoding (see StateLayout): every tetrahedron and every peripheral pentahedron has one bit,
+// set when it is installed. Every octahedron has six bits, one per lateral face (by hour index),
+// set when an installed piece holds that face: empty = 000000, half P_m = the three faces
+// m-2, m, m+2, full = 111111. The six half states are distinct and a full octahedron is one
+// value whichever split built it, so equal states have equal bits and no canonicalisation is
+// needed. A unit's cell is occupied exactly when any of its bits is set, so the clearance rule
+// and the attachment rules are masks over these same bits (search/rules.hpp).
+//
+// Bits<W> holds W 64-bit words; the engines are templates on W and `dispatch_word_count`
+// picks the smallest supported W for a structure (the 102-strut truss needs 61 bits: one word).
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace trussplan {
+
+template <int W>
+struct Bits {
+  static constexpr int kWords = W;
+  std::array<std::uint64_t, W> w{};
+
+  constexpr bool any() const {
+    std::uint64_t acc = 0;
+    for (int k = 0; k < W; ++k) acc |= w[k];
+    return acc != 0;
+  }
+  constexpr bool none() const { return !any(); }
+  constexpr bool intersects(const Bits& o) const {
+    std::uint64_t acc = 0;
+    for (int k = 0; k < W; ++k) acc |= w[k] & o.w[k];
+    return acc != 0;
+  }
+  constexpr int count() const {
+    int n = 0;
+    for (int k = 0; k < W; ++k) n += std::popcount(w[k]);
+    return n;
+  }
+  constexpr int count_common(const Bits& o) const {
+    int n = 0;
+    for (int k = 0; k < W; ++k) n += std::popcount(w[k] & o.w[k]);
+    return n;
+  }
+  constexpr bool test(int bit) const { return (w[bit >> 6] >> (bit & 63)) & 1u; }
+  constexpr void set(int bit) { w[bit >> 6] |= std::uint64_t{1} << (bit & 63); }
+  constexpr void reset(int bit) { w[bit >> 6] &= ~(std::uint64_t{1} << (bit & 63)); }
+  /// Six bits starting at `bit` (never straddling a word: the layout aligns them).
+  constexpr unsigned field6(int bit) const { return static_cast<unsigned>((w[bit >> 6] >> (bit & 63)) & 63u); }
+
+  constexpr Bits operator&(const Bits& o) const {
+    Bits r;
+    for (int k = 0; k < W; ++k) r.w[k] = w[k] & o.w[k];
+    return r;
+  }
+  constexpr Bits operator|(const Bits& o) const {
+    Bits r;
+    for (int k = 0; k < W; ++k) r.w[k] = w[k] | o.w[k];
+    return r;
+  }
+  constexpr Bits operator^(const Bits& o) const {
+    Bits r;
+    for (int k = 0; k < W; ++k) r.w[k] = w[k] ^ o.w[k];
+    return r;
+  }
+  constexpr Bits& operator|=(const Bits& o) {
+    for (int k = 0; k < W; ++k) w[k] |= o.w[k];
+    return *this;
+  }
+  friend constexpr bool operator==(const Bits&, const Bits&) = default;
+  /// An arbitrary total order (word-wise), for sorting and determinism.
+  friend constexpr bool operator<(const Bits& a, const Bits& b) {
+    for (int k = W - 1; k >= 0; --k) {
+      if (a.w[k] != b.w[k]) return a.w[k] < b.w[k];
+    }
+    return false;
+  }
+
+  /// A well-mixed 64-bit hash (splitmix64 finaliser over the words).
+  constexpr std::uint64_t hash() const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (int k = 0; k < W; ++k) {
+      std::uint64_t z = w[k] + h;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      h = z ^ (z >> 31);
+    }
+    return h;
+  }
+};
+
+/// Largest number of words supported: 2048 bits, enough for any structure of 256 units even if
+/// every unit were an octahedron (6 bits each).
+inline constexpr int kMaxStateWords = 32;
+
+/// Calls f(std::integral_constant<int, W>{}) with the smallest supported W >= words.
+template <typename F>
+decltype(auto) dispatch_word_count(int words, F&& f) {
+  if (words <= 1) return f(std::integral_constant<int, 1>{});
+  if (words <= 2) return f(std::integral_constant<int, 2>{});
+  if (words <= 4) return f(std::integral_constant<int, 4>{});
+  if (words <= 8) return f(std::integral_constant<int, 8>{});
+  if (words <= 16) return f(std::integral_constant<int, 16>{});
+  if (words <= kMaxStateWords) return f(std::integral_constant<int, kMaxStateWords>{});
+  throw std::length_error("structure too large: its state needs " + std::to_string(words * 64) +
+                          " bits, more than the supported " + std::to_string(kMaxStateWords * 64));
+}
+
+}  // namespace trussplan

@@ -1,0 +1,207 @@
+// The production rules of reference-scenario section 4, precomputed as masks over the packed
+// state (packed_state.hpp), so that testing a precondition is a few word operations.
+//
+// One TaskRule per geometric configuration: a tetrahedron, a peripheral pentahedron, the first
+// half P_m of an octahedron (octahedron empty) and the second half P_m (octahedron holding
+// P_{m+6}). For a state S a rule applies when
+//   (S & unit_mask) == required                    the unit is in the state the task needs,
+//   S is empty, or
+//     tetrahedron:        S & attach_any != 0      an installed piece holds a shared face,
+//     P_m (first/periph): popcount(S & support) >= 2   two of the tetrahedra at m-2, m, m+2,
+//     second half:        always attached,
+//   and for at least one allowed direction d, S & blocked[d] == 0 (clearance; waived in the
+//   empty state). blocked[d] holds the bits of every unit whose cell lies strictly on the robot's
+//   side of the line through the task's cell: (x-i)*di + 3*(y-j)*dj > 0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/search/packed_state.hpp"
+
+namespace trussplan {
+
+/// Where each unit's bits live in a packed state.
+class StateLayout {
+ public:
+  explicit StateLayout(const Structure& structure);
+
+  int bit_count() const { return bit_count_; }
+  int word_count() const { return (bit_count_ + 63) / 64; }
+  /// First bit of `unit`; an octahedron's six face bits follow, by hour index.
+  int offset(UnitId unit) const { return offsets_[static_cast<std::size_t>(unit)]; }
+
+ private:
+  std::vector<int> offsets_;
+  int bit_count_ = 0;
+};
+
+enum class TaskRole : std::uint8_t { Tetrahedron, PeripheralPentahedron, FirstHalf, SecondHalf };
+const char* to_string(TaskRole role);
+
+/// The six face bits (by hour index) that half P_m holds: faces m-2, m, m+2.
+constexpr unsigned half_face_code(Hour apex) {
+  const int k = apex.index();
+  return (1u << k) | (1u << floor_mod(k - 1, 6)) | (1u << floor_mod(k + 1, 6));
+}
+
+/// Apex hour index of the half whose face code this is; -1 for codes that are no half.
+inline constexpr std::array<std::int8_t, 64> kApexSlotOfHalfCode = [] {
+  std::array<std::int8_t, 64> table{};
+  table.fill(-1);
+  for (int k = 0; k < 6; ++k) table[half_face_code(Hour::from_index(k))] = static_cast<std::int8_t>(k);
+  return table;
+}();
+
+template <int W>
+struct TaskRule {
+  PieceId piece = kNone;
+  UnitId unit = kNone;
+  TaskRole role = TaskRole::Tetrahedron;
+  Bits<W> unit_mask;
+  Bits<W> required;
+  Bits<W> adds;
+  Bits<W> attach_any;
+  Bits<W> support;
+  int direction_count = 0;
+  std::array<Hour, 6> directions{};
+  std::array<Bits<W>, 6> blocked{};
+};
+
+/// Everything the engines need to test a precondition, built once per structure.
+template <int W>
+class RuleTables {
+ public:
+  using State = Bits<W>;
+  explicit RuleTables(const Structure& structure);
+
+  const Structure& structure() const { return *structure_; }
+  const StateLayout& layout() const { return layout_; }
+  std::span<const TaskRule<W>> rules() const { return rules_; }
+  const TaskRule<W>& rule(int index) const { return rules_[static_cast<std::size_t>(index)]; }
+  State complete_state() const { return complete_; }
+  int task_count() const { return task_count_; }
+
+  /// Bitmask over rule.directions of the directions in which `rule` may be carried out in `s`;
+  /// 0 when it cannot.
+  unsigned feasible_directions(const State& s, const TaskRule<W>& rule) const {
+    if ((s & rule.unit_mask) != rule.required) return 0;
+    if (s.none()) return (1u << rule.direction_count) - 1;
+    return attached_feasible_directions(s, rule);
+  }
+
+  /// Calls f(rule_index, successor, direction_mask) for every task that applies in `s`.
+  template <typename F>
+  void for_each_successor(const State& s, F&& f) const {
+    const bool empty = s.none();
+    for (const UnitRules& u : units_) {
+      if (u.octahedron) {
+        const unsigned code = s.field6(u.offset);
+        if (code == 63u) continue;
+        if (code == 0u) {
+          for (int k = 0; k < 6; ++k) try_rule(s, empty, u.first_rule + k, f);
+        } else {
+          try_rule(s, empty, u.first_rule + 6 + second_half_slot(code), f);
+        }
+      } else if (!s.test(u.offset)) {
+        try_rule(s, empty, u.first_rule, f);
+      }
+    }
+  }
+
+  /// Calls f(rule_index, predecessor, direction_mask) for every task whose removal from `s`
+  /// leaves a state in which that task applies (the reverse of a feasible installation).
+  template <typename F>
+  void for_each_predecessor(const State& s, F&& f) const {
+    for (const UnitRules& u : units_) {
+      if (u.octahedron) {
+        const unsigned code = s.field6(u.offset);
+        if (code == 0u) continue;
+        if (code == 63u) {
+          for (int k = 0; k < 6; ++k) try_removal(s, u.first_rule + 6 + k, f);
+        } else {
+          try_removal(s, u.first_rule + apex_slot_of_half(code), f);
+        }
+      } else if (s.test(u.offset)) {
+        try_removal(s, u.first_rule, f);
+      }
+    }
+  }
+
+  /// The installed pieces of a state, as (piece, role) in unit order; a full octahedron is
+  /// reported as its two halves along the 12|6 split (which split built it is not in the state).
+  std::string describe(const State& s) const;
+  /// Whether `s` is a well-formed state of this structure (every octahedron code legal, no stray
+  /// bits).
+  bool is_valid_state(const State& s) const;
+
+ private:
+  struct UnitRules {
+    bool octahedron = false;
+    int offset = 0;
+    int first_rule = 0;  // tetrahedra/pentahedra: their rule; octahedra: 6 first halves, then 6
+                         // second halves, each by apex hour index
+  };
+
+  /// For an octahedron holding half P_m (code), the slot (apex index) of the completing half.
+  static int second_half_slot(unsigned code) { return floor_mod(apex_slot_of_half(code) + 3, 6); }
+  static int apex_slot_of_half(unsigned code) { return kApexSlotOfHalfCode[code & 63u]; }
+
+  unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
+
+  template <typename F>
+  void try_rule(const State& s, bool empty, int index, F& f) const {
+    const TaskRule<W>& r = rules_[static_cast<std::size_t>(index)];
+    if ((s & r.unit_mask) != r.required) return;
+    const unsigned dirs = empty ? (1u << r.direction_count) - 1 : attached_feasible_directions(s, r);
+    if (dirs != 0) f(index, s | r.adds, dirs);
+  }
+
+  template <typename F>
+  void try_removal(const State& s, int index, F& f) const {
+    const TaskRule<W>& r = rules_[static_cast<std::size_t>(index)];
+    const State before = s ^ r.adds;
+    const unsigned dirs = feasible_directions(before, r);
+    if (dirs != 0) f(index, before, dirs);
+  }
+
+  const Structure* structure_;
+  StateLayout layout_;
+  std::vector<TaskRule<W>> rules_;
+  std::vector<UnitRules> units_;
+  State complete_;
+  State valid_bits_;
+  int task_count_ = 0;
+};
+
+template <int W>
+unsigned RuleTables<W>::attached_feasible_directions(const State& s, const TaskRule<W>& r) const {
+  switch (r.role) {
+    case TaskRole::Tetrahedron:
+      if (!s.intersects(r.attach_any)) return 0;
+      break;
+    case TaskRole::PeripheralPentahedron:
+    case TaskRole::FirstHalf:
+      if (s.count_common(r.support) < 2) return 0;
+      break;
+    case TaskRole::SecondHalf: break;
+  }
+  unsigned dirs = 0;
+  for (int d = 0; d < r.direction_count; ++d) {
+    if (!s.intersects(r.blocked[static_cast<std::size_t>(d)])) dirs |= 1u << d;
+  }
+  return dirs;
+}
+
+extern template class RuleTables<1>;
+extern template class RuleTables<2>;
+extern template class RuleTables<4>;
+extern template class RuleTables<8>;
+extern template class RuleTables<16>;
+extern template class RuleTables<32>;
+
+}  // namespace trussplan

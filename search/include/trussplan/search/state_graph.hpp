@@ -1,0 +1,73 @@
+// The alive state graph: every state on some complete assembly sequence, interned with dense ids
+// in layer order (so id order is a topological order), and its edges in compressed sparse row
+// form. Built from the backward enumeration by a forward pass that only enters backward states:
+// a reachable state is alive exactly when it can still reach the complete structure.
+#pragma once
+
+#include <boost/multiprecision/cpp_int.hpp>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/state_set.hpp"
+
+namespace trussplan {
+
+template <int W>
+class AliveGraph {
+ public:
+  using State = Bits<W>;
+  using Id = std::uint32_t;
+  static constexpr Id kAbsent = StateRegistry<W>::kAbsent;
+
+  /// A task between alive states: `rule` indexes RuleTables::rules(), `directions` is the mask of
+  /// the rule's feasible approach directions.
+  struct Edge {
+    Id target;
+    std::int32_t rule;
+    std::uint32_t directions;
+  };
+
+  /// `backward` must be a complete backward enumeration of the same rules.
+  static AliveGraph build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                          std::optional<PieceId> first_piece = std::nullopt);
+
+  /// False when no complete assembly exists (under the first-piece restriction, if any).
+  bool feasible() const { return goal_ != kAbsent; }
+  std::size_t size() const { return registry_.size(); }
+  Id source() const { return 0; }
+  Id goal() const { return goal_; }
+  const State& state(Id id) const { return registry_.state(id); }
+  Id find(const State& s) const { return registry_.find(s); }
+  int layer_count() const { return static_cast<int>(layer_begin_.size()) - 1; }
+  /// Ids of layer k are [layer_begin(k), layer_begin(k+1)).
+  Id layer_begin(int k) const { return layer_begin_[static_cast<std::size_t>(k)]; }
+  int layer_of(Id id) const;
+  std::span<const Edge> out_edges(Id id) const {
+    return {edges_.data() + edge_begin_[id], edges_.data() + edge_begin_[id + 1]};
+  }
+  /// Number of transitions (distinct state pairs) and of task-with-direction edges.
+  std::size_t transition_count() const { return edges_.size(); }
+  std::uint64_t edge_count() const;
+  /// Number of complete sequences from the source (sequences of pieces; directions not counted).
+  boost::multiprecision::cpp_int count_sequences() const;
+  std::size_t memory_bytes() const;
+
+ private:
+  StateRegistry<W> registry_;
+  std::vector<Id> layer_begin_;
+  std::vector<std::uint64_t> edge_begin_;
+  std::vector<Edge> edges_;
+  Id goal_ = kAbsent;
+};
+
+extern template class AliveGraph<1>;
+extern template class AliveGraph<2>;
+extern template class AliveGraph<4>;
+extern template class AliveGraph<8>;
+extern template class AliveGraph<16>;
+extern template class AliveGraph<32>;
+
+}  // namespace trussplan

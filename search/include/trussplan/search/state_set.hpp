@@ -1,0 +1,149 @@
+// Flat open-addressing containers for packed states: the all-zero state (the empty assembly)
+// marks a free slot and is tracked by a separate flag, so no slot needs a tag.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "trussplan/search/packed_state.hpp"
+
+namespace trussplan {
+
+/// A set of states; insert and lookup are one probe sequence over a power-of-two table.
+template <int W>
+class FlatStateSet {
+ public:
+  using State = Bits<W>;
+
+  /// Empties the set and sizes it for `expected` states without rehashing.
+  void reset(std::size_t expected) {
+    const std::size_t want = std::bit_ceil(std::max<std::size_t>(16, expected * 2));
+    if (slots_.size() != want) {
+      slots_.assign(want, State{});
+    } else {
+      std::fill(slots_.begin(), slots_.end(), State{});
+    }
+    mask_ = want - 1;
+    size_ = 0;
+    has_zero_ = false;
+  }
+
+  /// True when `s` was not yet present.
+  bool insert(const State& s) {
+    if (s.none()) {
+      const bool added = !has_zero_;
+      has_zero_ = true;
+      size_ += added ? 1 : 0;
+      return added;
+    }
+    if ((size_ + 1) * 2 > slots_.size()) grow();
+    std::size_t at = static_cast<std::size_t>(s.hash()) & mask_;
+    while (true) {
+      State& slot = slots_[at];
+      if (slot.none()) {
+        slot = s;
+        ++size_;
+        return true;
+      }
+      if (slot == s) return false;
+      at = (at + 1) & mask_;
+    }
+  }
+
+  bool contains(const State& s) const {
+    if (s.none()) return has_zero_;
+    if (slots_.empty()) return false;
+    std::size_t at = static_cast<std::size_t>(s.hash()) & mask_;
+    while (true) {
+      const State& slot = slots_[at];
+      if (slot.none()) return false;
+      if (slot == s) return true;
+      at = (at + 1) & mask_;
+    }
+  }
+
+  std::size_t size() const { return size_; }
+  std::size_t memory_bytes() const { return slots_.capacity() * sizeof(State); }
+
+ private:
+  void grow() {
+    std::vector<State> old;
+    old.swap(slots_);
+    const bool had_zero = has_zero_;
+    reset(std::max<std::size_t>(16, old.size()));
+    for (const State& s : old) {
+      if (s.any()) insert(s);
+    }
+    if (had_zero) insert(State{});
+  }
+
+  std::vector<State> slots_;
+  std::size_t mask_ = 0;
+  std::size_t size_ = 0;
+  bool has_zero_ = false;
+};
+
+/// Interns states: each distinct state gets a dense 32-bit id, in insertion order; the table
+/// stores ids only and compares through the state array (Fast Downward's StateRegistry idea).
+template <int W>
+class StateRegistry {
+ public:
+  using State = Bits<W>;
+  using Id = std::uint32_t;
+  static constexpr Id kAbsent = std::numeric_limits<Id>::max();
+
+  void reserve(std::size_t n) {
+    states_.reserve(n);
+    if (table_.size() < n * 2) rehash(std::bit_ceil(std::max<std::size_t>(16, n * 2)));
+  }
+
+  /// The id of `s`, adding it when new.
+  Id intern(const State& s) {
+    if ((states_.size() + 1) * 2 > table_.size()) rehash(std::max<std::size_t>(16, table_.size() * 2));
+    std::size_t at = static_cast<std::size_t>(s.hash()) & (table_.size() - 1);
+    while (true) {
+      const Id id = table_[at];
+      if (id == kAbsent) {
+        table_[at] = static_cast<Id>(states_.size());
+        states_.push_back(s);
+        return table_[at];
+      }
+      if (states_[id] == s) return id;
+      at = (at + 1) & (table_.size() - 1);
+    }
+  }
+
+  Id find(const State& s) const {
+    if (table_.empty()) return kAbsent;
+    std::size_t at = static_cast<std::size_t>(s.hash()) & (table_.size() - 1);
+    while (true) {
+      const Id id = table_[at];
+      if (id == kAbsent || states_[id] == s) return id;
+      at = (at + 1) & (table_.size() - 1);
+    }
+  }
+
+  const State& state(Id id) const { return states_[id]; }
+  std::size_t size() const { return states_.size(); }
+  const std::vector<State>& states() const { return states_; }
+  std::size_t memory_bytes() const {
+    return states_.capacity() * sizeof(State) + table_.capacity() * sizeof(Id);
+  }
+
+ private:
+  void rehash(std::size_t slots) {
+    table_.assign(slots, kAbsent);
+    for (std::size_t id = 0; id < states_.size(); ++id) {
+      std::size_t at = static_cast<std::size_t>(states_[id].hash()) & (slots - 1);
+      while (table_[at] != kAbsent) at = (at + 1) & (slots - 1);
+      table_[at] = static_cast<Id>(id);
+    }
+  }
+
+  std::vector<State> states_;
+  std::vector<Id> table_;
+};
+
+}  // namespace trussplan

@@ -1,0 +1,200 @@
+#include "trussplan/search/rules.hpp"
+
+namespace trussplan {
+
+const char* to_string(TaskRole role) {
+  switch (role) {
+    case TaskRole::Tetrahedron: return "tetrahedron";
+    case TaskRole::PeripheralPentahedron: return "peripheral pentahedron";
+    case TaskRole::FirstHalf: return "first half";
+    case TaskRole::SecondHalf: return "second half";
+  }
+  return "?";
+}
+
+StateLayout::StateLayout(const Structure& structure) {
+  offsets_.resize(structure.units().size());
+  // Octahedra first, six-bit aligned so that no face field straddles a word; then one bit each.
+  int bit = 0;
+  for (std::size_t k = 0; k < structure.units().size(); ++k) {
+    if (structure.units()[k].kind != UnitKind::Octahedron) continue;
+    if ((bit & 63) > 58) bit = (bit | 63) + 1;
+    offsets_[k] = bit;
+    bit += 6;
+  }
+  for (std::size_t k = 0; k < structure.units().size(); ++k) {
+    if (structure.units()[k].kind == UnitKind::Octahedron) continue;
+    offsets_[k] = bit++;
+  }
+  bit_count_ = bit;
+}
+
+namespace {
+
+template <int W>
+Bits<W> unit_bits(const Structure& s, const StateLayout& layout, UnitId unit) {
+  Bits<W> b;
+  const int width = s.unit(unit).kind == UnitKind::Octahedron ? 6 : 1;
+  for (int k = 0; k < width; ++k) b.set(layout.offset(unit) + k);
+  return b;
+}
+
+template <int W>
+Bits<W> face_bits(const StateLayout& layout, UnitId octahedron, unsigned code) {
+  Bits<W> b;
+  for (int k = 0; k < 6; ++k) {
+    if (code & (1u << k)) b.set(layout.offset(octahedron) + k);
+  }
+  return b;
+}
+
+/// Bits of every unit strictly on the robot's side of the line through `c` facing `d`.
+template <int W>
+Bits<W> blocked_mask(const Structure& s, const StateLayout& layout, Cell c, Hour d) {
+  const Cell dir = clock_offset(d);
+  Bits<W> b;
+  for (std::size_t k = 0; k < s.units().size(); ++k) {
+    const Cell x = s.units()[k].cell;
+    if ((x.i - c.i) * dir.i + 3 * (x.j - c.j) * dir.j > 0) {
+      b |= unit_bits<W>(s, layout, static_cast<UnitId>(k));
+    }
+  }
+  return b;
+}
+
+/// Tetrahedra at hours m-2, m, m+2 around an octahedral cell.
+template <int W>
+Bits<W> support_mask(const Structure& s, const StateLayout& layout, UnitId unit, Hour apex) {
+  Bits<W> b;
+  for (int dh : {-2, 0, 2}) {
+    const UnitId t = s.tetrahedron_at_hour(unit, apex.plus(dh));
+    if (t != kNone) b.set(layout.offset(t));
+  }
+  return b;
+}
+
+}  // namespace
+
+template <int W>
+RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), layout_(structure) {
+  if (layout_.word_count() > W) throw std::length_error("RuleTables: too few words for structure");
+  task_count_ = structure.task_count();
+  const auto& units = structure.units();
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    const Unit& u = units[k];
+    const auto uid = static_cast<UnitId>(k);
+    const Bits<W> mask = unit_bits<W>(structure, layout_, uid);
+    complete_ |= mask;
+    UnitRules ur;
+    ur.octahedron = u.kind == UnitKind::Octahedron;
+    ur.offset = layout_.offset(uid);
+    ur.first_rule = static_cast<int>(rules_.size());
+    units_.push_back(ur);
+
+    auto single_direction = [&](TaskRule<W>& r, Hour d) {
+      r.direction_count = 1;
+      r.directions[0] = d;
+      r.blocked[0] = blocked_mask<W>(structure, layout_, u.cell, d);
+    };
+    if (u.is_tetrahedron()) {
+      TaskRule<W> r;
+      r.piece = structure.piece_of(uid);
+      r.unit = uid;
+      r.role = TaskRole::Tetrahedron;
+      r.unit_mask = mask;
+      r.adds = mask;
+      for (const Structure::FaceNeighbour& f : structure.face_neighbours(uid)) {
+        if (structure.unit(f.unit).kind == UnitKind::Octahedron) {
+          r.attach_any.set(layout_.offset(f.unit) + f.hour.index());
+        } else {
+          r.attach_any.set(layout_.offset(f.unit));
+        }
+      }
+      r.direction_count = 6;
+      for (Hour d : kAllHours) {
+        r.directions[static_cast<std::size_t>(d.index())] = d;
+        r.blocked[static_cast<std::size_t>(d.index())] =
+            blocked_mask<W>(structure, layout_, u.cell, d);
+      }
+      rules_.push_back(r);
+    } else if (u.kind == UnitKind::Pentahedron) {
+      TaskRule<W> r;
+      r.piece = structure.piece_of(uid, u.apex);
+      r.unit = uid;
+      r.role = TaskRole::PeripheralPentahedron;
+      r.unit_mask = mask;
+      r.adds = mask;
+      r.support = support_mask<W>(structure, layout_, uid, u.apex);
+      single_direction(r, u.apex.opposite());
+      rules_.push_back(r);
+    } else {
+      for (Hour m : kAllHours) {
+        TaskRule<W> r;
+        r.piece = structure.piece_of(uid, m);
+        r.unit = uid;
+        r.role = TaskRole::FirstHalf;
+        r.unit_mask = mask;
+        r.adds = face_bits<W>(layout_, uid, half_face_code(m));
+        r.support = support_mask<W>(structure, layout_, uid, m);
+        single_direction(r, m.opposite());
+        rules_.push_back(r);
+      }
+      for (Hour m : kAllHours) {
+        TaskRule<W> r;
+        r.piece = structure.piece_of(uid, m);
+        r.unit = uid;
+        r.role = TaskRole::SecondHalf;
+        r.unit_mask = mask;
+        r.required = face_bits<W>(layout_, uid, half_face_code(m.opposite()));
+        r.adds = face_bits<W>(layout_, uid, half_face_code(m));
+        single_direction(r, m);
+        rules_.push_back(r);
+      }
+    }
+  }
+  valid_bits_ = complete_;
+}
+
+template <int W>
+bool RuleTables<W>::is_valid_state(const State& s) const {
+  if ((s & valid_bits_) != s) return false;
+  for (const UnitRules& u : units_) {
+    if (!u.octahedron) continue;
+    const unsigned code = s.field6(u.offset);
+    if (code != 0 && code != 63 && apex_slot_of_half(code) < 0) return false;
+  }
+  return true;
+}
+
+template <int W>
+std::string RuleTables<W>::describe(const State& s) const {
+  std::string out;
+  auto add = [&](const std::string& label) {
+    if (!out.empty()) out += ' ';
+    out += label;
+  };
+  for (std::size_t k = 0; k < units_.size(); ++k) {
+    const UnitRules& u = units_[k];
+    const Unit& unit = structure_->unit(static_cast<UnitId>(k));
+    if (u.octahedron) {
+      const unsigned code = s.field6(u.offset);
+      if (code == 63u) {
+        add("O" + to_string(unit.cell));
+      } else if (code != 0u) {
+        add(piece_label(structure_->piece(rules_[static_cast<std::size_t>(u.first_rule + apex_slot_of_half(code))].piece)));
+      }
+    } else if (s.test(u.offset)) {
+      add(unit_label(unit));
+    }
+  }
+  return out.empty() ? "(empty)" : out;
+}
+
+template class RuleTables<1>;
+template class RuleTables<2>;
+template class RuleTables<4>;
+template class RuleTables<8>;
+template class RuleTables<16>;
+template class RuleTables<32>;
+
+}  // namespace trussplan

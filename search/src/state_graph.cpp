@@ -1,0 +1,95 @@
+#include "trussplan/search/state_graph.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace trussplan {
+
+template <int W>
+AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                                   std::optional<PieceId> first_piece) {
+  AliveGraph g;
+  const int tasks = rules.task_count();
+  std::vector<FlatStateSet<W>> can_finish(static_cast<std::size_t>(tasks) + 1);
+  std::size_t total = 0;
+  for (int k = 0; k <= tasks; ++k) {
+    const auto& layer = backward.layers[static_cast<std::size_t>(k)];
+    can_finish[static_cast<std::size_t>(k)].reset(layer.size());
+    for (const State& s : layer) can_finish[static_cast<std::size_t>(k)].insert(s);
+    total += layer.size();
+  }
+  g.layer_begin_.push_back(0);
+  g.edge_begin_.push_back(0);
+  if (!can_finish[0].contains(State{})) {
+    g.layer_begin_.push_back(0);
+    return g;
+  }
+  std::optional<State> first;
+  if (first_piece) first = first_piece_state(rules, *first_piece);
+
+  g.registry_.reserve(total);
+  g.registry_.intern(State{});
+  for (int k = 0; k <= tasks; ++k) {
+    const Id begin = g.layer_begin_.back();
+    const Id end = static_cast<Id>(g.registry_.size());
+    g.layer_begin_.push_back(end);
+    if (begin == end) break;
+    for (Id id = begin; id < end; ++id) {
+      const State s = g.registry_.state(id);
+      if (k < tasks) {
+        const FlatStateSet<W>& next_layer = can_finish[static_cast<std::size_t>(k) + 1];
+        rules.for_each_successor(s, [&](int rule, const State& next, unsigned dirs) {
+          if (first && k == 0 && next != *first) return;
+          if (!next_layer.contains(next)) return;
+          g.edges_.push_back({g.registry_.intern(next), rule, dirs});
+        });
+      }
+      g.edge_begin_.push_back(g.edges_.size());
+    }
+  }
+  // layer_begin_ ends with one past the last layer's end.
+  while (g.layer_begin_.size() > static_cast<std::size_t>(tasks) + 2) g.layer_begin_.pop_back();
+  const Id goal = g.registry_.find(rules.complete_state());
+  if (goal != kAbsent) g.goal_ = goal;
+  return g;
+}
+
+template <int W>
+int AliveGraph<W>::layer_of(Id id) const {
+  const auto it = std::upper_bound(layer_begin_.begin(), layer_begin_.end(), id);
+  return static_cast<int>(it - layer_begin_.begin()) - 1;
+}
+
+template <int W>
+std::uint64_t AliveGraph<W>::edge_count() const {
+  std::uint64_t n = 0;
+  for (const Edge& e : edges_) n += static_cast<std::uint64_t>(std::popcount(e.directions));
+  return n;
+}
+
+template <int W>
+boost::multiprecision::cpp_int AliveGraph<W>::count_sequences() const {
+  using boost::multiprecision::cpp_int;
+  if (!feasible()) return 0;
+  std::vector<cpp_int> paths(size());
+  paths[source()] = 1;
+  for (Id id = 0; id < size(); ++id) {
+    for (const Edge& e : out_edges(id)) paths[e.target] += paths[id];
+  }
+  return paths[goal_];
+}
+
+template <int W>
+std::size_t AliveGraph<W>::memory_bytes() const {
+  return registry_.memory_bytes() + edges_.capacity() * sizeof(Edge) +
+         edge_begin_.capacity() * sizeof(std::uint64_t) + layer_begin_.capacity() * sizeof(Id);
+}
+
+template class AliveGraph<1>;
+template class AliveGraph<2>;
+template class AliveGraph<4>;
+template class AliveGraph<8>;
+template class AliveGraph<16>;
+template class AliveGraph<32>;
+
+}  // namespace trussplan
