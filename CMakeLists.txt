@@ -35,7 +35,7 @@ add_subdirectory(core)
 add_subdirectory(search)
 # add_subdirectory(costs)
 add_subdirectory(io)
-# add_subdirectory(apps)
+add_subdirectory(apps)
 
 if(TRUSSPLAN_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,73 @@
+// `trussplan`: plans the robotic assembly of tetrahedral trusses. Parses the command line, runs
+// the chosen subcommand and turns every failure into one line on stderr and a documented exit code.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <string_view>
+#include <vector>
+
+#include "exit_codes.hpp"
+#include "subcommands.hpp"
+#include "trussplan/io/errors.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+int fail(ExitCode code, std::string_view message) {
+  std::cerr << "trussplan: error: " << io::single_line(message) << '\n';
+  return static_cast<int>(code);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Plans the robotic assembly of two-layer tetrahedral truss structures.",
+               "trussplan"};
+  app.set_version_flag("--version", std::string("trussplan ") + TRUSSPLAN_VERSION);
+  app.require_subcommand(1);
+  app.footer(exit_codes_help());
+  const std::vector<Subcommand> subcommands = {add_info_command(app), add_generate_command(app)};
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version arrive as "errors" with exit code 0: CLI11 prints them.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    // CLI11 reports a misspelt subcommand or option as a missing subcommand; name what was given.
+    std::string message = e.what();
+    if (app.get_subcommands().empty() && !app.remaining().empty()) {
+      const std::string given = app.remaining().front();
+      message =
+          (given.starts_with('-') ? "unknown option \"" : "unknown subcommand \"") + given + "\"";
+    }
+    return fail(ExitCode::kUsage, message + " (see trussplan --help)");
+  }
+  for (const Subcommand& subcommand : subcommands) {
+    if (subcommand.command->parsed()) {
+      const ExitCode code = subcommand.run();
+      std::cout.flush();
+      if (!std::cout) return fail(ExitCode::kOutput, "standard output could not be written");
+      return static_cast<int>(code);
+    }
+  }
+  return fail(ExitCode::kInternal, "internal error: no subcommand ran");
+}
+
+}  // namespace
+}  // namespace trussplan::apps
+
+int main(int argc, char** argv) {
+  using trussplan::apps::ExitCode;
+  using trussplan::apps::fail;
+  try {
+    return trussplan::apps::run(argc, argv);
+  } catch (const trussplan::apps::UsageError& e) {
+    return fail(ExitCode::kUsage, e.what());
+  } catch (const trussplan::io::InputError& e) {
+    return fail(ExitCode::kInput, e.what());
+  } catch (const trussplan::io::OutputError& e) {
+    return fail(ExitCode::kOutput, e.what());
+  } catch (const std::exception& e) {
+    return fail(ExitCode::kInternal, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(ExitCode::kInternal, "internal error: unknown exception");
+  }
+}

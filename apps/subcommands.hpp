@@ -1,0 +1,33 @@
+// How subcommands plug into `trussplan`.
+//
+// Each subcommand lives in its own file cmd_NAME.cpp and defines add_NAME_command, which adds the
+// subcommand and its options to the CLI11 app and returns its entry point. To add a subcommand:
+// write cmd_NAME.cpp, declare add_NAME_command below, list it in main.cpp's kSubcommands and add
+// the file to apps/CMakeLists.txt.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+
+#include "exit_codes.hpp"
+
+namespace trussplan::apps {
+
+/// A wrong or missing command-line argument found after parsing; exits with ExitCode::kUsage.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Subcommand {
+  CLI::App* command;
+  /// Runs the subcommand once its options are parsed. Reports problems by throwing UsageError,
+  /// io::InputError or io::OutputError, which main turns into a message and an exit code.
+  std::function<ExitCode()> run;
+};
+
+Subcommand add_info_command(CLI::App& app);
+Subcommand add_generate_command(CLI::App& app);
+
+}  // namespace trussplan::apps
