@@ -12,12 +12,14 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 option(TRUSSPLAN_BUILD_TESTS "Build the test suite" ON)
 option(TRUSSPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native)" OFF)
+option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native): the rule kernel uses its vector units" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string code at -O2.
   add_compile_options(-Wno-restrict)
+  # The rule kernel passes GCC vector types between inline functions; the ABI note is moot.
+  add_compile_options(-Wno-psabi)
 endif()
 if(TRUSSPLAN_NATIVE)
   add_compile_options(-march=native)
@@ -44,5 +46,5 @@ if(TRUSSPLAN_BUILD_TESTS)
 endif()
 if(TRUSSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  # add_subdirectory(bench)
+  add_subdirectory(bench)
 endif()

@@ -4,8 +4,11 @@
 //
 // Phase 1 (parallel over chunks of the layer): each thread expands states and appends every
 // successor to one of kBuckets per-thread buffers, chosen by the top bits of the state's hash.
-// Phase 2 (parallel over buckets): each bucket, gathered from all threads, is deduplicated in a
-// small hash table that stays in cache. No locks or atomics touch states.
+// Few buckets keep every buffer's tail in L1 and the TLB (with 1024 buckets the appends were a
+// quarter of the run time).
+// Phase 2 (parallel over buckets): each bucket, gathered from all threads, is split again by the
+// next hash bits into kSubBuckets, and each of those is deduplicated in a small hash table that
+// stays in L1. No locks or atomics touch states.
 #pragma once
 
 #include <algorithm>
@@ -34,8 +37,10 @@ template <int W>
 class LayerExpander {
  public:
   using State = Bits<W>;
-  static constexpr int kBucketBits = 10;
+  static constexpr int kBucketBits = 6;
   static constexpr std::size_t kBuckets = std::size_t{1} << kBucketBits;
+  static constexpr int kSubBucketBits = 6;
+  static constexpr std::size_t kSubBuckets = std::size_t{1} << kSubBucketBits;
   static constexpr std::size_t kChunk = 2048;
 
   LayerExpander(int threads, const Budget& budget, ProgressObserver* progress, bool sorted_output)
@@ -45,6 +50,7 @@ class LayerExpander {
         sorted_output_(sorted_output),
         buckets_(static_cast<std::size_t>(threads_), std::vector<std::vector<State>>(kBuckets)),
         dedup_(static_cast<std::size_t>(threads_)),
+        split_(static_cast<std::size_t>(threads_), std::vector<std::vector<State>>(kSubBuckets)),
         unique_(kBuckets) {}
 
   /// Expands `current` into `next`. expand(state, emit) calls emit(successor, edge_count) for
@@ -107,16 +113,23 @@ class LayerExpander {
     std::atomic<std::size_t> next_bucket{0};
     run_on_threads(threads_, [&](int t) {
       FlatStateSet<W>& seen = dedup_[static_cast<std::size_t>(t)];
+      auto& split = split_[static_cast<std::size_t>(t)];
       while (true) {
         const std::size_t b = next_bucket.fetch_add(1, std::memory_order_relaxed);
         if (b >= kBuckets) break;
-        std::size_t total = 0;
-        for (const auto& per_thread : buckets_) total += per_thread[b].size();
-        std::vector<State>& out = unique_[b];
-        out.clear();
-        seen.reset(total);
+        for (auto& sub : split) sub.clear();
         for (const auto& per_thread : buckets_) {
           for (const State& s : per_thread[b]) {
+            split[static_cast<std::size_t>((s.hash() >> (64 - kBucketBits - kSubBucketBits)) &
+                                           (kSubBuckets - 1))]
+                .push_back(s);
+          }
+        }
+        std::vector<State>& out = unique_[b];
+        out.clear();
+        for (const auto& sub : split) {
+          seen.reset(sub.size());
+          for (const State& s : sub) {
             if (seen.insert(s)) out.push_back(s);
           }
         }
@@ -139,6 +152,9 @@ class LayerExpander {
     std::size_t bytes = 0;
     for (const auto& out : unique_) bytes += out.capacity() * sizeof(State);
     for (const auto& d : dedup_) bytes += d.memory_bytes();
+    for (const auto& per_thread : split_) {
+      for (const auto& sub : per_thread) bytes += sub.capacity() * sizeof(State);
+    }
     return bytes;
   }
 
@@ -149,6 +165,7 @@ class LayerExpander {
   bool sorted_output_;
   std::vector<std::vector<std::vector<State>>> buckets_;  // [thread][bucket]
   std::vector<FlatStateSet<W>> dedup_;                    // [thread]
+  std::vector<std::vector<std::vector<State>>> split_;    // [thread][sub-bucket]
   std::vector<std::vector<State>> unique_;                // [bucket]
   std::size_t peak_bytes_ = 0;
 };

@@ -153,6 +153,40 @@ RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), 
     }
   }
   valid_bits_ = complete_;
+  build_kernel();
+}
+
+template <int W>
+void RuleTables<W>::build_kernel() {
+  if constexpr (W == 1) {
+    const std::size_t blocks = (rules_.size() + kLanes - 1) / kLanes;
+    kernel_.assign(blocks, KernelBlock{});
+    for (std::size_t r = 0; r < blocks * kLanes; ++r) {
+      KernelBlock& b = kernel_[r / kLanes];
+      const int lane = static_cast<int>(r % kLanes);
+      b.rule[static_cast<std::size_t>(lane)] = -1;
+      if (r >= rules_.size()) {
+        b.unit_mask[lane] = 0;
+        b.required[lane] = ~std::uint64_t{0};
+        continue;
+      }
+      const TaskRule<W>& rule = rules_[r];
+      b.rule[static_cast<std::size_t>(lane)] = static_cast<int>(r);
+      b.unit_mask[lane] = rule.unit_mask.w[0];
+      b.required[lane] = rule.required.w[0];
+      b.attach[lane] = rule.attach_any.w[0];
+      b.support[lane] = rule.support.w[0];
+      b.needs_attach[lane] = rule.role == TaskRole::Tetrahedron ? ~std::uint64_t{0} : 0;
+      b.needs_support[lane] =
+          rule.role == TaskRole::PeripheralPentahedron || rule.role == TaskRole::FirstHalf
+              ? ~std::uint64_t{0}
+              : 0;
+      for (int d = 0; d < 6; ++d) {
+        b.blocked[d][lane] = d < rule.direction_count ? rule.blocked[static_cast<std::size_t>(d)].w[0]
+                                                      : ~std::uint64_t{0};
+      }
+    }
+  }
 }
 
 template <int W>

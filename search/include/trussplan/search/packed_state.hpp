@@ -71,7 +71,12 @@ struct Bits {
     for (int k = 0; k < W; ++k) w[k] |= o.w[k];
     return *this;
   }
-  friend constexpr bool operator==(const Bits&, const Bits&) = default;
+  // Written out: the defaulted comparison of std::array compiles to a memcmp call.
+  friend constexpr bool operator==(const Bits& a, const Bits& b) {
+    std::uint64_t diff = 0;
+    for (int k = 0; k < W; ++k) diff |= a.w[k] ^ b.w[k];
+    return diff == 0;
+  }
   /// An arbitrary total order (word-wise), for sorting and determinism.
   friend constexpr bool operator<(const Bits& a, const Bits& b) {
     for (int k = W - 1; k >= 0; --k) {

@@ -95,20 +95,43 @@ class RuleTables {
   }
 
   /// Calls f(rule_index, successor, direction_mask) for every task that applies in `s`.
+  ///
+  /// The hot loop of every engine. For one-word states every rule is evaluated branch-free,
+  /// eight at a time, over structure-of-arrays masks (see evaluate_block); wider states walk the
+  /// units and test only the rules a unit's state allows.
   template <typename F>
   void for_each_successor(const State& s, F&& f) const {
-    const bool empty = s.none();
-    for (const UnitRules& u : units_) {
-      if (u.octahedron) {
-        const unsigned code = s.field6(u.offset);
-        if (code == 63u) continue;
-        if (code == 0u) {
-          for (int k = 0; k < 6; ++k) try_rule(s, empty, u.first_rule + k, f);
-        } else {
-          try_rule(s, empty, u.first_rule + 6 + second_half_slot(code), f);
+    if (s.none()) {
+      for (int r = 0; r < static_cast<int>(rules_.size()); ++r) {
+        const TaskRule<W>& rule = rules_[static_cast<std::size_t>(r)];
+        if (rule.required.none()) f(r, rule.adds, (1u << rule.direction_count) - 1);
+      }
+      return;
+    }
+    if constexpr (W == 1) {
+      const Lanes state = Lanes{} + s.w[0];
+      for (std::size_t block = 0; block < kernel_.size(); ++block) {
+        const Lanes dirs = evaluate_block(kernel_[block], state);
+        if (!any_lane(dirs)) continue;
+        for (int lane = 0; lane < kLanes; ++lane) {
+          if (dirs[lane] == 0) continue;
+          const int index = kernel_[block].rule[lane];
+          f(index, s | rules_[static_cast<std::size_t>(index)].adds, static_cast<unsigned>(dirs[lane]));
         }
-      } else if (!s.test(u.offset)) {
-        try_rule(s, empty, u.first_rule, f);
+      }
+    } else {
+      for (const UnitRules& u : units_) {
+        if (u.octahedron) {
+          const unsigned code = s.field6(u.offset);
+          if (code == 63u) continue;
+          if (code == 0u) {
+            for (int k = 0; k < 6; ++k) try_rule(s, u.first_rule + k, f);
+          } else {
+            try_rule(s, u.first_rule + 6 + second_half_slot(code), f);
+          }
+        } else if (!s.test(u.offset)) {
+          try_rule(s, u.first_rule, f);
+        }
       }
     }
   }
@@ -153,11 +176,43 @@ class RuleTables {
 
   unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
 
+  /// Eight rules side by side for the one-word kernel. Every rule has six direction masks; a
+  /// rule with one allowed direction has the other five fully blocked, and padding lanes can
+  /// never match (unit_mask 0, required all ones).
+  static constexpr int kLanes = 8;
+  using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
+  struct KernelBlock {
+    Lanes unit_mask, required, attach, support, needs_attach, needs_support;
+    Lanes blocked[6];
+    std::array<int, kLanes> rule;
+  };
+  static bool any_lane(const Lanes& v) {
+    std::uint64_t acc = 0;
+    for (int k = 0; k < kLanes; ++k) acc |= v[k];
+    return acc != 0;
+  }
+  /// Per lane: the feasible-direction mask of the rule in a non-empty state, or 0.
+  static Lanes evaluate_block(const KernelBlock& b, const Lanes& s) {
+    const Lanes zero{};
+    const Lanes one = zero + 1;
+    const Lanes applies = ((s & b.unit_mask) ^ b.required) == 0;
+    const Lanes attached = (s & b.attach) != 0;
+    const Lanes x = s & b.support;
+    const Lanes supported = (x & (x - 1)) != 0;
+    // Comparisons give all-ones lanes for true; needs_* are all-ones where the rule needs it.
+    const Lanes connected = ~((b.needs_attach & ~attached) | (b.needs_support & ~supported));
+    Lanes dirs = zero;
+    for (int d = 0; d < 6; ++d) dirs |= ((s & b.blocked[d]) == 0) & (one << d);
+    return dirs & applies & connected;
+  }
+  void build_kernel();
+
+  /// Tests one rule in a non-empty state.
   template <typename F>
-  void try_rule(const State& s, bool empty, int index, F& f) const {
+  void try_rule(const State& s, int index, F& f) const {
     const TaskRule<W>& r = rules_[static_cast<std::size_t>(index)];
     if ((s & r.unit_mask) != r.required) return;
-    const unsigned dirs = empty ? (1u << r.direction_count) - 1 : attached_feasible_directions(s, r);
+    const unsigned dirs = attached_feasible_directions(s, r);
     if (dirs != 0) f(index, s | r.adds, dirs);
   }
 
@@ -176,6 +231,8 @@ class RuleTables {
   State complete_;
   State valid_bits_;
   int task_count_ = 0;
+
+  std::vector<KernelBlock> kernel_;  // one-word states only
 };
 
 template <int W>
