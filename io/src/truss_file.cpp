@@ -64,16 +64,14 @@ std::string index_path(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
-/// nlohmann reports where parsing stopped as a 1-based byte count; people want line and column.
-std::string line_and_column(std::string_view text, std::size_t byte) {
-  const std::size_t stop = std::min(byte == 0 ? 0 : byte - 1, text.size());
-  const auto before = text.substr(0, stop);
-  const std::size_t line =
-      1 + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
-  const std::size_t last_newline = before.rfind('\n');
-  const std::size_t column =
-      last_newline == std::string_view::npos ? stop + 1 : stop - last_newline;
-  return fmt::format("line {}, column {}", line, column);
+/// nlohmann reports how many bytes it read before it stopped; people want the line and column of
+/// the last of them (column 1 when it stopped at the start of a line, as at the end of the input).
+std::string line_and_column(std::string_view text, std::size_t bytes_read) {
+  const std::string_view read = text.substr(0, std::min(bytes_read, text.size()));
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(read.begin(), read.end(), '\n'));
+  const std::size_t last_newline = read.rfind('\n');
+  const std::size_t line_start = last_newline == std::string_view::npos ? 0 : last_newline + 1;
+  return fmt::format("line {}, column {}", line, std::max<std::size_t>(bytes_read - line_start, 1));
 }
 
 /// The reason in a parse_error's message, without nlohmann's "[json.exception...] parse error at
@@ -271,11 +269,12 @@ class TrussReader {
 
   void read_origin(const json& value, StructureOptions& options) const {
     const std::string path = "turntable_origin";
-    if (!value.is_object() || value.size() != 1) {
-      fail(path,
-           "expected {\"cell\": [i, j]} or {\"xy\": [X, Y]} (metres), got " + describe(value));
+    if (!value.is_object() || value.empty()) {
+      fail(path, "expected {\"cell\": [i, j]} or {\"xy\": [X, Y]} (metres), got " +
+                     describe(value));
     }
     reject_unknown_fields(value, {"cell", "xy"}, path);
+    if (value.size() > 1) fail(path, "give either \"cell\" or \"xy\", not both");
     if (value.contains("cell")) {
       const std::string item = field_path(path, "cell");
       const Cell cell = read_cell(value["cell"], item);
