@@ -12,3 +12,8 @@ endfunction()
 
 trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
 trussplan_add_test(enumerate_test enumerate_test.cpp LIBS trussplan::search)
+trussplan_add_test(io_test io_test.cpp LIBS trussplan::io)
+# Runs the built `trussplan` binary end to end.
+trussplan_add_test(cli_test cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
+add_dependencies(cli_test trussplan)
