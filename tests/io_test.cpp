@@ -71,6 +71,7 @@ const BadInput kBadInputs[] = {
      "malformed JSON: syntax error while parsing object - unexpected string literal"},
     {"truncated", "line 6, column 1",
      "malformed JSON: syntax error while parsing value - unexpected end of input"},
+    {"number-overflow", "", "malformed JSON: number overflow parsing '1e400'"},
     {"repeated-key", "field \"nodes\"", "appears more than once in the same object"},
     {"not-an-object", "",
      "expected a truss object {\"format\": \"trussplan-truss\", ...}, got array"},

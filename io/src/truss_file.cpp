@@ -74,9 +74,9 @@ std::string line_and_column(std::string_view text, std::size_t bytes_read) {
   return fmt::format("line {}, column {}", line, std::max<std::size_t>(bytes_read - line_start, 1));
 }
 
-/// The reason in a parse_error's message, without nlohmann's "[json.exception...] parse error at
-/// line L, column C: " prefix (the position is reported separately).
-std::string parse_error_reason(const json::parse_error& e) {
+/// The reason in a nlohmann exception's message, without its "[json.exception...] " prefix nor a
+/// parse error's "parse error at line L, column C: " (the position is reported separately).
+std::string json_error_reason(const json::exception& e) {
   std::string_view message = e.what();
   if (const auto bracket = message.find("] "); bracket != std::string_view::npos) {
     message.remove_prefix(bracket + 2);
@@ -113,7 +113,10 @@ class TrussReader {
     try {
       return json::parse(text, on_event);
     } catch (const json::parse_error& e) {
-      fail(line_and_column(text, e.byte), "malformed JSON: " + parse_error_reason(e));
+      fail(line_and_column(text, e.byte), "malformed JSON: " + json_error_reason(e));
+    } catch (const json::out_of_range& e) {
+      // A number too large for a double ("1e400"); nlohmann gives no position for it.
+      fail("", "malformed JSON: " + json_error_reason(e));
     }
   }
 
@@ -270,8 +273,8 @@ class TrussReader {
   void read_origin(const json& value, StructureOptions& options) const {
     const std::string path = "turntable_origin";
     if (!value.is_object() || value.empty()) {
-      fail(path, "expected {\"cell\": [i, j]} or {\"xy\": [X, Y]} (metres), got " +
-                     describe(value));
+      fail(path,
+           "expected {\"cell\": [i, j]} or {\"xy\": [X, Y]} (metres), got " + describe(value));
     }
     reject_unknown_fields(value, {"cell", "xy"}, path);
     if (value.size() > 1) fail(path, "give either \"cell\" or \"xy\", not both");
