@@ -28,8 +28,9 @@ Structure renamed(const Structure& s, std::string name, std::string notes) {
   options.geometry = s.geometry();
   if (!s.has_all_lattice_struts()) {
     std::vector<std::pair<Cell, Cell>> struts;
-    for (const Strut& st : s.struts())
+    for (const Strut& st : s.struts()) {
       struts.emplace_back(s.node(st.a).cell, s.node(st.b).cell);
+    }
     options.struts = std::move(struts);
   }
   if (s.turntable_origin_given()) {

@@ -62,8 +62,9 @@ void StructureSource::add_options(CLI::App& command, Accepts accepts) {
     large_face->excludes(file_option_);
   }
   for (std::size_t a = 0; a < sources.size(); ++a) {
-    for (std::size_t b = a + 1; b < sources.size(); ++b)
+    for (std::size_t b = a + 1; b < sources.size(); ++b) {
       sources[a]->excludes(sources[b]);
+    }
   }
 }
 

@@ -20,8 +20,9 @@ const fs::path kBadDir = fs::path(TRUSSPLAN_TEST_DIR) / "data" / "bad";
 
 std::string quoted(const std::string& word) {
   std::string out = "'";
-  for (char c : word)
+  for (char c : word) {
     out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  }
   return out + "'";
 }
 

@@ -116,8 +116,9 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, BadInputTest, testing::ValuesIn(kBadInputs),
 
 TEST(BadInput, EveryFixtureHasACase) {
   std::vector<std::string> covered;
-  for (const BadInput& c : kBadInputs)
+  for (const BadInput& c : kBadInputs) {
     covered.push_back(c.fixture + ".json");
+  }
   for (const auto& entry : fs::directory_iterator(kBadDir)) {
     const std::string name = entry.path().filename().string();
     EXPECT_NE(std::find(covered.begin(), covered.end(), name), covered.end()) << name;

@@ -40,14 +40,16 @@ std::string draw_grid(const Structure& s, const GridDrawingOptions& options) {
   }
   // Every column gets the same width, so that cells of one column j line up across rows.
   std::size_t cell_width = std::max(std::to_string(min_j).size(), std::to_string(max_j).size());
-  for (const auto& [cell, text] : text_at)
+  for (const auto& [cell, text] : text_at) {
     cell_width = std::max(cell_width, text.size());
+  }
   const std::size_t label_width =
       std::max({std::size_t{3}, std::to_string(min_i).size(), std::to_string(max_i).size()});
 
   std::string out = fmt::format("{:>{}}", "i\\j", label_width);
-  for (int j = min_j; j <= max_j; ++j)
+  for (int j = min_j; j <= max_j; ++j) {
     out += fmt::format(" {:>{}}", j, cell_width);
+  }
   out += '\n';
   for (int i = min_i; i <= max_i; ++i) {
     std::string line = fmt::format("{:>{}}", i, label_width);

@@ -60,15 +60,17 @@ std::string summary_text(const Structure& s) {
 
 nlohmann::ordered_json summary_json(const Structure& s) {
   nlohmann::ordered_json units = {{"total", s.units().size()}};
-  for (UnitKind kind : kUnitKinds)
+  for (UnitKind kind : kUnitKinds) {
     units[to_string(kind)] = s.count_units(kind);
+  }
   const auto [x, y] = s.turntable_origin();
   nlohmann::ordered_json origin_cell = nullptr;
   if (const auto& cell = s.turntable_origin_cell()) origin_cell = {cell->i, cell->j};
   nlohmann::ordered_json grid = nlohmann::ordered_json::array();
   std::istringstream drawing(draw_grid(s));
-  for (std::string row; std::getline(drawing, row);)
+  for (std::string row; std::getline(drawing, row);) {
     grid.push_back(row);
+  }
   return {
       {"name", s.name()},
       {"notes", s.notes()},

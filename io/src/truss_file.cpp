@@ -23,15 +23,16 @@ using nlohmann::json;
 /// Cell indices beyond this are refused, so that lattice arithmetic on them cannot overflow.
 constexpr std::int64_t kMaxCellIndex = 1'000'000;
 
-// The backing array lives as long as this list (a namespace-scope initializer_list extends it).
+// Not constexpr: a constant initializer_list cannot point at its backing array.
 const std::initializer_list<std::string_view> kTopLevelFields = {
     "format", "version", "name",   "notes",           "strut_length",
     "depth",  "nodes",   "struts", "turntable_origin"};
 
 std::string join(std::initializer_list<std::string_view> words) {
   std::string out;
-  for (std::string_view w : words)
+  for (std::string_view w : words) {
     out += (out.empty() ? "" : ", ") + std::string(w);
+  }
   return out;
 }
 
@@ -326,8 +327,9 @@ Structure read_truss_string(std::string_view text, const std::string& source_nam
 Structure read_truss_file(const std::filesystem::path& file) {
   const std::string source = file.string();
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
+  if (std::filesystem::is_directory(file, ec)) {
     throw InputError(source, "", "is a directory, not a file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(source, "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream text;
