@@ -20,10 +20,7 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
   }
   g.layer_begin_.push_back(0);
   g.edge_begin_.push_back(0);
-  if (!can_finish[0].contains(State{})) {
-    g.layer_begin_.push_back(0);
-    return g;
-  }
+  if (!can_finish[0].contains(State{})) return no_states();
   std::optional<State> first;
   if (first_piece) first = first_piece_state(rules, *first_piece);
 
@@ -49,9 +46,18 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
   }
   // layer_begin_ ends with one past the last layer's end.
   while (g.layer_begin_.size() > static_cast<std::size_t>(tasks) + 2) g.layer_begin_.pop_back();
-  const Id goal = g.registry_.find(rules.complete_state());
-  if (goal != kAbsent) g.goal_ = goal;
+  g.goal_ = g.registry_.find(rules.complete_state());
+  // Under a first-piece restriction that leads nowhere, not even the empty state is alive.
+  if (g.goal_ == kAbsent) return no_states();
   return g;
+}
+
+template <int W>
+AliveGraph<W> AliveGraph<W>::no_states() {
+  AliveGraph empty;
+  empty.layer_begin_ = {0, 0};
+  empty.edge_begin_ = {0};
+  return empty;
 }
 
 template <int W>

@@ -56,6 +56,8 @@ class AliveGraph {
   std::size_t memory_bytes() const;
 
  private:
+  static AliveGraph no_states();
+
   StateRegistry<W> registry_;
   std::vector<Id> layer_begin_;
   std::vector<std::uint64_t> edge_begin_;
