@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string>
 
 #include "layered_closure.hpp"
 
@@ -65,7 +66,8 @@ EnumerationSummary enumerate_forward(const RuleTables<W>& rules, const Enumerati
     LayerCounts counts;
     counts.states = current.size();
     const std::size_t held = (current.capacity() + next.capacity()) * sizeof(Bits<W>);
-    summary.status = expander.expand_layer(current, next, counts, held, expand);
+    summary.status =
+        expander.expand_layer("layer " + std::to_string(layer), current, next, counts, held, expand);
     if (summary.status != RunStatus::Complete) break;
     summary.layers.push_back(counts);
     current.swap(next);
@@ -98,8 +100,9 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
     // Edges are counted at the layer they leave in the forward direction: here, the layer below.
     LayerCounts into_below;
     result.summary.status =
-        expander.expand_layer(current, result.layers[static_cast<std::size_t>(layer) - 1], into_below,
-                              held, expand);
+        expander.expand_layer("back " + std::to_string(layer), current,
+                              result.layers[static_cast<std::size_t>(layer) - 1], into_below, held,
+                              expand);
     if (result.summary.status != RunStatus::Complete) break;
     result.summary.layers[static_cast<std::size_t>(layer) - 1].edges = into_below.edges;
     result.summary.layers[static_cast<std::size_t>(layer) - 1].transitions = into_below.transitions;

@@ -16,6 +16,7 @@
 #include <bit>
 #include <cstdint>
 #include <functional>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -57,8 +58,9 @@ class LayerExpander {
   /// each distinct successor of `state`. `held_bytes` is what the caller keeps besides this
   /// engine's buffers. Returns the status; `counts` gets the layer's edges and transitions.
   template <typename Expand>
-  RunStatus expand_layer(const std::vector<State>& current, std::vector<State>& next,
-                         LayerCounts& counts, std::size_t held_bytes, const Expand& expand) {
+  RunStatus expand_layer(std::string_view label, const std::vector<State>& current,
+                         std::vector<State>& next, LayerCounts& counts, std::size_t held_bytes,
+                         const Expand& expand) {
     const std::size_t n = current.size();
     std::atomic<std::size_t> next_chunk{0};
     std::atomic<int> stop{static_cast<int>(RunStatus::Complete)};
@@ -67,7 +69,7 @@ class LayerExpander {
     std::vector<std::atomic<std::size_t>> thread_bytes(static_cast<std::size_t>(threads_));
     for (auto& b : thread_bytes) b = 0;
     std::vector<std::size_t> thread_peak(static_cast<std::size_t>(threads_), 0);
-    if (progress_ != nullptr) progress_->begin("expanding", n);
+    if (progress_ != nullptr) progress_->begin(label, n);
 
     run_on_threads(threads_, [&](int t) {
       auto& mine = buckets_[static_cast<std::size_t>(t)];

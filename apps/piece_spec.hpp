@@ -1,0 +1,15 @@
+// Naming a piece on the command line: "CELL:PIECE", e.g. "1,1:P8", "0,0:T" or "2,0:Tv".
+#pragma once
+
+#include <string>
+
+#include "trussplan/core/structure.hpp"
+
+namespace trussplan::apps {
+
+/// The piece `spec` names in `structure`; throws UsageError naming `option` and what the cell
+/// holds when there is no such piece.
+PieceId parse_piece_spec(const Structure& structure, const std::string& option,
+                         const std::string& spec);
+
+}  // namespace trussplan::apps

@@ -1,0 +1,142 @@
+#include "run_control.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "subcommands.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_stop_signal(int) { g_interrupted.store(true); }
+
+/// Redraws one line on stderr at most ten times a second, and only once the work has run for a
+/// second: short runs print nothing.
+class ProgressBar final : public ProgressObserver {
+ public:
+  void begin(std::string_view phase, std::uint64_t total) override {
+    phase_ = phase;
+    total_ = total;
+    draw(0, true);
+  }
+  void advance(std::uint64_t done) override { draw(done, false); }
+  void end() override { draw(total_, false); }
+  ~ProgressBar() override {
+    if (drawn_) std::fputs("\r\033[K", stderr);
+  }
+
+ private:
+  void draw(std::uint64_t done, bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start_ < std::chrono::seconds(1)) return;
+    if (!force && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    drawn_ = true;
+    constexpr int kWidth = 30;
+    const double fraction = total_ == 0 ? 0.0 : static_cast<double>(done) / static_cast<double>(total_);
+    const int filled = static_cast<int>(std::lround(fraction * kWidth));
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r\033[K%-12.12s [%s%s] %5.1f%% %.1fs", phase_.c_str(),
+                 std::string(static_cast<std::size_t>(filled), '=').c_str(),
+                 std::string(static_cast<std::size_t>(kWidth - filled), ' ').c_str(), fraction * 100.0,
+                 elapsed);
+    std::fflush(stderr);
+  }
+
+  std::string phase_;
+  std::uint64_t total_ = 0;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+std::size_t parse_byte_size(const std::string& option, const std::string& text) {
+  std::size_t pos = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  double scale = 1.0;
+  const std::string suffix = text.substr(pos);
+  if (suffix == "K" || suffix == "KiB") scale = 1024.0;
+  else if (suffix == "M" || suffix == "MiB") scale = 1024.0 * 1024.0;
+  else if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
+  else if (!suffix.empty()) pos = 0;
+  if (pos == 0 || !(value > 0.0) || value * scale > 1e18) {
+    throw UsageError(option + " " + text + ": expected a positive size such as 512M or 8G");
+  }
+  return static_cast<std::size_t>(value * scale);
+}
+
+std::string format_bytes(std::size_t bytes) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return buffer;
+}
+
+void RunControl::add_options(CLI::App& command) {
+  const std::string group = "Budgets";
+  command.add_option("--max-memory", max_memory_,
+                     "Stop cleanly before the engine's data passes SIZE (e.g. 512M, 8G); default 60% "
+                     "of physical memory")
+      ->group(group);
+  command.add_option("--time-limit", time_limit_seconds_, "Stop cleanly after SECONDS (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(group);
+  command.add_option("--threads", threads_, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256))
+      ->group(group);
+  command.add_flag("--quiet,-q", quiet_, "No progress bar");
+}
+
+int RunControl::threads() const {
+  if (threads_ > 0) return threads_;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::size_t RunControl::max_memory_bytes() const {
+  return max_memory_.empty() ? default_memory_budget() : parse_byte_size("--max-memory", max_memory_);
+}
+
+Budget RunControl::budget() const {
+  Budget b;
+  b.max_memory_bytes = max_memory_bytes();
+  if (time_limit_seconds_ > 0.0) {
+    b.deadline = std::chrono::steady_clock::now() +
+                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(time_limit_seconds_));
+  }
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  b.interrupt = &g_interrupted;
+  return b;
+}
+
+std::unique_ptr<ProgressObserver> RunControl::progress() const {
+  if (quiet_ || !isatty(STDERR_FILENO)) return nullptr;
+  return std::make_unique<ProgressBar>();
+}
+
+ExitCode RunControl::exit_code(RunStatus status) {
+  switch (status) {
+    case RunStatus::Complete: return ExitCode::kSuccess;
+    case RunStatus::OutOfMemory: return ExitCode::kMemoryBudget;
+    case RunStatus::OutOfTime: return ExitCode::kTimeLimit;
+    case RunStatus::Interrupted: return ExitCode::kInterrupted;
+  }
+  return ExitCode::kInternal;
+}
+
+}  // namespace trussplan::apps

@@ -1,0 +1,42 @@
+// What every long-running subcommand shares: --max-memory, --time-limit, --threads and --quiet,
+// a progress bar on stderr, and SIGINT/SIGTERM turned into a polite stop.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "exit_codes.hpp"
+#include "trussplan/search/budget.hpp"
+
+namespace trussplan::apps {
+
+class RunControl {
+ public:
+  /// Adds --max-memory SIZE, --time-limit SECONDS, --threads N and --quiet to `command`.
+  void add_options(CLI::App& command);
+
+  /// The budget from the options; installs the SIGINT/SIGTERM handlers that interrupt it.
+  Budget budget() const;
+  /// Worker threads: the --threads value, or one per core.
+  int threads() const;
+  /// A progress bar on stderr, or nullptr when stderr is no terminal or --quiet was given.
+  std::unique_ptr<ProgressObserver> progress() const;
+  std::size_t max_memory_bytes() const;
+
+  /// The exit code of a run that ended with `status`.
+  static ExitCode exit_code(RunStatus status);
+
+ private:
+  std::string max_memory_;
+  double time_limit_seconds_ = 0.0;
+  int threads_ = 0;
+  bool quiet_ = false;
+};
+
+/// "8G", "512M", "100000" -> bytes; throws UsageError naming the option on anything else.
+std::size_t parse_byte_size(const std::string& option, const std::string& text);
+std::string format_bytes(std::size_t bytes);
+
+}  // namespace trussplan::apps
