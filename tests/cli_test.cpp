@@ -1,22 +1,22 @@
 // End-to-end runs of the built `trussplan` binary: exit codes, one-line errors, JSON output.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "test_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kDataDir = TRUSSPLAN_DATA_DIR;
-const fs::path kBadDir = fs::path(TRUSSPLAN_TEST_DIR) / "data" / "bad";
+using trussplan::test::kBadInputDir;
+using trussplan::test::kDataDir;
+using trussplan::test::read_text;
 
 std::string quoted(const std::string& word) {
   std::string out = "'";
@@ -26,27 +26,13 @@ std::string quoted(const std::string& word) {
   return out + "'";
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-class CliTest : public testing::Test {
+class CliTest : public trussplan::test::ScratchDirectoryTest {
  protected:
   struct Result {
     int exit_code = -1;
     std::string out;
     std::string err;
   };
-
-  void SetUp() override {
-    scratch_ =
-        fs::temp_directory_path() / ("trussplan-cli-test-" + std::to_string(::getpid()) + "-" +
-                                     testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
-  void TearDown() override { fs::remove_all(scratch_); }
 
   /// Runs trussplan with `args` (already shell-quoted where needed).
   Result run(const std::string& args) const {
@@ -76,8 +62,6 @@ class CliTest : public testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
     EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
   }
-
-  fs::path scratch_;
 };
 
 TEST_F(CliTest, InfoSucceedsOnEveryDataFile) {
@@ -114,7 +98,7 @@ TEST_F(CliTest, InfoOnGeneratorsMatchesTheirShapes) {
 
 TEST_F(CliTest, EveryBadFileIsAnInputErrorNamingTheFile) {
   int files = 0;
-  for (const auto& entry : fs::directory_iterator(kBadDir)) {
+  for (const auto& entry : fs::directory_iterator(kBadInputDir)) {
     const std::string file = entry.path().string();
     const Result r = run("info " + quoted(file));
     expect_one_line_error(r, 3, file);

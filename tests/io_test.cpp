@@ -1,14 +1,12 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <sstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "test_files.hpp"
 #include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/io/grid_drawing.hpp"
@@ -19,14 +17,9 @@ namespace trussplan::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kDataDir = TRUSSPLAN_DATA_DIR;
-const fs::path kBadDir = fs::path(TRUSSPLAN_TEST_DIR) / "data" / "bad";
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::kBadInputDir;
+using test::kDataDir;
+using test::read_text;
 
 /// The InputError that reading `file` throws; fails the test when it reads fine.
 InputError input_error_of(const fs::path& file) {
@@ -55,7 +48,7 @@ class BadInputTest : public testing::TestWithParam<BadInput> {};
 
 TEST_P(BadInputTest, IsOneLineNamingFileItemAndProblem) {
   const BadInput& expected = GetParam();
-  const fs::path file = kBadDir / (expected.fixture + ".json");
+  const fs::path file = kBadInputDir / (expected.fixture + ".json");
   const InputError e = input_error_of(file);
   const std::string message = e.what();
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
@@ -119,21 +112,21 @@ TEST(BadInput, EveryFixtureHasACase) {
   for (const BadInput& c : kBadInputs) {
     covered.push_back(c.fixture + ".json");
   }
-  for (const auto& entry : fs::directory_iterator(kBadDir)) {
+  for (const auto& entry : fs::directory_iterator(kBadInputDir)) {
     const std::string name = entry.path().filename().string();
     EXPECT_NE(std::find(covered.begin(), covered.end(), name), covered.end()) << name;
   }
 }
 
 TEST(BadInput, MissingFileNamesTheFile) {
-  const fs::path file = kBadDir / "no-such-file.json";
+  const fs::path file = kBadInputDir / "no-such-file.json";
   const InputError e = input_error_of(file);
   EXPECT_EQ(std::string(e.what()), file.string() + ": cannot open: No such file or directory");
 }
 
 TEST(BadInput, DirectoryIsNotAFile) {
-  const InputError e = input_error_of(kBadDir);
-  EXPECT_EQ(std::string(e.what()), kBadDir.string() + ": is a directory, not a file");
+  const InputError e = input_error_of(kBadInputDir);
+  EXPECT_EQ(std::string(e.what()), kBadInputDir.string() + ": is a directory, not a file");
 }
 
 TEST(BadInput, SourceNameOfTextIsUsedAsTheFile) {
@@ -296,31 +289,20 @@ TEST(DataFiles, StripBuildsAndKeepsItsInvariants) {
 // --- Atomic writes
 // --------------------------------------------------------------------------------
 
-class AtomicWriteTest : public testing::Test {
+class AtomicWriteTest : public test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    directory_ =
-        fs::temp_directory_path() / ("trussplan-io-test-" + std::to_string(::getpid()) + "-" +
-                                     testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override { fs::remove_all(directory_); }
-
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(directory_)) {
+    for (const auto& entry : fs::directory_iterator(scratch_)) {
       names.push_back(entry.path().filename().string());
     }
     std::sort(names.begin(), names.end());
     return names;
   }
-
-  fs::path directory_;
 };
 
 TEST_F(AtomicWriteTest, WritesTheContentsAndLeavesNoTemporaryFile) {
-  const fs::path file = directory_ / "out.json";
+  const fs::path file = scratch_ / "out.json";
   write_file_atomically(file, "first\n");
   EXPECT_EQ(read_text(file), "first\n");
   write_file_atomically(file, "second, longer\n");
@@ -329,7 +311,7 @@ TEST_F(AtomicWriteTest, WritesTheContentsAndLeavesNoTemporaryFile) {
 }
 
 TEST_F(AtomicWriteTest, MissingDirectoryIsAOneLineErrorNamingTheFile) {
-  const fs::path file = directory_ / "missing" / "out.json";
+  const fs::path file = scratch_ / "missing" / "out.json";
   try {
     write_file_atomically(file, "x");
     FAIL() << "no error";
@@ -343,7 +325,7 @@ TEST_F(AtomicWriteTest, MissingDirectoryIsAOneLineErrorNamingTheFile) {
 }
 
 TEST_F(AtomicWriteTest, FailedRenameRemovesTheTemporaryFile) {
-  const fs::path target = directory_ / "taken";
+  const fs::path target = scratch_ / "taken";
   fs::create_directories(target / "child");  // a non-empty directory cannot be replaced by a file
   EXPECT_THROW(write_file_atomically(target, "x"), OutputError);
   EXPECT_EQ(entries(), std::vector<std::string>{"taken"});
