@@ -2,8 +2,8 @@
 //
 // Each subcommand lives in its own file cmd_NAME.cpp and defines add_NAME_command, which adds the
 // subcommand and its options to the CLI11 app and returns its entry point. To add a subcommand:
-// write cmd_NAME.cpp, declare add_NAME_command below, list it in main.cpp's kSubcommands and add
-// the file to apps/CMakeLists.txt.
+// write cmd_NAME.cpp, declare add_NAME_command below, add it to the list in main.cpp's run() and
+// add the file to apps/CMakeLists.txt.
 #pragma once
 
 #include <CLI/CLI.hpp>
