@@ -60,20 +60,23 @@ EnumerationSummary enumerate_forward(const RuleTables<W>& rules, const Enumerati
   const ForwardExpand<W> expand{rules, first};
 
   detail::LayerExpander<W> expander(options.threads, options.budget, options.progress, false);
-  std::vector<Bits<W>> current{Bits<W>{}};
-  std::vector<Bits<W>> next;
-  for (int layer = 0; !current.empty(); ++layer) {
+  detail::SegmentedLayer<W> current;
+  current.segments.push_back({Bits<W>{}});
+  detail::SegmentedLayer<W> next;
+  for (int layer = 0;; ++layer) {
     LayerCounts counts;
     counts.states = current.size();
-    const std::size_t held = (current.capacity() + next.capacity()) * sizeof(Bits<W>);
+    if (counts.states == 0) break;
+    const std::size_t held = current.memory_bytes() + next.memory_bytes();
     summary.status =
         expander.expand_layer("layer " + std::to_string(layer), current, next, counts, held, expand);
     if (summary.status != RunStatus::Complete) break;
     summary.layers.push_back(counts);
-    current.swap(next);
+    std::swap(current, next);
   }
   summary.peak_bytes = expander.peak_bytes();
   summary.seconds = seconds_since(start);
+  summary.phase_seconds = expander.phase_seconds();
   return summary;
 }
 
@@ -91,22 +94,25 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
   };
   detail::LayerExpander<W> expander(options.threads, options.budget, options.progress, true);
   result.layers[static_cast<std::size_t>(tasks)] = {rules.complete_state()};
+  detail::SegmentedLayer<W> current;
+  current.segments.push_back({rules.complete_state()});
+  detail::SegmentedLayer<W> below;
   std::size_t held = sizeof(Bits<W>);
   for (int layer = tasks; layer > 0; --layer) {
-    auto& current = result.layers[static_cast<std::size_t>(layer)];
     LayerCounts& counts = result.summary.layers[static_cast<std::size_t>(layer)];
     counts.states = current.size();
-    if (current.empty()) break;
+    if (counts.states == 0) break;
     // Edges are counted at the layer they leave in the forward direction: here, the layer below.
     LayerCounts into_below;
-    result.summary.status =
-        expander.expand_layer("back " + std::to_string(layer), current,
-                              result.layers[static_cast<std::size_t>(layer) - 1], into_below, held,
-                              expand);
+    result.summary.status = expander.expand_layer("back " + std::to_string(layer), current, below,
+                                                  into_below, held + below.memory_bytes(), expand);
     if (result.summary.status != RunStatus::Complete) break;
+    auto& lower = result.layers[static_cast<std::size_t>(layer) - 1];
+    lower = below.flatten();
     result.summary.layers[static_cast<std::size_t>(layer) - 1].edges = into_below.edges;
     result.summary.layers[static_cast<std::size_t>(layer) - 1].transitions = into_below.transitions;
-    held += result.layers[static_cast<std::size_t>(layer) - 1].capacity() * sizeof(Bits<W>);
+    held += lower.capacity() * sizeof(Bits<W>);
+    std::swap(current, below);
   }
   result.summary.layers[0].states = result.layers[0].size();
   result.summary.peak_bytes = expander.peak_bytes();

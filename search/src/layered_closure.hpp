@@ -6,12 +6,17 @@
 // successor to one of kBuckets per-thread buffers, chosen by the top bits of the state's hash.
 // Few buckets keep every buffer's tail in L1 and the TLB (with 1024 buckets the appends were a
 // quarter of the run time).
-// Phase 2 (parallel over buckets): each bucket, gathered from all threads, is split again by the
-// next hash bits into kSubBuckets, and each of those is deduplicated in a small hash table that
-// stays in L1. No locks or atomics touch states.
+// Phase 2 (parallel over buckets): each bucket, gathered from all threads, is deduplicated in a
+// hash table of its own, with the probe slots prefetched ahead so that cache misses overlap
+// (this beat splitting each bucket again into tables that fit L1). No locks or atomics touch
+// states.
+// A layer stays split into its buckets (a SegmentedLayer): gathering it into one array was a
+// serial copy of every state.
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <atomic>
 #include <bit>
 #include <cstdint>
@@ -22,6 +27,7 @@
 
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
+#include "huge_page_allocator.hpp"
 #include "trussplan/search/state_set.hpp"
 
 namespace trussplan::detail {
@@ -34,14 +40,38 @@ inline void run_on_threads(int threads, const std::function<void(int)>& body) {
   for (std::thread& w : workers) w.join();
 }
 
+/// A layer of states kept as the buckets phase 2 produced.
+template <int W>
+using StateBuffer = std::vector<Bits<W>, HugePageAllocator<Bits<W>>>;
+
+template <int W>
+struct SegmentedLayer {
+  std::vector<StateBuffer<W>> segments;
+
+  std::size_t size() const {
+    std::size_t n = 0;
+    for (const auto& s : segments) n += s.size();
+    return n;
+  }
+  std::size_t memory_bytes() const {
+    std::size_t n = 0;
+    for (const auto& s : segments) n += s.capacity() * sizeof(Bits<W>);
+    return n;
+  }
+  std::vector<Bits<W>> flatten() const {
+    std::vector<Bits<W>> out;
+    out.reserve(size());
+    for (const auto& s : segments) out.insert(out.end(), s.begin(), s.end());
+    return out;
+  }
+};
+
 template <int W>
 class LayerExpander {
  public:
   using State = Bits<W>;
   static constexpr int kBucketBits = 6;
   static constexpr std::size_t kBuckets = std::size_t{1} << kBucketBits;
-  static constexpr int kSubBucketBits = 6;
-  static constexpr std::size_t kSubBuckets = std::size_t{1} << kSubBucketBits;
   static constexpr std::size_t kChunk = 2048;
 
   LayerExpander(int threads, const Budget& budget, ProgressObserver* progress, bool sorted_output)
@@ -49,19 +79,31 @@ class LayerExpander {
         budget_(budget),
         progress_(progress),
         sorted_output_(sorted_output),
-        buckets_(static_cast<std::size_t>(threads_), std::vector<std::vector<State>>(kBuckets)),
+        buckets_(static_cast<std::size_t>(threads_), std::vector<StateBuffer<W>>(kBuckets)),
         dedup_(static_cast<std::size_t>(threads_)),
-        split_(static_cast<std::size_t>(threads_), std::vector<std::vector<State>>(kSubBuckets)),
         unique_(kBuckets) {}
 
   /// Expands `current` into `next`. expand(state, emit) calls emit(successor, edge_count) for
   /// each distinct successor of `state`. `held_bytes` is what the caller keeps besides this
   /// engine's buffers. Returns the status; `counts` gets the layer's edges and transitions.
   template <typename Expand>
-  RunStatus expand_layer(std::string_view label, const std::vector<State>& current,
-                         std::vector<State>& next, LayerCounts& counts, std::size_t held_bytes,
+  RunStatus expand_layer(std::string_view label, const SegmentedLayer<W>& current,
+                         SegmentedLayer<W>& next, LayerCounts& counts, std::size_t held_bytes,
                          const Expand& expand) {
-    const std::size_t n = current.size();
+    struct Chunk {
+      const State* begin;
+      const State* end;
+      std::size_t done_after;  // states of the layer up to this chunk's end, for progress
+    };
+    std::vector<Chunk> chunks;
+    std::size_t n = 0;
+    for (const auto& segment : current.segments) {
+      for (std::size_t at = 0; at < segment.size(); at += kChunk) {
+        const std::size_t end = std::min(segment.size(), at + kChunk);
+        n += end - at;
+        chunks.push_back({segment.data() + at, segment.data() + end, n});
+      }
+    }
     std::atomic<std::size_t> next_chunk{0};
     std::atomic<int> stop{static_cast<int>(RunStatus::Complete)};
     std::vector<std::uint64_t> edges(static_cast<std::size_t>(threads_), 0);
@@ -70,6 +112,7 @@ class LayerExpander {
     for (auto& b : thread_bytes) b = 0;
     std::vector<std::size_t> thread_peak(static_cast<std::size_t>(threads_), 0);
     if (progress_ != nullptr) progress_->begin(label, n);
+    const auto phase1_start = std::chrono::steady_clock::now();
 
     run_on_threads(threads_, [&](int t) {
       auto& mine = buckets_[static_cast<std::size_t>(t)];
@@ -82,10 +125,9 @@ class LayerExpander {
         ++my_transitions;
       };
       while (stop.load(std::memory_order_relaxed) == static_cast<int>(RunStatus::Complete)) {
-        const std::size_t begin = next_chunk.fetch_add(kChunk, std::memory_order_relaxed);
-        if (begin >= n) break;
-        const std::size_t end = std::min(n, begin + kChunk);
-        for (std::size_t k = begin; k < end; ++k) expand(current[k], emit);
+        const std::size_t c = next_chunk.fetch_add(1, std::memory_order_relaxed);
+        if (c >= chunks.size()) break;
+        for (const State* state = chunks[c].begin; state != chunks[c].end; ++state) expand(*state, emit);
 
         std::size_t bytes = 0;
         for (const auto& bucket : mine) bytes += bucket.capacity() * sizeof(State);
@@ -98,7 +140,7 @@ class LayerExpander {
           status = RunStatus::OutOfMemory;
         }
         if (status != RunStatus::Complete) stop.store(static_cast<int>(status));
-        if (t == 0 && progress_ != nullptr) progress_->advance(std::min(n, end));
+        if (t == 0 && progress_ != nullptr) progress_->advance(chunks[c].done_after);
       }
       edges[static_cast<std::size_t>(t)] = my_edges;
       transitions[static_cast<std::size_t>(t)] = my_transitions;
@@ -112,51 +154,51 @@ class LayerExpander {
       counts.transitions += transitions[static_cast<std::size_t>(t)];
     }
 
+    const auto phase2_start = std::chrono::steady_clock::now();
+    phase_seconds_[0] += std::chrono::duration<double>(phase2_start - phase1_start).count();
     std::atomic<std::size_t> next_bucket{0};
     run_on_threads(threads_, [&](int t) {
       FlatStateSet<W>& seen = dedup_[static_cast<std::size_t>(t)];
-      auto& split = split_[static_cast<std::size_t>(t)];
       while (true) {
         const std::size_t b = next_bucket.fetch_add(1, std::memory_order_relaxed);
         if (b >= kBuckets) break;
-        for (auto& sub : split) sub.clear();
-        for (const auto& per_thread : buckets_) {
-          for (const State& s : per_thread[b]) {
-            split[static_cast<std::size_t>((s.hash() >> (64 - kBucketBits - kSubBucketBits)) &
-                                           (kSubBuckets - 1))]
-                .push_back(s);
-          }
-        }
-        std::vector<State>& out = unique_[b];
+        std::size_t total = 0;
+        for (const auto& per_thread : buckets_) total += per_thread[b].size();
+        StateBuffer<W>& out = unique_[b];
         out.clear();
-        for (const auto& sub : split) {
-          seen.reset(sub.size());
-          for (const State& s : sub) {
-            if (seen.insert(s)) out.push_back(s);
+        seen.reset(total);
+        // The table outgrows the caches on big layers: fetch each probe slot kAhead inserts
+        // early so that the misses overlap.
+        constexpr std::size_t kAhead = 16;
+        for (const auto& per_thread : buckets_) {
+          const StateBuffer<W>& in = per_thread[b];
+          const std::size_t m = in.size();
+          for (std::size_t k = 0; k < std::min(m, kAhead); ++k) seen.prefetch(in[k].hash());
+          for (std::size_t k = 0; k < m; ++k) {
+            if (k + kAhead < m) seen.prefetch(in[k + kAhead].hash());
+            if (seen.insert(in[k])) out.push_back(in[k]);
           }
         }
         if (sorted_output_) std::sort(out.begin(), out.end());
       }
     });
-    std::size_t total = 0;
-    for (const auto& out : unique_) total += out.size();
-    next.clear();
-    next.reserve(total);
-    for (const auto& out : unique_) next.insert(next.end(), out.begin(), out.end());
-    peak_bytes_ = std::max(peak_bytes_, held_bytes + resident_bytes() + next.capacity() * sizeof(State));
+    phase_seconds_[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - phase2_start).count();
+    // The buckets become the next layer; the next layer's old buffers are reused next time.
+    next.segments.resize(kBuckets);
+    next.segments.swap(unique_);
+    peak_bytes_ = std::max(peak_bytes_, held_bytes + resident_bytes() + next.memory_bytes());
     return RunStatus::Complete;
   }
 
   std::size_t peak_bytes() const { return peak_bytes_; }
+  /// Seconds spent expanding and deduplicating, summed over layers.
+  const std::array<double, 2>& phase_seconds() const { return phase_seconds_; }
 
   /// Bytes of the buffers this engine keeps between layers.
   std::size_t resident_bytes() const {
     std::size_t bytes = 0;
     for (const auto& out : unique_) bytes += out.capacity() * sizeof(State);
     for (const auto& d : dedup_) bytes += d.memory_bytes();
-    for (const auto& per_thread : split_) {
-      for (const auto& sub : per_thread) bytes += sub.capacity() * sizeof(State);
-    }
     return bytes;
   }
 
@@ -165,11 +207,11 @@ class LayerExpander {
   Budget budget_;
   ProgressObserver* progress_;
   bool sorted_output_;
-  std::vector<std::vector<std::vector<State>>> buckets_;  // [thread][bucket]
-  std::vector<FlatStateSet<W>> dedup_;                    // [thread]
-  std::vector<std::vector<std::vector<State>>> split_;    // [thread][sub-bucket]
-  std::vector<std::vector<State>> unique_;                // [bucket]
+  std::vector<std::vector<StateBuffer<W>>> buckets_;  // [thread][bucket]
+  std::vector<FlatStateSet<W>> dedup_;                // [thread]
+  std::vector<StateBuffer<W>> unique_;                // [bucket]
   std::size_t peak_bytes_ = 0;
+  std::array<double, 2> phase_seconds_{};
 };
 
 }  // namespace trussplan::detail

@@ -159,32 +159,47 @@ RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), 
 template <int W>
 void RuleTables<W>::build_kernel() {
   if constexpr (W == 1) {
-    const std::size_t blocks = (rules_.size() + kLanes - 1) / kLanes;
-    kernel_.assign(blocks, KernelBlock{});
-    for (std::size_t r = 0; r < blocks * kLanes; ++r) {
-      KernelBlock& b = kernel_[r / kLanes];
-      const int lane = static_cast<int>(r % kLanes);
-      b.rule[static_cast<std::size_t>(lane)] = -1;
-      if (r >= rules_.size()) {
-        b.unit_mask[lane] = 0;
-        b.required[lane] = ~std::uint64_t{0};
+    constexpr std::uint64_t kAll = ~std::uint64_t{0};
+    std::vector<int> tetrahedra;
+    std::vector<int> pentahedra;
+    for (int r = 0; r < static_cast<int>(rules_.size()); ++r) {
+      (rules_[static_cast<std::size_t>(r)].role == TaskRole::Tetrahedron ? tetrahedra : pentahedra)
+          .push_back(r);
+    }
+    tetrahedron_blocks_.assign((tetrahedra.size() + kLanes - 1) / kLanes, TetrahedronBlock{});
+    pentahedron_blocks_.assign((pentahedra.size() + kLanes - 1) / kLanes, PentahedronBlock{});
+    if (tetrahedron_blocks_.size() + pentahedron_blocks_.size() > kMaxBlocks) {
+      throw std::length_error("RuleTables: too many rules for the one-word kernel");
+    }
+    kernel_rule_.assign((tetrahedron_blocks_.size() + pentahedron_blocks_.size()) * kLanes, -1);
+    for (std::size_t k = 0; k < tetrahedron_blocks_.size() * kLanes; ++k) {
+      TetrahedronBlock& b = tetrahedron_blocks_[k / kLanes];
+      const int lane = static_cast<int>(k % kLanes);
+      if (k >= tetrahedra.size()) {
+        b.unit_mask[lane] = kAll;  // never vacant
         continue;
       }
-      const TaskRule<W>& rule = rules_[r];
-      b.rule[static_cast<std::size_t>(lane)] = static_cast<int>(r);
+      const TaskRule<W>& rule = rules_[static_cast<std::size_t>(tetrahedra[k])];
+      kernel_rule_[k] = tetrahedra[k];
+      b.unit_mask[lane] = rule.unit_mask.w[0];
+      b.attach[lane] = rule.attach_any.w[0];
+      for (int d = 0; d < 6; ++d) b.blocked[d][lane] = rule.blocked[static_cast<std::size_t>(d)].w[0];
+    }
+    const std::size_t first_pentahedron_lane = tetrahedron_blocks_.size() * kLanes;
+    for (std::size_t k = 0; k < pentahedron_blocks_.size() * kLanes; ++k) {
+      PentahedronBlock& b = pentahedron_blocks_[k / kLanes];
+      const int lane = static_cast<int>(k % kLanes);
+      if (k >= pentahedra.size()) {
+        b.required[lane] = kAll;  // never matches
+        continue;
+      }
+      const TaskRule<W>& rule = rules_[static_cast<std::size_t>(pentahedra[k])];
+      kernel_rule_[first_pentahedron_lane + k] = pentahedra[k];
       b.unit_mask[lane] = rule.unit_mask.w[0];
       b.required[lane] = rule.required.w[0];
-      b.attach[lane] = rule.attach_any.w[0];
       b.support[lane] = rule.support.w[0];
-      b.needs_attach[lane] = rule.role == TaskRole::Tetrahedron ? ~std::uint64_t{0} : 0;
-      b.needs_support[lane] =
-          rule.role == TaskRole::PeripheralPentahedron || rule.role == TaskRole::FirstHalf
-              ? ~std::uint64_t{0}
-              : 0;
-      for (int d = 0; d < 6; ++d) {
-        b.blocked[d][lane] = d < rule.direction_count ? rule.blocked[static_cast<std::size_t>(d)].w[0]
-                                                      : ~std::uint64_t{0};
-      }
+      b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
+      b.blocked[lane] = rule.blocked[0].w[0];
     }
   }
 }

@@ -10,6 +10,7 @@
 // (state_graph.hpp); the dead ends are the reachable states that are not alive.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -42,6 +43,8 @@ struct EnumerationSummary {
   double seconds = 0.0;
   /// The engine's own peak bytes (its containers), as measured against the budget.
   std::size_t peak_bytes = 0;
+  /// Where the time went: expanding states, deduplicating successors.
+  std::array<double, 2> phase_seconds{};
 
   std::uint64_t total_states() const;
   std::uint64_t total_edges() const;

@@ -15,10 +15,15 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "trussplan/core/structure.hpp"
 #include "trussplan/search/packed_state.hpp"
@@ -110,13 +115,28 @@ class RuleTables {
     }
     if constexpr (W == 1) {
       const Lanes state = Lanes{} + s.w[0];
-      for (std::size_t block = 0; block < kernel_.size(); ++block) {
-        const Lanes dirs = evaluate_block(kernel_[block], state);
-        if (!any_lane(dirs)) continue;
-        for (int lane = 0; lane < kLanes; ++lane) {
-          if (dirs[lane] == 0) continue;
-          const int index = kernel_[block].rule[lane];
-          f(index, s | rules_[static_cast<std::size_t>(index)].adds, static_cast<unsigned>(dirs[lane]));
+      // Evaluate every block first and collect the live lanes in one bit set, so that the only
+      // data-dependent branches are the few taken for rules that apply.
+      alignas(64) Lanes dirs[kMaxBlocks];
+      std::uint64_t live[kMaxBlocks / 8] = {};
+      std::size_t block = 0;
+      for (const TetrahedronBlock& b : tetrahedron_blocks_) {
+        dirs[block] = evaluate(b, state);
+        live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
+        ++block;
+      }
+      for (const PentahedronBlock& b : pentahedron_blocks_) {
+        dirs[block] = evaluate(b, state);
+        live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
+        ++block;
+      }
+      for (std::size_t word = 0; word * 8 < block; ++word) {
+        for (std::uint64_t bits = live[word]; bits != 0; bits &= bits - 1) {
+          const int lane = std::countr_zero(bits);
+          const std::size_t at = word * 8 + static_cast<std::size_t>(lane / 8);
+          const int index = kernel_rule_[at * kLanes + static_cast<std::size_t>(lane % 8)];
+          f(index, s | rules_[static_cast<std::size_t>(index)].adds,
+            static_cast<unsigned>(dirs[at][lane % 8]));
         }
       }
     } else {
@@ -176,34 +196,47 @@ class RuleTables {
 
   unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
 
-  /// Eight rules side by side for the one-word kernel. Every rule has six direction masks; a
-  /// rule with one allowed direction has the other five fully blocked, and padding lanes can
-  /// never match (unit_mask 0, required all ones).
+  /// Eight rules side by side for the one-word kernel: tetrahedra (attachment by a face, six
+  /// directions) and P_m rules (support by two tetrahedra or none, one direction) apart, so
+  /// that neither pays for the other's tests. Padding lanes never match (unit_mask 0, required
+  /// all ones).
   static constexpr int kLanes = 8;
   using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
-  struct KernelBlock {
-    Lanes unit_mask, required, attach, support, needs_attach, needs_support;
+  /// One-word states have at most 64 units, so at most 64 * 12 rules.
+  static constexpr std::size_t kMaxBlocks = 64 * 12 / kLanes;
+  struct TetrahedronBlock {
+    Lanes unit_mask, attach;
     Lanes blocked[6];
-    std::array<int, kLanes> rule;
   };
-  static bool any_lane(const Lanes& v) {
-    std::uint64_t acc = 0;
-    for (int k = 0; k < kLanes; ++k) acc |= v[k];
-    return acc != 0;
+  struct PentahedronBlock {
+    Lanes unit_mask, required, support, needs_support, blocked;
+  };
+
+  /// Bit k set when lane k is non-zero: one instruction with AVX-512, a short loop otherwise.
+  static unsigned nonzero_lanes(const Lanes& v) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi64_mask(reinterpret_cast<__m512i>(v), reinterpret_cast<__m512i>(v));
+#else
+    unsigned mask = 0;
+    for (int k = 0; k < kLanes; ++k) mask |= static_cast<unsigned>(v[k] != 0) << k;
+    return mask;
+#endif
   }
-  /// Per lane: the feasible-direction mask of the rule in a non-empty state, or 0.
-  static Lanes evaluate_block(const KernelBlock& b, const Lanes& s) {
+  // Comparisons give all-ones lanes for true.
+  static Lanes evaluate(const TetrahedronBlock& b, const Lanes& s) {
     const Lanes zero{};
     const Lanes one = zero + 1;
-    const Lanes applies = ((s & b.unit_mask) ^ b.required) == 0;
-    const Lanes attached = (s & b.attach) != 0;
-    const Lanes x = s & b.support;
-    const Lanes supported = (x & (x - 1)) != 0;
-    // Comparisons give all-ones lanes for true; needs_* are all-ones where the rule needs it.
-    const Lanes connected = ~((b.needs_attach & ~attached) | (b.needs_support & ~supported));
+    const Lanes ok = ((s & b.unit_mask) == 0) & ((s & b.attach) != 0);
     Lanes dirs = zero;
     for (int d = 0; d < 6; ++d) dirs |= ((s & b.blocked[d]) == 0) & (one << d);
-    return dirs & applies & connected;
+    return dirs & ok;
+  }
+  static Lanes evaluate(const PentahedronBlock& b, const Lanes& s) {
+    const Lanes x = s & b.support;
+    const Lanes supported = ((x & (x - 1)) != 0) | ~b.needs_support;
+    const Lanes applies = ((s & b.unit_mask) ^ b.required) == 0;
+    const Lanes clear = (s & b.blocked) == 0;
+    return applies & supported & clear & 1;
   }
   void build_kernel();
 
@@ -232,7 +265,9 @@ class RuleTables {
   State valid_bits_;
   int task_count_ = 0;
 
-  std::vector<KernelBlock> kernel_;  // one-word states only
+  std::vector<TetrahedronBlock> tetrahedron_blocks_;  // one-word states only
+  std::vector<PentahedronBlock> pentahedron_blocks_;
+  std::vector<int> kernel_rule_;  // rule index of each lane, tetrahedron blocks first
 };
 
 template <int W>

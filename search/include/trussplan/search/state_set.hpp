@@ -31,7 +31,15 @@ class FlatStateSet {
   }
 
   /// True when `s` was not yet present.
-  bool insert(const State& s) {
+  bool insert(const State& s) { return insert(s, s.hash()); }
+
+  /// Asks the processor to fetch the slot a state with hash `h` probes first.
+  void prefetch(std::uint64_t h) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[static_cast<std::size_t>(h) & mask_], 1);
+  }
+
+  /// insert(s) for a caller that has the hash already (h must be s.hash()).
+  bool insert(const State& s, std::uint64_t h) {
     if (s.none()) {
       const bool added = !has_zero_;
       has_zero_ = true;
@@ -39,7 +47,7 @@ class FlatStateSet {
       return added;
     }
     if ((size_ + 1) * 2 > slots_.size()) grow();
-    std::size_t at = static_cast<std::size_t>(s.hash()) & mask_;
+    std::size_t at = static_cast<std::size_t>(h) & mask_;
     while (true) {
       State& slot = slots_[at];
       if (slot.none()) {
