@@ -36,6 +36,7 @@ void BM_BackwardNasa(benchmark::State& state) {
   const Structure s = generate::hexagon(2);
   const RuleTables<1> rules(s);
   EnumerationOptions options;
+  options.threads = static_cast<int>(state.range(0));
   std::uint64_t states = 0;
   for (auto _ : state) {
     const LayeredStates<1> backward = enumerate_backward(rules, options);
@@ -43,7 +44,7 @@ void BM_BackwardNasa(benchmark::State& state) {
   }
   state.counters["states"] = static_cast<double>(states);
 }
-BENCHMARK(BM_BackwardNasa)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BackwardNasa)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_AliveGraphNasa(benchmark::State& state) {
   const Structure s = generate::hexagon(2);

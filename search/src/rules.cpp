@@ -172,6 +172,7 @@ void RuleTables<W>::build_kernel() {
       throw std::length_error("RuleTables: too many rules for the one-word kernel");
     }
     kernel_rule_.assign((tetrahedron_blocks_.size() + pentahedron_blocks_.size()) * kLanes, -1);
+    kernel_adds_.assign(kernel_rule_.size(), 0);
     for (std::size_t k = 0; k < tetrahedron_blocks_.size() * kLanes; ++k) {
       TetrahedronBlock& b = tetrahedron_blocks_[k / kLanes];
       const int lane = static_cast<int>(k % kLanes);
@@ -181,6 +182,7 @@ void RuleTables<W>::build_kernel() {
       }
       const TaskRule<W>& rule = rules_[static_cast<std::size_t>(tetrahedra[k])];
       kernel_rule_[k] = tetrahedra[k];
+      kernel_adds_[k] = rule.adds.w[0];
       b.unit_mask[lane] = rule.unit_mask.w[0];
       b.attach[lane] = rule.attach_any.w[0];
       for (int d = 0; d < 6; ++d) b.blocked[d][lane] = rule.blocked[static_cast<std::size_t>(d)].w[0];
@@ -191,12 +193,15 @@ void RuleTables<W>::build_kernel() {
       const int lane = static_cast<int>(k % kLanes);
       if (k >= pentahedra.size()) {
         b.required[lane] = kAll;  // never matches
+        b.required_after[lane] = kAll;
         continue;
       }
       const TaskRule<W>& rule = rules_[static_cast<std::size_t>(pentahedra[k])];
       kernel_rule_[first_pentahedron_lane + k] = pentahedra[k];
+      kernel_adds_[first_pentahedron_lane + k] = rule.adds.w[0];
       b.unit_mask[lane] = rule.unit_mask.w[0];
       b.required[lane] = rule.required.w[0];
+      b.required_after[lane] = (rule.required | rule.adds).w[0];
       b.support[lane] = rule.support.w[0];
       b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
       b.blocked[lane] = rule.blocked[0].w[0];

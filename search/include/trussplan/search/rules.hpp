@@ -114,31 +114,7 @@ class RuleTables {
       return;
     }
     if constexpr (W == 1) {
-      const Lanes state = Lanes{} + s.w[0];
-      // Evaluate every block first and collect the live lanes in one bit set, so that the only
-      // data-dependent branches are the few taken for rules that apply.
-      alignas(64) Lanes dirs[kMaxBlocks];
-      std::uint64_t live[kMaxBlocks / 8] = {};
-      std::size_t block = 0;
-      for (const TetrahedronBlock& b : tetrahedron_blocks_) {
-        dirs[block] = evaluate(b, state);
-        live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
-        ++block;
-      }
-      for (const PentahedronBlock& b : pentahedron_blocks_) {
-        dirs[block] = evaluate(b, state);
-        live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
-        ++block;
-      }
-      for (std::size_t word = 0; word * 8 < block; ++word) {
-        for (std::uint64_t bits = live[word]; bits != 0; bits &= bits - 1) {
-          const int lane = std::countr_zero(bits);
-          const std::size_t at = word * 8 + static_cast<std::size_t>(lane / 8);
-          const int index = kernel_rule_[at * kLanes + static_cast<std::size_t>(lane % 8)];
-          f(index, s | rules_[static_cast<std::size_t>(index)].adds,
-            static_cast<unsigned>(dirs[at][lane % 8]));
-        }
-      }
+      walk_kernel<false>(s, f);
     } else {
       for (const UnitRules& u : units_) {
         if (u.octahedron) {
@@ -160,6 +136,14 @@ class RuleTables {
   /// leaves a state in which that task applies (the reverse of a feasible installation).
   template <typename F>
   void for_each_predecessor(const State& s, F&& f) const {
+    // The kernel tests rules against `s` itself, which is right for a removal only when what
+    // remains is not empty (the empty state waives attachment and clearance).
+    if constexpr (W == 1) {
+      if (!is_single_piece(s)) {
+        walk_kernel<true>(s, f);
+        return;
+      }
+    }
     for (const UnitRules& u : units_) {
       if (u.octahedron) {
         const unsigned code = s.field6(u.offset);
@@ -209,7 +193,7 @@ class RuleTables {
     Lanes blocked[6];
   };
   struct PentahedronBlock {
-    Lanes unit_mask, required, support, needs_support, blocked;
+    Lanes unit_mask, required, required_after, support, needs_support, blocked;
   };
 
   /// Bit k set when lane k is non-zero: one instruction with AVX-512, a short loop otherwise.
@@ -222,22 +206,67 @@ class RuleTables {
     return mask;
 #endif
   }
-  // Comparisons give all-ones lanes for true.
+  // Comparisons give all-ones lanes for true. With kRemoval the block asks whether the rule
+  // installed its piece last: the unit must hold what the rule adds, and attachment, support
+  // and clearance are tested in `s` itself, which is the same as testing them in the state
+  // before (none of those masks contains the rule's own unit).
+  template <bool kRemoval>
   static Lanes evaluate(const TetrahedronBlock& b, const Lanes& s) {
     const Lanes zero{};
     const Lanes one = zero + 1;
-    const Lanes ok = ((s & b.unit_mask) == 0) & ((s & b.attach) != 0);
+    const Lanes own = s & b.unit_mask;
+    const Lanes ok = (kRemoval ? own != 0 : own == 0) & ((s & b.attach) != 0);
     Lanes dirs = zero;
     for (int d = 0; d < 6; ++d) dirs |= ((s & b.blocked[d]) == 0) & (one << d);
     return dirs & ok;
   }
+  template <bool kRemoval>
   static Lanes evaluate(const PentahedronBlock& b, const Lanes& s) {
     const Lanes x = s & b.support;
     const Lanes supported = ((x & (x - 1)) != 0) | ~b.needs_support;
-    const Lanes applies = ((s & b.unit_mask) ^ b.required) == 0;
+    const Lanes applies = ((s & b.unit_mask) ^ (kRemoval ? b.required_after : b.required)) == 0;
     const Lanes clear = (s & b.blocked) == 0;
     return applies & supported & clear & 1;
   }
+
+  /// Evaluates every block, collects the live lanes in one bit set (so that the only
+  /// data-dependent branches are the few taken for rules that apply), then calls f for each.
+  template <bool kRemoval, typename F>
+  void walk_kernel(const State& s, F& f) const {
+    const Lanes state = Lanes{} + s.w[0];
+    alignas(64) Lanes dirs[kMaxBlocks];
+    std::uint64_t live[kMaxBlocks / 8] = {};
+    std::size_t block = 0;
+    for (const TetrahedronBlock& b : tetrahedron_blocks_) {
+      dirs[block] = evaluate<kRemoval>(b, state);
+      live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
+      ++block;
+    }
+    for (const PentahedronBlock& b : pentahedron_blocks_) {
+      dirs[block] = evaluate<kRemoval>(b, state);
+      live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
+      ++block;
+    }
+    for (std::size_t word = 0; word * 8 < block; ++word) {
+      for (std::uint64_t bits = live[word]; bits != 0; bits &= bits - 1) {
+        const int lane = std::countr_zero(bits);
+        const std::size_t at = word * 8 + static_cast<std::size_t>(lane / 8);
+        const std::size_t slot = at * kLanes + static_cast<std::size_t>(lane % 8);
+        State next;
+        next.w[0] = kRemoval ? s.w[0] ^ kernel_adds_[slot] : s.w[0] | kernel_adds_[slot];
+        f(kernel_rule_[slot], next, static_cast<unsigned>(dirs[at][lane % 8]));
+      }
+    }
+  }
+
+  /// True when `s` is exactly one first piece (so that removing it leaves the empty state).
+  bool is_single_piece(const State& s) const {
+    for (const TaskRule<W>& r : rules_) {
+      if (r.required.none() && r.adds == s) return true;
+    }
+    return false;
+  }
+
   void build_kernel();
 
   /// Tests one rule in a non-empty state.
@@ -267,7 +296,8 @@ class RuleTables {
 
   std::vector<TetrahedronBlock> tetrahedron_blocks_;  // one-word states only
   std::vector<PentahedronBlock> pentahedron_blocks_;
-  std::vector<int> kernel_rule_;  // rule index of each lane, tetrahedron blocks first
+  std::vector<int> kernel_rule_;            // rule index of each lane, tetrahedron blocks first
+  std::vector<std::uint64_t> kernel_adds_;  // what each lane's rule adds
 };
 
 template <int W>
