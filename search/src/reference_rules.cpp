@@ -1,0 +1,173 @@
+#include "trussplan/search/reference_rules.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace trussplan {
+
+AssemblyReplay::AssemblyReplay(const Structure& structure)
+    : s_(&structure), status_(structure.units().size(), '\0'), total_tasks_(structure.task_count()) {}
+
+bool AssemblyReplay::holds_face(UnitId o, Hour hour) const {
+  const char st = status_[static_cast<std::size_t>(o)];
+  if (st == 0) return false;
+  if (st == kFull) return true;
+  const Hour apex =
+      s_->unit(o).kind == UnitKind::Pentahedron ? s_->unit(o).apex : Hour::from_index(st - 1);
+  return hour == apex || hour == apex.plus(2) || hour == apex.plus(-2);
+}
+
+bool AssemblyReplay::tetrahedron_attached(const Unit& t) const {
+  for (Hour h : kAllHours) {
+    const UnitId o = s_->unit_at(t.cell - clock_offset(h));
+    if (o != kNone && s_->unit(o).is_octahedral() && holds_face(o, h)) return true;
+  }
+  return false;
+}
+
+int AssemblyReplay::tetrahedra_installed_around(const Unit& o, Hour apex) const {
+  int n = 0;
+  for (int dh : {-2, 0, 2}) {
+    const UnitId t = s_->unit_at(o.cell + clock_offset(apex.plus(dh)));
+    if (t != kNone && s_->unit(t).is_tetrahedron() && status_[static_cast<std::size_t>(t)] != 0) ++n;
+  }
+  return n;
+}
+
+UnitId AssemblyReplay::first_obstacle(Cell c, Hour d) const {
+  const Cell dir = clock_offset(d);
+  for (std::size_t u = 0; u < status_.size(); ++u) {
+    if (status_[u] == 0) continue;
+    const Cell x = s_->units()[u].cell;
+    if ((x.i - c.i) * dir.i + 3 * (x.j - c.j) * dir.j > 0) return static_cast<UnitId>(u);
+  }
+  return kNone;
+}
+
+std::string AssemblyReplay::clearance_problem(Cell c, Hour d) const {
+  const UnitId obstacle = first_obstacle(c, d);
+  if (obstacle == kNone) return "";
+  return "clearance: " + unit_label(s_->unit(obstacle)) + " lies on the robot's side when approaching " +
+         to_string(c) + " from hour " + to_string(d);
+}
+
+AssemblyReplay::Verdict AssemblyReplay::check(PieceId piece, bool explain) const {
+  Verdict v;
+  // Reasons are words for people: built only when asked for, since searches check millions.
+  auto fail = [&](auto&& reason) {
+    if (explain) v.problem = reason();
+    return v;
+  };
+  const Piece& p = s_->piece(piece);
+  const Unit& u = s_->unit(p.unit);
+  const char st = status_[static_cast<std::size_t>(p.unit)];
+  std::vector<Hour> allowed;
+  if (p.is_tetrahedron()) {
+    v.role = TaskRole::Tetrahedron;
+    if (st != 0) return fail([&] { return piece_label(p) + " is already installed"; });
+    if (!empty() && !tetrahedron_attached(u)) {
+      return fail([&] { return "attachment: no installed piece holds a face of " + piece_label(p); });
+    }
+    allowed.assign(kAllHours.begin(), kAllHours.end());
+  } else if (p.kind == PieceKind::PeripheralPentahedron || st == 0) {
+    v.role = p.kind == PieceKind::PeripheralPentahedron ? TaskRole::PeripheralPentahedron
+                                                       : TaskRole::FirstHalf;
+    if (st != 0) return fail([&] { return piece_label(p) + " is already installed"; });
+    if (!empty() && tetrahedra_installed_around(u, p.apex) < 2) {
+      return fail([&] {
+        return "attachment: " + piece_label(p) + " needs two of the tetrahedra at hours " +
+               to_string(p.apex.plus(-2)) + ", " + to_string(p.apex) + ", " +
+               to_string(p.apex.plus(2)) + " installed";
+      });
+    }
+    allowed = {p.apex.opposite()};
+  } else {
+    v.role = TaskRole::SecondHalf;
+    if (st == kFull) {
+      return fail([&] { return "the octahedron at " + to_string(u.cell) + " is already full"; });
+    }
+    if (Hour::from_index(st - 1) != p.apex.opposite()) {
+      return fail([&] {
+        return piece_label(p) + " cannot complete the octahedron at " + to_string(u.cell) +
+               ": its installed half is P" + to_string(Hour::from_index(st - 1));
+      });
+    }
+    allowed = {p.apex};
+  }
+  for (Hour d : allowed) {
+    if (empty() || first_obstacle(u.cell, d) == kNone) v.directions.push_back(d);
+  }
+  if (v.directions.empty() && explain) v.problem = clearance_problem(u.cell, allowed.front());
+  return v;
+}
+
+std::string AssemblyReplay::problem_with(PieceId piece, Hour direction) const {
+  const Verdict v = check(piece, true);
+  if (!v.feasible()) return v.problem;
+  if (std::find(v.directions.begin(), v.directions.end(), direction) != v.directions.end()) return "";
+  const Piece& p = s_->piece(piece);
+  if (!p.is_tetrahedron()) {
+    const Hour required = v.role == TaskRole::SecondHalf ? p.apex : p.apex.opposite();
+    if (direction != required) {
+      return "approach direction: " + piece_label(p) + " as " + to_string(v.role) +
+             " must be approached from hour " + to_string(required) + ", not " + to_string(direction);
+    }
+  }
+  return clearance_problem(p.cell, direction);
+}
+
+void AssemblyReplay::install(PieceId piece) {
+  const Piece& p = s_->piece(piece);
+  char& st = status_[static_cast<std::size_t>(p.unit)];
+  if (p.kind == PieceKind::HalfOctahedron) {
+    st = st == 0 ? static_cast<char>(1 + p.apex.index()) : kFull;
+  } else {
+    st = 1;
+  }
+  ++tasks_done_;
+}
+
+void AssemblyReplay::remove(PieceId piece) {
+  const Piece& p = s_->piece(piece);
+  char& st = status_[static_cast<std::size_t>(p.unit)];
+  if (p.kind == PieceKind::HalfOctahedron && st == kFull) {
+    st = static_cast<char>(1 + p.apex.opposite().index());
+  } else {
+    st = 0;
+  }
+  --tasks_done_;
+}
+
+bool AssemblyReplay::installed(PieceId piece) const {
+  const Piece& p = s_->piece(piece);
+  const char st = status_[static_cast<std::size_t>(p.unit)];
+  if (p.kind != PieceKind::HalfOctahedron) return st != 0;
+  return st == kFull || st == 1 + p.apex.index();
+}
+
+std::vector<StrutId> AssemblyReplay::present_struts() const {
+  std::set<StrutId> present;
+  for (std::size_t u = 0; u < status_.size(); ++u) {
+    const char st = status_[u];
+    if (st == 0) continue;
+    const Unit& unit = s_->units()[u];
+    if (unit.kind == UnitKind::Octahedron && st != kFull) {
+      const Piece& half = s_->piece(s_->piece_of(static_cast<UnitId>(u), Hour::from_index(st - 1)));
+      present.insert(half.struts.begin(), half.struts.end());
+    } else {
+      present.insert(unit.struts.begin(), unit.struts.end());
+    }
+  }
+  return {present.begin(), present.end()};
+}
+
+std::vector<StrutId> AssemblyReplay::struts_added_by(PieceId piece) const {
+  const std::vector<StrutId> present = present_struts();
+  std::vector<StrutId> added;
+  const auto& struts = s_->piece(piece).struts;
+  std::set_difference(struts.begin(), struts.end(), present.begin(), present.end(),
+                      std::back_inserter(added));
+  return added;
+}
+
+}  // namespace trussplan
