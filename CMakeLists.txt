@@ -35,7 +35,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(search)
-# add_subdirectory(costs)
+add_subdirectory(costs)
 add_subdirectory(io)
 add_subdirectory(apps)
 
