@@ -171,3 +171,46 @@ std::vector<StrutId> AssemblyReplay::struts_added_by(PieceId piece) const {
 }
 
 }  // namespace trussplan
+
+#include "trussplan/search/planner.hpp"
+
+namespace trussplan {
+
+std::optional<PlanViolation> find_violation(const Structure& structure,
+                                            const std::vector<PlannedTask>& tasks) {
+  AssemblyReplay replay(structure);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const int step = static_cast<int>(k) + 1;
+    const PlannedTask& t = tasks[k];
+    if (t.piece < 0 || t.piece >= static_cast<PieceId>(structure.pieces().size())) {
+      return PlanViolation{step, "no such piece"};
+    }
+    const Piece& p = structure.piece(t.piece);
+    const AssemblyReplay::Verdict v = replay.check(t.piece, true);
+    if (v.role != t.role && v.feasible()) {
+      return PlanViolation{step, piece_label(p) + " would be installed as " + to_string(v.role) +
+                                     ", but the plan says " + to_string(t.role)};
+    }
+    const std::string problem = replay.problem_with(t.piece, t.direction);
+    if (!problem.empty()) return PlanViolation{step, problem};
+    replay.install(t.piece);
+  }
+  if (!replay.complete()) {
+    std::string missing;
+    int count = 0;
+    for (std::size_t u = 0; u < structure.units().size(); ++u) {
+      const char st = replay.key()[u];
+      const Unit& unit = structure.units()[u];
+      const bool done = unit.kind == UnitKind::Octahedron ? st == 7 : st != 0;
+      if (done) continue;
+      if (count++ < 5) missing += (missing.empty() ? "" : ", ") + unit_label(unit);
+    }
+    if (count > 5) missing += ", ...";
+    return PlanViolation{static_cast<int>(tasks.size()) + 1,
+                         "the plan ends with the truss incomplete (" + std::to_string(count) +
+                             " units unfinished: " + missing + ")"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace trussplan

@@ -1,0 +1,179 @@
+// Admissible lower bounds on the cost still to pay from a search node (state, pose of the last
+// task), for A*.
+//
+// RemainingCostBound is a weighted sum of one bound per term; each never overestimates its
+// term, so neither does the sum (the weights are non-negative). The bounds are admissible but
+// not necessarily consistent, so A* re-opens a node reached again more cheaply.
+//
+// Why each bound never overestimates:
+// - rotation: every remaining peripheral pentahedron P_m can only be approached from hour m+6
+//   and every half-built octahedron P_m only completed from hour m+6, so the turntable must
+//   still visit each of those headings. The bound is the shortest walk on the circle of six
+//   headings, from the current one, that visits them all: the best of going a steps one way and
+//   b the other, for every arc that covers them (cost min(2a+b, a+2b) times 60 degrees). A
+//   travel limit only makes real turns longer.
+// - translation: lab positions are points in the plane and translation is their L1 distance,
+//   which obeys the triangle inequality; every remaining unit must still be visited at one of
+//   its allowed poses, so the rest of the plan is at least the distance to the farthest such
+//   unit's nearest pose.
+// - time: per axis, the trapezoidal move time t(d) is non-decreasing and subadditive
+//   (t(d1 + d2) <= t(d1) + t(d2): concave with t(0) = 0), and per-axis distances obey the triangle
+//   inequality, so the time of the max-of-axes move obeys it too: the farthest remaining unit's
+//   nearest pose is again a bound. The install time of the struts not yet present is paid
+//   exactly (each strut is installed once, by a task that is not the first).
+// - energy: per axis m * min(vmax^2, a * d) + friction * d is non-decreasing and subadditive in
+//   the distance, so the sum over axes obeys the triangle inequality for a fixed turntable
+//   inertia; the inertia only grows as struts are added, so evaluating with the current one is
+//   a bound. Again the farthest remaining unit's nearest pose.
+// - stability: 0 (a deflection is never negative).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <vector>
+
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/rules.hpp"
+
+namespace trussplan {
+
+template <int W>
+class RemainingCostBound {
+ public:
+  RemainingCostBound(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights)
+      : rules_(rules), costs_(costs), weights_(weights) {
+    const Structure& s = rules.structure();
+    units_ = s.units().size();
+    poses_ = units_ * 6;
+    for (int h0 = 0; h0 < 6; ++h0) {
+      for (unsigned mask = 0; mask < 64; ++mask) rotation_table_[h0][mask] = circle_walk(h0, mask);
+    }
+    translation_.assign(poses_ * poses_, 0.0);
+    time_.assign(poses_ * poses_, 0.0);
+    energy0_.assign(poses_ * poses_, 0.0);
+    energy1_.assign(poses_ * poses_, 0.0);
+    reachable_.assign(poses_, 1);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      reachable_[p] = costs.reachable(pose(p)) ? 1 : 0;
+      for (std::size_t q = 0; q < poses_; ++q) {
+        const std::size_t at = p * poses_ + q;
+        translation_[at] = costs.translation(pose(p), pose(q));
+        time_[at] = costs.motion_time(pose(p), pose(q));
+        energy0_[at] = costs.motion_energy(pose(p), pose(q), 0.0);
+        energy1_[at] = costs.motion_energy(pose(p), pose(q), 1.0) - energy0_[at];
+      }
+    }
+    install_per_strut_ = costs.install_time(1);
+  }
+
+  /// A lower bound on the cost of completing `s` after a task at `pose` (-1: nothing done yet,
+  /// bound 0), with turntable inertia `inertia` of the structure in `s`.
+  double lower_bound(const Bits<W>& s, int pose, double inertia) const {
+    if (pose < 0) return 0.0;
+    const Structure& st = rules_.structure();
+    unsigned headings = 0;
+    double translation = 0.0;
+    double time = 0.0;
+    double energy = 0.0;
+    int missing_struts = 0;
+    const bool need_motion = weights_.uses(CostTerm::Translation) || weights_.uses(CostTerm::Time) ||
+                             weights_.uses(CostTerm::Energy);
+    for (std::size_t u = 0; u < units_; ++u) {
+      const Unit& unit = st.units()[u];
+      const int offset = rules_.layout().offset(static_cast<UnitId>(u));
+      int fixed_direction = -1;  // -1: any direction may still serve this unit
+      if (unit.kind == UnitKind::Octahedron) {
+        const unsigned code = s.field6(offset);
+        if (code == 63u) continue;
+        missing_struts += code == 0 ? 12 : 4;
+        if (code != 0) fixed_direction = (kApexSlotOfHalfCode[code] + 3) % 6;
+      } else {
+        if (s.test(offset)) continue;
+        missing_struts += unit.is_tetrahedron() ? 6 : 8;
+        if (unit.kind == UnitKind::Pentahedron) fixed_direction = unit.apex.opposite().index();
+      }
+      if (fixed_direction >= 0) headings |= 1u << fixed_direction;
+      if (!need_motion) continue;
+      double best_t = kInf, best_time = kInf, best_e = kInf;
+      for (int d = 0; d < 6; ++d) {
+        if (fixed_direction >= 0 && d != fixed_direction) continue;
+        const std::size_t q = u * 6 + static_cast<std::size_t>(d);
+        if (!reachable_[q]) continue;
+        const std::size_t at = static_cast<std::size_t>(pose) * poses_ + q;
+        best_t = std::min(best_t, translation_[at]);
+        best_time = std::min(best_time, time_[at]);
+        best_e = std::min(best_e, energy0_[at] + inertia * energy1_[at]);
+      }
+      translation = std::max(translation, best_t);
+      time = std::max(time, best_time);
+      energy = std::max(energy, best_e);
+    }
+    // Struts shared between units were counted once per unit above; the struts actually missing
+    // are fewer, so count them exactly when time matters.
+    if (weights_.uses(CostTerm::Time)) missing_struts = exact_missing_struts(s);
+    CostVector bound{};
+    bound[index_of(CostTerm::Rotation)] = rotation_table_[pose % 6][headings];
+    bound[index_of(CostTerm::Translation)] = translation;
+    bound[index_of(CostTerm::Time)] = time + install_per_strut_ * missing_struts;
+    bound[index_of(CostTerm::Energy)] = energy;
+    bound[index_of(CostTerm::Stability)] = 0.0;
+    return weights_.combine(bound);
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  Pose pose(std::size_t index) const {
+    const Unit& u = rules_.structure().unit(static_cast<UnitId>(index / 6));
+    return {u.cell, Hour::from_index(static_cast<int>(index % 6))};
+  }
+
+  /// Shortest walk on six headings (60 degrees apart) from h0 visiting every heading in mask.
+  static double circle_walk(int h0, unsigned mask) {
+    if (mask == 0) return 0.0;
+    double best = kInf;
+    for (int a = 0; a < 6; ++a) {
+      for (int b = 0; a + b < 6; ++b) {
+        unsigned covered = 0;
+        for (int k = -a; k <= b; ++k) covered |= 1u << ((h0 + k + 6) % 6);
+        if ((covered & mask) != mask) continue;
+        best = std::min(best, 60.0 * std::min(2 * a + b, a + 2 * b));
+      }
+    }
+    return best;
+  }
+
+  int exact_missing_struts(const Bits<W>& s) const {
+    const Structure& st = rules_.structure();
+    std::vector<char> present(st.struts().size(), 0);
+    for (std::size_t u = 0; u < units_; ++u) {
+      const Unit& unit = st.units()[u];
+      const int offset = rules_.layout().offset(static_cast<UnitId>(u));
+      if (unit.kind == UnitKind::Octahedron) {
+        const unsigned code = s.field6(offset);
+        if (code == 0) continue;
+        const auto& struts = code == 63u ? unit.struts
+                                         : st.piece(st.piece_of(static_cast<UnitId>(u),
+                                                                Hour::from_index(kApexSlotOfHalfCode[code])))
+                                               .struts;
+        for (StrutId id : struts) present[static_cast<std::size_t>(id)] = 1;
+      } else if (s.test(offset)) {
+        for (StrutId id : unit.struts) present[static_cast<std::size_t>(id)] = 1;
+      }
+    }
+    return static_cast<int>(std::count(present.begin(), present.end(), 0));
+  }
+
+  const RuleTables<W>& rules_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  std::size_t units_ = 0;
+  std::size_t poses_ = 0;
+  std::array<std::array<double, 64>, 6> rotation_table_{};
+  std::vector<double> translation_, time_, energy0_, energy1_;
+  std::vector<char> reachable_;
+  double install_per_strut_ = 0.0;
+};
+
+}  // namespace trussplan

@@ -1,0 +1,662 @@
+#include "trussplan/search/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "trussplan/search/heuristics.hpp"
+#include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/state_graph.hpp"
+#include "trussplan/search/state_set.hpp"
+
+namespace trussplan {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Optimal: return "optimal";
+    case PlanStatus::Infeasible: return "infeasible";
+    case PlanStatus::Feasible: return "feasible";
+    case PlanStatus::DeadEnd: return "dead end";
+    case PlanStatus::Incomplete: return "incomplete";
+  }
+  return "?";
+}
+
+const char* to_string(PlanMethod method) {
+  switch (method) {
+    case PlanMethod::DynamicProgramming: return "dp";
+    case PlanMethod::AStar: return "astar";
+    case PlanMethod::Greedy: return "greedy";
+  }
+  return "?";
+}
+
+std::vector<CostVector> task_cost_breakdown(const Structure& structure, const CostEvaluator& costs,
+                                            const std::vector<PlannedTask>& tasks,
+                                            std::uint64_t* stability_analyses) {
+  std::vector<CostVector> out(tasks.size(), CostVector{});
+  if (tasks.empty()) return out;
+  AssemblyReplay replay(structure);
+  const std::vector<NodeId>& fixed = structure.piece(tasks.front().piece).nodes;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const PlannedTask& t = tasks[k];
+    const int added = static_cast<int>(replay.struts_added_by(t.piece).size());
+    const double inertia = costs.structure_inertia(replay.present_struts());
+    replay.install(t.piece);
+    if (k == 0) continue;
+    const double deflection = costs.stability(replay.present_struts(), fixed).cost();
+    if (stability_analyses != nullptr) ++*stability_analyses;
+    const PlannedTask& before = tasks[k - 1];
+    out[k] = costs.task_costs({structure.piece(before.piece).cell, before.direction},
+                              {structure.piece(t.piece).cell, t.direction}, added, inertia,
+                              deflection);
+  }
+  return out;
+}
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int W>
+struct StateHash {
+  std::size_t operator()(const Bits<W>& s) const { return static_cast<std::size_t>(s.hash()); }
+};
+
+/// The weighted cost of tasks, with what depends on a state memoised per state. A pose is
+/// unit * 6 + direction index (a pentahedron's pose is its octahedron's cell).
+template <int W>
+class TaskCostModel {
+ public:
+  using State = Bits<W>;
+
+  TaskCostModel(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights)
+      : rules_(rules), costs_(costs), weights_(weights), structure_(rules.structure()) {
+    const std::size_t units = structure_.units().size();
+    poses_ = units * 6;
+    motion_.assign(poses_ * poses_, 0.0);
+    per_inertia_.assign(poses_ * poses_, 0.0);
+    reachable_.assign(poses_, 1);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      reachable_[p] = costs_.reachable(pose(static_cast<int>(p))) ? 1 : 0;
+      for (std::size_t q = 0; q < poses_; ++q) {
+        const Pose a = pose(static_cast<int>(p));
+        const Pose b = pose(static_cast<int>(q));
+        CostVector v{};
+        v[index_of(CostTerm::Rotation)] = costs_.rotation(a, b);
+        v[index_of(CostTerm::Translation)] = costs_.translation(a, b);
+        v[index_of(CostTerm::Time)] = costs_.motion_time(a, b);
+        v[index_of(CostTerm::Energy)] = costs_.motion_energy(a, b, 0.0);
+        motion_[p * poses_ + q] = weights_.combine(v);
+        if (weights_.uses(CostTerm::Energy)) {
+          // Energy is linear in the turntable inertia: E(I) = E(0) + I * (E(1) - E(0)).
+          per_inertia_[p * poses_ + q] = weights_.weights[index_of(CostTerm::Energy)] *
+                                         (costs_.motion_energy(a, b, 1.0) - costs_.motion_energy(a, b, 0.0));
+        }
+      }
+    }
+    strut_words_ = (structure_.struts().size() + 63) / 64;
+    piece_struts_.assign(structure_.pieces().size() * strut_words_, 0);
+    for (std::size_t k = 0; k < structure_.pieces().size(); ++k) {
+      for (StrutId id : structure_.pieces()[k].struts) {
+        piece_struts_[k * strut_words_ + static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+      }
+    }
+    install_weight_ = weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(1);
+  }
+
+  std::size_t pose_count() const { return poses_; }
+  Pose pose(int index) const {
+    const Unit& u = structure_.unit(static_cast<UnitId>(index / 6));
+    return {u.cell, Hour::from_index(index % 6)};
+  }
+  int pose_of(int rule, int direction_slot) const {
+    const TaskRule<W>& r = rules_.rule(rule);
+    return static_cast<int>(r.unit) * 6 + r.directions[static_cast<std::size_t>(direction_slot)].index();
+  }
+  bool reachable(int pose) const { return reachable_[static_cast<std::size_t>(pose)] != 0; }
+  /// Weighted motion from one pose to the next with the given structure turning on the table.
+  double motion(int from, int to, double inertia) const {
+    const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
+    return motion_[at] + inertia * per_inertia_[at];
+  }
+  double raw_motion(int from, int to) const { return motion_[static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to)]; }
+
+  /// Struts installed in `s`, as a bit set over strut ids.
+  std::vector<std::uint64_t> present(const State& s) const {
+    std::vector<std::uint64_t> bits(strut_words_, 0);
+    for (std::size_t u = 0; u < structure_.units().size(); ++u) {
+      const PieceId p = installed_piece(s, static_cast<UnitId>(u));
+      if (p == kNone) continue;
+      const bool full = structure_.units()[u].kind == UnitKind::Octahedron &&
+                        s.field6(rules_.layout().offset(static_cast<UnitId>(u))) == 63u;
+      const auto& struts = full ? structure_.units()[u].struts : structure_.piece(p).struts;
+      for (StrutId id : struts) bits[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+    }
+    return bits;
+  }
+  static std::vector<StrutId> ids_of(const std::vector<std::uint64_t>& bits) {
+    std::vector<StrutId> ids;
+    for (std::size_t w = 0; w < bits.size(); ++w) {
+      for (std::uint64_t b = bits[w]; b != 0; b &= b - 1) {
+        ids.push_back(static_cast<StrutId>(w * 64 + static_cast<std::size_t>(std::countr_zero(b))));
+      }
+    }
+    return ids;
+  }
+
+  /// w_time * install time of the struts `rule` adds to `before`.
+  double install(const State& before, int rule) const {
+    if (install_weight_ == 0.0) return 0.0;
+    const std::vector<std::uint64_t> have = present(before);
+    const std::size_t piece = static_cast<std::size_t>(rules_.rule(rule).piece);
+    int added = 0;
+    for (std::size_t w = 0; w < strut_words_; ++w) {
+      added += std::popcount(piece_struts_[piece * strut_words_ + w] & ~have[w]);
+    }
+    return install_weight_ * added;
+  }
+  double install_per_strut() const { return install_weight_; }
+  int missing_struts(const State& s) const {
+    int present_count = 0;
+    for (std::uint64_t w : present(s)) present_count += std::popcount(w);
+    return static_cast<int>(structure_.struts().size()) - present_count;
+  }
+
+  double inertia(const State& s) {
+    if (!weights_.uses(CostTerm::Energy)) return 0.0;
+    const auto it = inertia_.find(s);
+    if (it != inertia_.end()) return it->second;
+    const double value = costs_.structure_inertia(ids_of(present(s)));
+    inertia_.emplace(s, value);
+    return value;
+  }
+
+  /// w_stability * deflection of `s` with the nodes of `first` fixed.
+  double stability(const State& s, PieceId first) {
+    if (!weights_.uses(CostTerm::Stability)) return 0.0;
+    auto& memo = stability_[first];
+    const auto it = memo.find(s);
+    if (it != memo.end()) return it->second;
+    ++analyses_;
+    const double value = weights_.weights[index_of(CostTerm::Stability)] *
+                         costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    memo.emplace(s, value);
+    return value;
+  }
+  std::uint64_t analyses() const { return analyses_; }
+  std::size_t memo_bytes() const {
+    std::size_t n = inertia_.size();
+    for (const auto& [k, m] : stability_) n += m.size();
+    return n * (sizeof(State) + sizeof(double) + 32);
+  }
+
+  /// The piece that made `unit`'s current state (an octahedron's full state: its 12 half).
+  PieceId installed_piece(const State& s, UnitId unit) const {
+    const Unit& u = structure_.unit(unit);
+    const int offset = rules_.layout().offset(unit);
+    if (u.kind != UnitKind::Octahedron) return s.test(offset) ? structure_.piece_of(unit, u.apex) : kNone;
+    const unsigned code = s.field6(offset);
+    if (code == 0) return kNone;
+    if (code == 63u) return structure_.piece_of(unit, Hour::from_index(0));
+    return structure_.piece_of(unit, Hour::from_index(kApexSlotOfHalfCode[code]));
+  }
+
+ private:
+  const RuleTables<W>& rules_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  const Structure& structure_;
+  std::size_t poses_ = 0;
+  std::vector<double> motion_;
+  std::vector<double> per_inertia_;
+  std::vector<char> reachable_;
+  std::size_t strut_words_ = 0;
+  std::vector<std::uint64_t> piece_struts_;
+  double install_weight_ = 0.0;
+  std::unordered_map<State, double, StateHash<W>> inertia_;
+  std::unordered_map<PieceId, std::unordered_map<State, double, StateHash<W>>> stability_;
+  std::uint64_t analyses_ = 0;
+};
+
+/// The first pieces a plan may start with.
+template <int W>
+std::vector<PieceId> first_pieces(const RuleTables<W>& rules, const PlanOptions& options) {
+  if (options.first_piece) return {*options.first_piece};
+  std::vector<PieceId> out;
+  for (const TaskRule<W>& r : rules.rules()) {
+    if (r.role != TaskRole::SecondHalf) out.push_back(r.piece);
+  }
+  return out;
+}
+
+template <int W>
+PlannedTask planned_task(const TaskRule<W>& r, int slot) {
+  return {r.piece, r.role, r.directions[static_cast<std::size_t>(slot)]};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dynamic programming over the alive graph: V(S, p) = min over tasks (S -> T, pose q) of
+// motion(p, q, I(S)) + install + stability(T) + V(T, q); the first task pays nothing.
+
+template <int W>
+struct DpOutcome {
+  double value = kInfinity;
+  std::vector<PlannedTask> tasks;
+  std::uint64_t values = 0;
+};
+
+template <int W>
+DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g, TaskCostModel<W>& model,
+                         PieceId first, const Budget& budget, RunStatus& run_status) {
+  using Id = typename AliveGraph<W>::Id;
+  DpOutcome<W> out;
+  if (!g.feasible()) return out;
+  const std::size_t n = g.size();
+  // Entry poses of each state (poses of the tasks that lead into it), deduplicated.
+  std::vector<std::vector<int>> entry(n);
+  for (Id id = 0; id < n; ++id) {
+    for (const auto& e : g.out_edges(id)) {
+      const TaskRule<W>& r = rules.rule(e.rule);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (e.directions & (1u << d)) entry[e.target].push_back(model.pose_of(e.rule, d));
+      }
+    }
+  }
+  for (auto& poses : entry) {
+    std::sort(poses.begin(), poses.end());
+    poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
+  }
+  std::vector<std::vector<double>> value(n);
+  struct Candidate {
+    int pose;
+    double rest;  // install + stability of the target + its value
+    std::int32_t rule;
+    int slot;
+  };
+  std::vector<Candidate> candidates;
+  auto gather = [&](Id id, bool first_task) {
+    candidates.clear();
+    const auto& s = g.state(id);
+    for (const auto& e : g.out_edges(id)) {
+      const TaskRule<W>& r = rules.rule(e.rule);
+      const double paid = first_task ? 0.0 : model.install(s, e.rule) + model.stability(g.state(e.target), first);
+      const auto& target_poses = entry[e.target];
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (!(e.directions & (1u << d))) continue;
+        const int q = model.pose_of(e.rule, d);
+        if (!model.reachable(q)) continue;
+        const auto at = std::lower_bound(target_poses.begin(), target_poses.end(), q) - target_poses.begin();
+        const double rest = paid + value[e.target][static_cast<std::size_t>(at)];
+        if (rest < kInfinity) candidates.push_back({q, rest, e.rule, d});
+      }
+    }
+  };
+  for (Id id = static_cast<Id>(n); id-- > 0;) {
+    if ((id & 1023) == 0 && budget.check_time() != RunStatus::Complete) {
+      run_status = budget.check_time();
+      return out;
+    }
+    value[id].assign(entry[id].size(), kInfinity);
+    if (id == g.goal()) {
+      std::fill(value[id].begin(), value[id].end(), 0.0);
+      continue;
+    }
+    if (id == g.source()) break;
+    gather(id, false);
+    const double inertia = model.inertia(g.state(id));
+    for (std::size_t k = 0; k < entry[id].size(); ++k) {
+      double best = kInfinity;
+      for (const Candidate& c : candidates) best = std::min(best, model.motion(entry[id][k], c.pose, inertia) + c.rest);
+      value[id][k] = best;
+      ++out.values;
+    }
+  }
+  // The source: the first task pays nothing.
+  gather(g.source(), true);
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates) {
+    if (best == nullptr || c.rest < best->rest) best = &c;
+  }
+  if (best == nullptr) return out;
+  out.value = best->rest;
+  // Follow the argmins forward.
+  Id id = g.source();
+  int pose = best->pose;
+  out.tasks.push_back(planned_task(rules.rule(best->rule), best->slot));
+  id = [&] {
+    for (const auto& e : g.out_edges(id)) {
+      if (e.rule == best->rule) return e.target;
+    }
+    return id;
+  }();
+  while (id != g.goal()) {
+    const auto& entries = entry[id];
+    const auto at = std::lower_bound(entries.begin(), entries.end(), pose) - entries.begin();
+    const double target = value[id][static_cast<std::size_t>(at)];
+    gather(id, false);
+    const double inertia = model.inertia(g.state(id));
+    const Candidate* pick = nullptr;
+    double pick_value = kInfinity;
+    for (const Candidate& c : candidates) {
+      const double v = model.motion(pose, c.pose, inertia) + c.rest;
+      if (v < pick_value) {
+        pick_value = v;
+        pick = &c;
+      }
+    }
+    (void)target;
+    const Candidate chosen = *pick;
+    out.tasks.push_back(planned_task(rules.rule(chosen.rule), chosen.slot));
+    for (const auto& e : g.out_edges(id)) {
+      if (e.rule == chosen.rule) {
+        id = e.target;
+        break;
+      }
+    }
+    pose = chosen.pose;
+  }
+  return out;
+}
+
+template <int W>
+PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                   const CostEvaluator& costs, const PlanOptions& options) {
+  PlanResult result;
+  result.method = "dp";
+  TaskCostModel<W> model(rules, costs, options.weights);
+  // The stability term depends on the first piece (the fixture): then one DP per first piece.
+  std::vector<std::optional<PieceId>> runs;
+  if (options.weights.uses(CostTerm::Stability) && !options.first_piece) {
+    for (PieceId p : first_pieces(rules, options)) runs.push_back(p);
+  } else {
+    runs.push_back(options.first_piece);
+  }
+  double best = kInfinity;
+  for (const auto& first : runs) {
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, first);
+    result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
+    result.stats.memory_bytes = std::max(result.stats.memory_bytes, g.memory_bytes());
+    RunStatus status = RunStatus::Complete;
+    // Without stability the fixture never matters; with it, `first` is set.
+    const PieceId fixture = first.value_or(kNone);
+    const DpOutcome<W> o = dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, status);
+    result.stats.states_expanded += o.values;
+    if (status != RunStatus::Complete) {
+      result.run_status = status;
+      break;
+    }
+    if (o.value < best) {
+      best = o.value;
+      result.tasks = o.tasks;
+    }
+  }
+  result.stats.stability_analyses = model.analyses();
+  result.stats.memory_bytes += model.memo_bytes();
+  if (result.run_status != RunStatus::Complete) {
+    result.status = PlanStatus::Incomplete;
+    result.lower_bound = 0.0;
+    result.upper_bound = best;
+    result.objective = best;
+    return result;
+  }
+  result.status = best < kInfinity ? PlanStatus::Optimal : PlanStatus::Infeasible;
+  result.objective = result.lower_bound = result.upper_bound = best;
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A*: nodes (state, pose of the last task, first piece when stability counts), successors only
+// into states that can still be completed, heuristic from heuristics.hpp.
+
+template <int W>
+PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                      const CostEvaluator& costs, const PlanOptions& options) {
+  using State = Bits<W>;
+  PlanResult result;
+  result.method = "astar";
+  TaskCostModel<W> model(rules, costs, options.weights);
+  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
+  FlatStateSet<W> can_finish;
+  std::size_t total = 0;
+  for (const auto& layer : backward.layers) total += layer.size();
+  can_finish.reset(total);
+  for (const auto& layer : backward.layers) {
+    for (const State& s : layer) can_finish.insert(s);
+  }
+  const bool fixture_matters = options.weights.uses(CostTerm::Stability);
+
+  struct Node {
+    State state;
+    std::int32_t pose;   // -1 for the empty state
+    std::int32_t first;  // first piece when the fixture matters, else -1
+    double g;
+    std::int32_t parent;
+    std::int32_t rule;
+    std::int32_t slot;
+    bool closed;
+  };
+  struct Key {
+    State state;
+    std::int32_t pose;
+    std::int32_t first;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>(k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 7) * 0x9e3779b97f4a7c15ULL) ^
+                                      (static_cast<std::uint64_t>(k.first + 3) << 40));
+    }
+  };
+  std::vector<Node> nodes;
+  std::unordered_map<Key, std::int32_t, KeyHash> index;
+  using Entry = std::pair<double, std::int32_t>;  // f, node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+
+  const State empty{};
+  if (!can_finish.contains(empty)) {
+    result.status = PlanStatus::Infeasible;
+    return result;
+  }
+  nodes.push_back({empty, -1, -1, 0.0, -1, -1, -1, false});
+  index.emplace(Key{empty, -1, -1}, 0);
+  open.push({heuristic.lower_bound(empty, -1, 0.0), 0});
+  const State goal = rules.complete_state();
+  std::int32_t found = -1;
+  std::uint64_t expansions = 0;
+
+  while (!open.empty()) {
+    const auto [f, id] = open.top();
+    open.pop();
+    Node& node = nodes[static_cast<std::size_t>(id)];
+    if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
+    node.closed = true;
+    if (node.state == goal) {
+      found = id;
+      break;
+    }
+    if ((++expansions & 1023) == 0) {
+      const RunStatus status = options.budget.check_time();
+      const std::size_t bytes = nodes.capacity() * sizeof(Node) + index.size() * (sizeof(Key) + 24) + model.memo_bytes();
+      if (status != RunStatus::Complete || options.budget.memory_exceeded(bytes)) {
+        result.run_status = status != RunStatus::Complete ? status : RunStatus::OutOfMemory;
+        result.lower_bound = f;
+        break;
+      }
+    }
+    const State s = node.state;
+    const std::int32_t pose = node.pose;
+    const std::int32_t first = node.first;
+    const double g = node.g;
+    const bool first_task = s.none();
+    const double inertia = first_task ? 0.0 : model.inertia(s);
+    rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+      if (!can_finish.contains(next)) return;
+      const TaskRule<W>& r = rules.rule(rule_index);
+      if (first_task && options.first_piece && r.piece != *options.first_piece) return;
+      const std::int32_t child_first = fixture_matters ? (first_task ? r.piece : first) : -1;
+      const double paid = first_task ? 0.0 : model.install(s, rule_index) + model.stability(next, child_first);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (!(dirs & (1u << d))) continue;
+        const int q = model.pose_of(rule_index, d);
+        if (!model.reachable(q)) continue;
+        const double child_g = g + paid + (first_task ? 0.0 : model.motion(pose, q, inertia));
+        const Key key{next, q, child_first};
+        const auto [it, inserted] = index.emplace(key, static_cast<std::int32_t>(nodes.size()));
+        if (!inserted) {
+          Node& old = nodes[static_cast<std::size_t>(it->second)];
+          if (child_g >= old.g - 1e-12) continue;
+          // A better path to a known node (also re-opens closed ones: the bound need not be
+          // consistent, only admissible).
+          old.g = child_g;
+          old.parent = id;
+          old.rule = rule_index;
+          old.slot = d;
+          old.closed = false;
+          open.push({child_g + heuristic.lower_bound(next, q, model.inertia(next)), it->second});
+          continue;
+        }
+        nodes.push_back({next, q, child_first, child_g, id, rule_index, d, false});
+        ++result.stats.states_generated;
+        open.push({child_g + heuristic.lower_bound(next, q, model.inertia(next)), it->second});
+      }
+    });
+  }
+  result.stats.states_expanded = expansions;
+  result.stats.stability_analyses = model.analyses();
+  result.stats.memory_bytes = nodes.capacity() * sizeof(Node) + index.size() * (sizeof(Key) + 24) + model.memo_bytes();
+  if (found < 0) {
+    if (result.run_status == RunStatus::Complete) {
+      result.status = PlanStatus::Infeasible;
+    } else {
+      result.status = PlanStatus::Incomplete;
+      result.upper_bound = kInfinity;
+    }
+    return result;
+  }
+  for (std::int32_t at = found; nodes[static_cast<std::size_t>(at)].parent >= 0; at = nodes[static_cast<std::size_t>(at)].parent) {
+    const Node& n = nodes[static_cast<std::size_t>(at)];
+    result.tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
+  }
+  std::reverse(result.tasks.begin(), result.tasks.end());
+  result.status = PlanStatus::Optimal;
+  result.objective = result.lower_bound = result.upper_bound = nodes[static_cast<std::size_t>(found)].g;
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Greedy: the paper's interactive preference, the cheapest next feasible task, no look-ahead.
+// With the first piece free, every first piece is tried and the best complete run kept.
+
+template <int W>
+PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                       const CostEvaluator& costs, const PlanOptions& options) {
+  using State = Bits<W>;
+  PlanResult result;
+  result.method = "greedy";
+  result.status = PlanStatus::DeadEnd;
+  TaskCostModel<W> model(rules, costs, options.weights);
+  FlatStateSet<W> can_finish;
+  for (const auto& layer : backward.layers) {
+    for (const State& s : layer) can_finish.insert(s);
+  }
+  double best = kInfinity;
+  int longest = -1;
+  for (PieceId first : first_pieces(rules, options)) {
+    std::vector<PlannedTask> tasks;
+    State s{};
+    int pose = -1;
+    double total = 0.0;
+    int dead_after = -1;
+    // The first task: the first piece, from its first allowed direction (it pays nothing).
+    for (const TaskRule<W>& r : rules.rules()) {
+      if (r.piece == first && r.role != TaskRole::SecondHalf) {
+        tasks.push_back(planned_task(r, 0));
+        pose = model.pose_of(static_cast<int>(&r - rules.rules().data()), 0);
+        s = r.adds;
+        break;
+      }
+    }
+    if (!can_finish.contains(s)) dead_after = 1;
+    while (s != rules.complete_state()) {
+      const double inertia = model.inertia(s);
+      double pick_cost = kInfinity;
+      int pick_rule = -1;
+      int pick_slot = -1;
+      State pick_next{};
+      rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+        const TaskRule<W>& r = rules.rule(rule_index);
+        const double paid = model.install(s, rule_index) + model.stability(next, first);
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (!(dirs & (1u << d))) continue;
+          const int q = model.pose_of(rule_index, d);
+          if (!model.reachable(q)) continue;
+          const double c = paid + model.motion(pose, q, inertia);
+          if (c < pick_cost) {
+            pick_cost = c;
+            pick_rule = rule_index;
+            pick_slot = d;
+            pick_next = next;
+          }
+        }
+      });
+      if (pick_rule < 0) break;
+      tasks.push_back(planned_task(rules.rule(pick_rule), pick_slot));
+      total += pick_cost;
+      pose = model.pose_of(pick_rule, pick_slot);
+      s = pick_next;
+      if (dead_after < 0 && !can_finish.contains(s)) dead_after = static_cast<int>(tasks.size());
+    }
+    const bool complete = s == rules.complete_state();
+    if (complete && total < best) {
+      best = total;
+      result.tasks = tasks;
+      result.status = PlanStatus::Feasible;
+      result.dead_end_after = -1;
+    } else if (!complete && best == kInfinity && static_cast<int>(tasks.size()) > longest) {
+      longest = static_cast<int>(tasks.size());
+      result.tasks = tasks;
+      result.dead_end_after = dead_after;
+    }
+  }
+  result.stats.stability_analyses = model.analyses();
+  result.objective = result.upper_bound = best;
+  result.lower_bound = 0.0;
+  return result;
+}
+
+}  // namespace
+
+template <int W>
+PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                         const CostEvaluator& costs, const PlanOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  PlanResult result;
+  switch (options.method) {
+    case PlanMethod::DynamicProgramming: result = plan_dp(rules, backward, costs, options); break;
+    case PlanMethod::AStar: result = plan_astar(rules, backward, costs, options); break;
+    case PlanMethod::Greedy: result = plan_greedy(rules, backward, costs, options); break;
+  }
+  result.stats.seconds = seconds_since(start);
+  return result;
+}
+
+#define TRUSSPLAN_INSTANTIATE(W)                                                               \
+  template PlanResult plan_assembly<W>(const RuleTables<W>&, const LayeredStates<W>&,          \
+                                       const CostEvaluator&, const PlanOptions&);
+TRUSSPLAN_INSTANTIATE(1)
+TRUSSPLAN_INSTANTIATE(2)
+TRUSSPLAN_INSTANTIATE(4)
+TRUSSPLAN_INSTANTIATE(8)
+TRUSSPLAN_INSTANTIATE(16)
+TRUSSPLAN_INSTANTIATE(32)
+#undef TRUSSPLAN_INSTANTIATE
+
+}  // namespace trussplan

@@ -1,0 +1,263 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/planner.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan {
+namespace {
+
+/// Branch and bound over every (piece, direction) sequence, with costs from AssemblyReplay and
+/// CostEvaluator directly: no rule tables, no alive graph, no cost tables of the engines.
+class BruteForceOptimum {
+ public:
+  BruteForceOptimum(const Structure& s, const CostEvaluator& costs, const CostWeights& weights)
+      : s_(s), costs_(costs), weights_(weights), replay_(s) {}
+
+  double run(PieceId first = kNone) {
+    best_ = std::numeric_limits<double>::infinity();
+    first_ = first;
+    explore(-1, Pose{}, 0.0);
+    return best_;
+  }
+
+ private:
+  void explore(PieceId fixture, Pose last, double cost) {
+    if (cost >= best_ - 1e-12) return;
+    if (replay_.complete()) {
+      best_ = cost;
+      return;
+    }
+    const bool empty = replay_.empty();
+    const std::vector<StrutId> present = replay_.present_struts();
+    const double inertia = costs_.structure_inertia(present);
+    for (PieceId p = 0; p < static_cast<PieceId>(s_.pieces().size()); ++p) {
+      if (empty && first_ != kNone && p != first_) continue;
+      const AssemblyReplay::Verdict v = replay_.check(p);
+      if (!v.feasible()) continue;
+      const int added = static_cast<int>(replay_.struts_added_by(p).size());
+      replay_.install(p);
+      const PieceId next_fixture = empty ? p : fixture;
+      double deflection = 0.0;
+      if (!empty && weights_.uses(CostTerm::Stability)) {
+        const auto key = std::make_pair(next_fixture, replay_.key());
+        auto it = deflection_.find(key);
+        if (it == deflection_.end()) {
+          it = deflection_
+                   .emplace(key, costs_.stability(replay_.present_struts(), s_.piece(next_fixture).nodes).cost())
+                   .first;
+        }
+        deflection = it->second;
+      }
+      for (Hour d : v.directions) {
+        const Pose to{s_.piece(p).cell, d};
+        if (!costs_.reachable(to)) continue;
+        const double step =
+            empty ? 0.0 : weights_.combine(costs_.task_costs(last, to, added, inertia, deflection));
+        explore(next_fixture, to, cost + step);
+      }
+      replay_.remove(p);
+    }
+  }
+
+  const Structure& s_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  AssemblyReplay replay_;
+  std::map<std::pair<PieceId, std::string>, double> deflection_;
+  double best_ = 0.0;
+  PieceId first_ = kNone;
+};
+
+PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                PlanMethod method, std::optional<PieceId> first = std::nullopt) {
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+    constexpr int W = decltype(w)::value;
+    const RuleTables<W> rules(s);
+    const LayeredStates<W> backward = enumerate_backward(rules, EnumerationOptions{});
+    PlanOptions options;
+    options.method = method;
+    options.weights = weights;
+    options.first_piece = first;
+    return plan_assembly(rules, backward, costs, options);
+  });
+}
+
+/// Recomputes a plan's objective from its tasks alone.
+double replayed_objective(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                          const PlanResult& r) {
+  double total = 0.0;
+  for (const CostVector& v : task_cost_breakdown(s, costs, r.tasks)) total += weights.combine(v);
+  return total;
+}
+
+void expect_valid(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                  const PlanResult& r) {
+  const auto violation = find_violation(s, r.tasks);
+  EXPECT_FALSE(violation.has_value()) << (violation ? violation->problem : "");
+  EXPECT_NEAR(replayed_objective(s, costs, weights, r), r.objective, 1e-6 * (1 + r.objective));
+}
+
+TEST(Planner, OneRingReferenceRotationAndTranslation) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
+    const PlanResult rot = plan(s, costs, single_term_weights(CostTerm::Rotation), m);
+    EXPECT_EQ(rot.status, PlanStatus::Optimal);
+    EXPECT_NEAR(rot.objective, 240.0, 1e-9);
+    const PlanResult tr = plan(s, costs, single_term_weights(CostTerm::Translation), m);
+    EXPECT_NEAR(tr.objective, 4.0 / std::sqrt(3.0), 1e-6);
+    EXPECT_NEAR(tr.objective, 2.309401, 1e-6);
+    expect_valid(s, costs, single_term_weights(CostTerm::Rotation), rot);
+    expect_valid(s, costs, single_term_weights(CostTerm::Translation), tr);
+  }
+}
+
+TEST(Planner, RhombusReferenceRotationAndTranslation) {
+  const Structure s = generate::parallelogram(3, 3);
+  const CostEvaluator costs(s, default_facility());
+  for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
+    EXPECT_NEAR(plan(s, costs, single_term_weights(CostTerm::Rotation), m).objective, 180.0, 1e-9);
+    EXPECT_NEAR(plan(s, costs, single_term_weights(CostTerm::Translation), m).objective, 3.433938, 1e-6);
+  }
+}
+
+std::vector<CostWeights> all_objectives() {
+  std::vector<CostWeights> out;
+  for (CostTerm t : kAllCostTerms) out.push_back(single_term_weights(t));
+  out.push_back(parse_cost_expression("1*rotation+0.5*time+2*translation"));
+  out.push_back(parse_cost_expression("energy+1000*stability"));
+  return out;
+}
+
+TEST(Planner, DynamicProgrammingAndAStarEqualBruteForceOnSmallStructures) {
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3),
+                             generate::triangle(3), generate::hexagon(1, LargeFace::Bottom)}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w : all_objectives()) {
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      BruteForceOptimum brute(s, costs, w);
+      const double expected = brute.run();
+      const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
+      const PlanResult astar = plan(s, costs, w, PlanMethod::AStar);
+      EXPECT_EQ(dp.status, PlanStatus::Optimal);
+      EXPECT_EQ(astar.status, PlanStatus::Optimal);
+      EXPECT_NEAR(dp.objective, expected, 1e-7 * (1 + expected));
+      EXPECT_NEAR(astar.objective, expected, 1e-7 * (1 + expected));
+      expect_valid(s, costs, w, dp);
+      expect_valid(s, costs, w, astar);
+    }
+  }
+}
+
+TEST(Planner, FirstPieceRestrictionAgreesWithBruteForce) {
+  const Structure s = generate::parallelogram(3, 3);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = parse_cost_expression("rotation+10*translation");
+  for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+    SCOPED_TRACE(piece_label(s.piece(p)));
+    BruteForceOptimum brute(s, costs, w);
+    const double expected = brute.run(p);
+    const PlanResult astar = plan(s, costs, w, PlanMethod::AStar, p);
+    const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming, p);
+    if (std::isinf(expected)) {
+      EXPECT_EQ(astar.status, PlanStatus::Infeasible);
+      EXPECT_EQ(dp.status, PlanStatus::Infeasible);
+      continue;
+    }
+    EXPECT_NEAR(astar.objective, expected, 1e-7 * (1 + expected));
+    EXPECT_NEAR(dp.objective, expected, 1e-7 * (1 + expected));
+    EXPECT_EQ(astar.tasks.front().piece, p);
+  }
+}
+
+TEST(Planner, UnassemblableStructureIsProvenInfeasible) {
+  const Structure s = generate::parallelogram(2, 4);
+  const CostEvaluator costs(s, default_facility());
+  for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
+    EXPECT_EQ(plan(s, costs, single_term_weights(CostTerm::Rotation), m).status, PlanStatus::Infeasible);
+  }
+  EXPECT_EQ(plan(s, costs, single_term_weights(CostTerm::Rotation), PlanMethod::Greedy).status,
+            PlanStatus::DeadEnd);
+}
+
+TEST(Planner, GreedyIsValidAndNeverBeatsTheOptimum) {
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3), generate::hexagon(2)}) {
+    const CostEvaluator costs(s, default_facility());
+    for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation}) {
+      const CostWeights w = single_term_weights(t);
+      const PlanResult greedy = plan(s, costs, w, PlanMethod::Greedy);
+      const PlanResult best = plan(s, costs, w, PlanMethod::AStar);
+      ASSERT_EQ(best.status, PlanStatus::Optimal);
+      if (greedy.status == PlanStatus::Feasible) {
+        expect_valid(s, costs, w, greedy);
+        EXPECT_GE(greedy.objective, best.objective - 1e-9);
+      } else {
+        EXPECT_EQ(greedy.status, PlanStatus::DeadEnd);
+        EXPECT_TRUE(find_violation(s, greedy.tasks).has_value());
+      }
+    }
+  }
+}
+
+TEST(Planner, AStarEqualsDynamicProgrammingOnTheNasaTruss) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time}) {
+    const CostWeights w = single_term_weights(t);
+    const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
+    const PlanResult astar = plan(s, costs, w, PlanMethod::AStar);
+    EXPECT_EQ(dp.status, PlanStatus::Optimal);
+    EXPECT_NEAR(astar.objective, dp.objective, 1e-7 * (1 + dp.objective)) << to_string(t);
+    expect_valid(s, costs, w, dp);
+    expect_valid(s, costs, w, astar);
+  }
+}
+
+TEST(PlanChecker, RejectsCorruptedPlans) {
+  const Structure s = generate::parallelogram(3, 3);
+  const CostEvaluator costs(s, default_facility());
+  const PlanResult r = plan(s, costs, single_term_weights(CostTerm::Rotation), PlanMethod::AStar);
+  ASSERT_FALSE(find_violation(s, r.tasks).has_value());
+
+  auto missing = r.tasks;
+  missing.erase(missing.begin() + 4);
+  const auto v1 = find_violation(s, missing);
+  ASSERT_TRUE(v1.has_value());
+
+  // Swapping the first two pieces: the second needs the first to attach to.
+  auto swapped = r.tasks;
+  std::swap(swapped[1], swapped[2]);
+  bool any_rejected = find_violation(s, swapped).has_value();
+  for (std::size_t k = 1; k + 1 < r.tasks.size() && !any_rejected; ++k) {
+    auto other = r.tasks;
+    std::swap(other[k], other[k + 1]);
+    any_rejected = find_violation(s, other).has_value();
+  }
+  EXPECT_TRUE(any_rejected);
+
+  // A direction the clearance rule forbids for some tetrahedron late in the plan.
+  bool clearance_caught = false;
+  for (std::size_t k = r.tasks.size() - 1; k > 0 && !clearance_caught; --k) {
+    if (!s.piece(r.tasks[k].piece).is_tetrahedron()) continue;
+    for (Hour d : kAllHours) {
+      auto bad = r.tasks;
+      bad[k].direction = d;
+      const auto v = find_violation(s, bad);
+      if (v && v->problem.find("clearance") != std::string::npos) {
+        EXPECT_EQ(v->step, static_cast<int>(k) + 1);
+        clearance_caught = true;
+        break;
+      }
+    }
+  }
+  EXPECT_TRUE(clearance_caught);
+}
+
+}  // namespace
+}  // namespace trussplan
