@@ -152,23 +152,25 @@ class TaskCostModel {
     return ids;
   }
 
-  /// w_time * install time of the struts `rule` adds to `before`.
-  double install(const State& before, int rule) const {
-    if (install_weight_ == 0.0) return 0.0;
-    const std::vector<std::uint64_t> have = present(before);
+  /// Struts of `rule`'s piece not in `present`, and struts still missing after it.
+  int struts_added(const std::vector<std::uint64_t>& present, int rule) const {
     const std::size_t piece = static_cast<std::size_t>(rules_.rule(rule).piece);
     int added = 0;
     for (std::size_t w = 0; w < strut_words_; ++w) {
-      added += std::popcount(piece_struts_[piece * strut_words_ + w] & ~have[w]);
+      added += std::popcount(piece_struts_[piece * strut_words_ + w] & ~present[w]);
     }
-    return install_weight_ * added;
+    return added;
   }
-  double install_per_strut() const { return install_weight_; }
-  int missing_struts(const State& s) const {
-    int present_count = 0;
-    for (std::uint64_t w : present(s)) present_count += std::popcount(w);
-    return static_cast<int>(structure_.struts().size()) - present_count;
+  int missing_after(const std::vector<std::uint64_t>& present, int rule) const {
+    const std::size_t piece = static_cast<std::size_t>(rules_.rule(rule).piece);
+    int have = 0;
+    for (std::size_t w = 0; w < strut_words_; ++w) {
+      have += std::popcount(piece_struts_[piece * strut_words_ + w] | present[w]);
+    }
+    return static_cast<int>(structure_.struts().size()) - have;
   }
+  /// w_time * install time of `added` struts.
+  double install(int added) const { return install_weight_ * added; }
 
   double inertia(const State& s) {
     if (!weights_.uses(CostTerm::Energy)) return 0.0;
@@ -284,10 +286,12 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g, Tas
   std::vector<Candidate> candidates;
   auto gather = [&](Id id, bool first_task) {
     candidates.clear();
-    const auto& s = g.state(id);
+    const std::vector<std::uint64_t> present = model.present(g.state(id));
     for (const auto& e : g.out_edges(id)) {
       const TaskRule<W>& r = rules.rule(e.rule);
-      const double paid = first_task ? 0.0 : model.install(s, e.rule) + model.stability(g.state(e.target), first);
+      const double paid = first_task ? 0.0
+                                     : model.install(model.struts_added(present, e.rule)) +
+                                           model.stability(g.state(e.target), first);
       const auto& target_poses = entry[e.target];
       for (int d = 0; d < r.direction_count; ++d) {
         if (!(e.directions & (1u << d))) continue;
@@ -467,7 +471,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   }
   nodes.push_back({empty, -1, -1, 0.0, -1, -1, -1, false});
   index.emplace(Key{empty, -1, -1}, 0);
-  open.push({heuristic.lower_bound(empty, -1, 0.0), 0});
+  open.push({0.0, 0});
   const State goal = rules.complete_state();
   std::int32_t found = -1;
   std::uint64_t expansions = 0;
@@ -497,12 +501,17 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     const double g = node.g;
     const bool first_task = s.none();
     const double inertia = first_task ? 0.0 : model.inertia(s);
+    const std::vector<std::uint64_t> present = model.present(s);
     rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
       if (!can_finish.contains(next)) return;
       const TaskRule<W>& r = rules.rule(rule_index);
       if (first_task && options.first_piece && r.piece != *options.first_piece) return;
       const std::int32_t child_first = fixture_matters ? (first_task ? r.piece : first) : -1;
-      const double paid = first_task ? 0.0 : model.install(s, rule_index) + model.stability(next, child_first);
+      const double paid = first_task ? 0.0
+                                     : model.install(model.struts_added(present, rule_index)) +
+                                           model.stability(next, child_first);
+      const int missing = model.missing_after(present, rule_index);
+      const double next_inertia = model.inertia(next);
       for (int d = 0; d < r.direction_count; ++d) {
         if (!(dirs & (1u << d))) continue;
         const int q = model.pose_of(rule_index, d);
@@ -520,12 +529,12 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
           old.rule = rule_index;
           old.slot = d;
           old.closed = false;
-          open.push({child_g + heuristic.lower_bound(next, q, model.inertia(next)), it->second});
+          open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), it->second});
           continue;
         }
         nodes.push_back({next, q, child_first, child_g, id, rule_index, d, false});
         ++result.stats.states_generated;
-        open.push({child_g + heuristic.lower_bound(next, q, model.inertia(next)), it->second});
+        open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), it->second});
       }
     });
   }
@@ -587,13 +596,15 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     if (!can_finish.contains(s)) dead_after = 1;
     while (s != rules.complete_state()) {
       const double inertia = model.inertia(s);
+      const std::vector<std::uint64_t> present = model.present(s);
       double pick_cost = kInfinity;
       int pick_rule = -1;
       int pick_slot = -1;
       State pick_next{};
       rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
         const TaskRule<W>& r = rules.rule(rule_index);
-        const double paid = model.install(s, rule_index) + model.stability(next, first);
+        const double paid =
+            model.install(model.struts_added(present, rule_index)) + model.stability(next, first);
         for (int d = 0; d < r.direction_count; ++d) {
           if (!(dirs & (1u << d))) continue;
           const int q = model.pose_of(rule_index, d);

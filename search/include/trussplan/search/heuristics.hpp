@@ -68,15 +68,15 @@ class RemainingCostBound {
   }
 
   /// A lower bound on the cost of completing `s` after a task at `pose` (-1: nothing done yet,
-  /// bound 0), with turntable inertia `inertia` of the structure in `s`.
-  double lower_bound(const Bits<W>& s, int pose, double inertia) const {
+  /// bound 0), with turntable inertia `inertia` of the structure in `s` and `missing_struts`
+  /// struts not yet installed.
+  double lower_bound(const Bits<W>& s, int pose, double inertia, int missing_struts) const {
     if (pose < 0) return 0.0;
     const Structure& st = rules_.structure();
     unsigned headings = 0;
     double translation = 0.0;
     double time = 0.0;
     double energy = 0.0;
-    int missing_struts = 0;
     const bool need_motion = weights_.uses(CostTerm::Translation) || weights_.uses(CostTerm::Time) ||
                              weights_.uses(CostTerm::Energy);
     for (std::size_t u = 0; u < units_; ++u) {
@@ -86,11 +86,9 @@ class RemainingCostBound {
       if (unit.kind == UnitKind::Octahedron) {
         const unsigned code = s.field6(offset);
         if (code == 63u) continue;
-        missing_struts += code == 0 ? 12 : 4;
         if (code != 0) fixed_direction = (kApexSlotOfHalfCode[code] + 3) % 6;
       } else {
         if (s.test(offset)) continue;
-        missing_struts += unit.is_tetrahedron() ? 6 : 8;
         if (unit.kind == UnitKind::Pentahedron) fixed_direction = unit.apex.opposite().index();
       }
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
@@ -109,9 +107,6 @@ class RemainingCostBound {
       time = std::max(time, best_time);
       energy = std::max(energy, best_e);
     }
-    // Struts shared between units were counted once per unit above; the struts actually missing
-    // are fewer, so count them exactly when time matters.
-    if (weights_.uses(CostTerm::Time)) missing_struts = exact_missing_struts(s);
     CostVector bound{};
     bound[index_of(CostTerm::Rotation)] = rotation_table_[pose % 6][headings];
     bound[index_of(CostTerm::Translation)] = translation;
@@ -142,27 +137,6 @@ class RemainingCostBound {
       }
     }
     return best;
-  }
-
-  int exact_missing_struts(const Bits<W>& s) const {
-    const Structure& st = rules_.structure();
-    std::vector<char> present(st.struts().size(), 0);
-    for (std::size_t u = 0; u < units_; ++u) {
-      const Unit& unit = st.units()[u];
-      const int offset = rules_.layout().offset(static_cast<UnitId>(u));
-      if (unit.kind == UnitKind::Octahedron) {
-        const unsigned code = s.field6(offset);
-        if (code == 0) continue;
-        const auto& struts = code == 63u ? unit.struts
-                                         : st.piece(st.piece_of(static_cast<UnitId>(u),
-                                                                Hour::from_index(kApexSlotOfHalfCode[code])))
-                                               .struts;
-        for (StrutId id : struts) present[static_cast<std::size_t>(id)] = 1;
-      } else if (s.test(offset)) {
-        for (StrutId id : unit.struts) present[static_cast<std::size_t>(id)] = 1;
-      }
-    }
-    return static_cast<int>(std::count(present.begin(), present.end(), 0));
   }
 
   const RuleTables<W>& rules_;
