@@ -14,6 +14,7 @@ enum class ExitCode : int {
   kInput = 3,
   kOutput = 4,
   kInfeasible = 10,
+  kDeadEnd = 11,
   kMemoryBudget = 20,
   kTimeLimit = 21,
   kInterrupted = 22,
@@ -25,12 +26,13 @@ struct ExitCodeMeaning {
   std::string_view meaning;
 };
 
-inline constexpr std::array<ExitCodeMeaning, 9> kExitCodeMeanings = {{
+inline constexpr std::array<ExitCodeMeaning, 10> kExitCodeMeanings = {{
     {ExitCode::kSuccess, "success"},
     {ExitCode::kUsage, "command-line usage error"},
     {ExitCode::kInput, "input error: unreadable or invalid file or model"},
     {ExitCode::kOutput, "an output file could not be written"},
     {ExitCode::kInfeasible, "proven infeasible: no complete assembly exists"},
+    {ExitCode::kDeadEnd, "greedy walked into a dead end: no plan"},
     {ExitCode::kMemoryBudget, "stopped by the memory budget"},
     {ExitCode::kTimeLimit, "stopped by the time limit"},
     {ExitCode::kInterrupted, "interrupted by a signal"},

@@ -25,7 +25,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(exit_codes_help());
   const std::vector<Subcommand> subcommands = {add_info_command(app), add_generate_command(app),
-                                               add_enumerate_command(app)};
+                                               add_enumerate_command(app), add_plan_command(app)};
 
   try {
     app.parse(argc, argv);

@@ -30,5 +30,6 @@ struct Subcommand {
 Subcommand add_info_command(CLI::App& app);
 Subcommand add_generate_command(CLI::App& app);
 Subcommand add_enumerate_command(CLI::App& app);
+Subcommand add_plan_command(CLI::App& app);
 
 }  // namespace trussplan::apps

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds trussplan in Release under build/ and runs it: with no
-# arguments on the shipped NASA Langley 102-strut truss, otherwise as `trussplan ARGS...`.
+# arguments it plans the shipped NASA Langley 102-strut truss (minimum rotation, plan file
+# nasa-102-plan.json), otherwise runs `trussplan ARGS...`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,6 +10,6 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)"
 
 if [ "$#" -eq 0 ]; then
-  set -- info data/nasa-102.json
+  set -- plan data/nasa-102.json --cost rotation -o nasa-102-plan.json
 fi
 exec build/trussplan "$@"

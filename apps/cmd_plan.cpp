@@ -1,0 +1,133 @@
+// `trussplan plan`: the minimum-cost assembly plan under a cost term or weighted sum, proven
+// optimal (DP or A*), or the paper's greedy preference; a table on stdout, the plan file with -o.
+#include <iostream>
+#include <memory>
+
+#include "piece_spec.hpp"
+#include "run_control.hpp"
+#include "structure_source.hpp"
+#include "subcommands.hpp"
+#include "trussplan/io/atomic_write.hpp"
+#include "trussplan/io/errors.hpp"
+#include "trussplan/io/plan_file.hpp"
+#include "trussplan/search/planner.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+struct PlanCommandOptions {
+  StructureSource source;
+  RunControl control;
+  std::string cost = "rotation";
+  std::string method = "auto";
+  std::string first;
+  std::string facility_file;
+  std::string output;
+  bool json = false;
+};
+
+/// A* where its bounds are informative (rotation and translation alone), DP otherwise: both are
+/// exact; docs/performance.md has the measurements behind the choice.
+PlanMethod choose_method(const std::string& name, const CostWeights& weights) {
+  if (name == "dp") return PlanMethod::DynamicProgramming;
+  if (name == "astar") return PlanMethod::AStar;
+  if (name == "greedy") return PlanMethod::Greedy;
+  const bool motion_only = !weights.uses(CostTerm::Time) && !weights.uses(CostTerm::Energy) &&
+                           !weights.uses(CostTerm::Stability);
+  return motion_only ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
+}
+
+ExitCode exit_code_of(const PlanResult& r) {
+  switch (r.status) {
+    case PlanStatus::Optimal:
+    case PlanStatus::Feasible: return ExitCode::kSuccess;
+    case PlanStatus::Infeasible: return ExitCode::kInfeasible;
+    case PlanStatus::DeadEnd: return ExitCode::kDeadEnd;
+    case PlanStatus::Incomplete: return RunControl::exit_code(r.run_status);
+  }
+  return ExitCode::kInternal;
+}
+
+ExitCode run_plan(const PlanCommandOptions& options) {
+  const Structure s = options.source.load();
+  CostWeights weights;
+  try {
+    weights = parse_cost_expression(options.cost);
+  } catch (const CostExpressionError& e) {
+    throw UsageError(std::string("--cost: ") + e.what());
+  }
+  Facility facility = default_facility();
+  if (!options.facility_file.empty()) {
+    try {
+      facility = read_facility_file(options.facility_file);
+    } catch (const FacilityError& e) {
+      throw io::InputError(e.file(), e.item(), e.problem());
+    }
+  }
+  const CostEvaluator costs(s, facility);
+  PlanOptions plan_options;
+  plan_options.method = choose_method(options.method, weights);
+  plan_options.weights = weights;
+  if (!options.first.empty()) plan_options.first_piece = parse_piece_spec(s, "--first", options.first);
+  plan_options.budget = options.control.budget();
+  const std::unique_ptr<ProgressObserver> progress = options.control.progress();
+  plan_options.progress = progress.get();
+
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+    constexpr int W = decltype(words)::value;
+    const RuleTables<W> rules(s);
+    EnumerationOptions enumeration;
+    enumeration.budget = plan_options.budget;
+    enumeration.progress = plan_options.progress;
+    const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
+    if (backward.summary.status != RunStatus::Complete) {
+      std::cout << "stopped while finding the states that can still be completed: "
+                << to_string(backward.summary.status) << "\n";
+      return RunControl::exit_code(backward.summary.status);
+    }
+    const PlanResult result = plan_assembly(rules, backward, costs, plan_options);
+    std::optional<PlanResult> greedy;
+    if (plan_options.method != PlanMethod::Greedy && result.status == PlanStatus::Optimal) {
+      PlanOptions greedy_options = plan_options;
+      greedy_options.method = PlanMethod::Greedy;
+      greedy = plan_assembly(rules, backward, costs, greedy_options);
+    }
+    const PlanResult* compare = greedy ? &*greedy : nullptr;
+    if (!options.output.empty()) {
+      io::write_file_atomically(options.output,
+                                io::plan_json(s, costs, weights, result, compare).dump(2) + "\n");
+    }
+    if (options.json) {
+      std::cout << io::plan_json(s, costs, weights, result, compare).dump(2) << '\n';
+    } else {
+      std::cout << io::plan_table(s, costs, weights, result, compare);
+    }
+    return exit_code_of(result);
+  });
+}
+
+}  // namespace
+
+Subcommand add_plan_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "plan", "The minimum-cost assembly plan, proven optimal (or the greedy preference)");
+  auto options = std::make_shared<PlanCommandOptions>();
+  options->source.add_options(*command);
+  options->control.add_options(*command);
+  command->add_option("--cost", options->cost,
+                      "Cost term or weighted sum: rotation, translation, time, energy, stability, "
+                      "e.g. \"1*rotation+0.5*time\"")
+      ->capture_default_str();
+  command->add_option("--method", options->method,
+                      "auto (A* for rotation/translation, DP otherwise), dp, astar or greedy")
+      ->check(CLI::IsMember({"auto", "dp", "astar", "greedy"}))
+      ->capture_default_str();
+  command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");
+  command->add_option("--facility", options->facility_file,
+                      "Facility file (default: data/facility/nasa-langley.json's values)");
+  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
+  command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
+  return {command, [options] { return run_plan(*options); }};
+}
+
+}  // namespace trussplan::apps

@@ -1,0 +1,215 @@
+// Writing plan files and plan tables (reading them back is plan_reader.cpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+/// The configuration whose precompiled motions install a piece: one per geometric kind of task.
+std::string configuration(const Piece& p, TaskRole role) {
+  switch (role) {
+    case TaskRole::Tetrahedron: return p.kind == PieceKind::TetrahedronUp ? "TU" : "TD";
+    case TaskRole::PeripheralPentahedron: return "P" + to_string(p.apex) + "p";
+    case TaskRole::FirstHalf: return "P" + to_string(p.apex) + "a";
+    case TaskRole::SecondHalf: return "P" + to_string(p.apex) + "b";
+  }
+  return "?";
+}
+
+/// A strut's ends relative to its piece's cell, in a fixed order: the strut's place in the
+/// configuration, the same at every cell.
+std::pair<Cell, Cell> local_ends(const Structure& s, const Piece& p, StrutId id) {
+  Cell a = s.node(s.strut(id).a).cell - p.cell;
+  Cell b = s.node(s.strut(id).b).cell - p.cell;
+  if (b < a) std::swap(a, b);
+  return {a, b};
+}
+
+const char* kind_name(PieceKind kind) {
+  switch (kind) {
+    case PieceKind::TetrahedronUp: return "tetrahedron-up";
+    case PieceKind::TetrahedronDown: return "tetrahedron-down";
+    case PieceKind::PeripheralPentahedron: return "peripheral pentahedron";
+    case PieceKind::HalfOctahedron: return "half octahedron";
+  }
+  return "?";
+}
+
+ordered_json costs_json(const CostVector& v) {
+  ordered_json j = ordered_json::object();
+  for (CostTerm t : kAllCostTerms) {
+    const double x = v[index_of(t)];
+    j[to_string(t)] = std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
+  }
+  return j;
+}
+
+ordered_json number_or_null(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
+
+/// Per task: struts added (before installing it) and the cost breakdown.
+struct Replayed {
+  std::vector<std::vector<StrutId>> added;
+  std::vector<CostVector> costs;
+  CostVector totals{};
+};
+
+Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
+  Replayed out;
+  AssemblyReplay replay(s);
+  for (const PlannedTask& t : r.tasks) {
+    out.added.push_back(replay.struts_added_by(t.piece));
+    if (!replay.check(t.piece).feasible()) break;  // a dead-end plan stops being replayable
+    replay.install(t.piece);
+  }
+  out.costs = task_cost_breakdown(s, costs, r.tasks);
+  for (const CostVector& v : out.costs) {
+    for (std::size_t k = 0; k < v.size(); ++k) out.totals[k] += v[k];
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& task,
+                                       const std::vector<StrutId>& added) {
+  const Piece& p = s.piece(task.piece);
+  std::vector<StrutId> order = p.struts;
+  std::sort(order.begin(), order.end(), [&](StrutId x, StrutId y) {
+    return local_ends(s, p, x) < local_ends(s, p, y);
+  });
+  std::vector<StrutMotion> out;
+  const std::string config = configuration(p, task.role);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (std::find(added.begin(), added.end(), order[k]) == added.end()) continue;
+    out.push_back({order[k], config + "/" + std::to_string(k + 1)});
+  }
+  return out;
+}
+
+ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                       const PlanResult& r, const PlanResult* greedy) {
+  const Replayed rep = replay(s, costs, r);
+  ordered_json j;
+  j["format"] = "trussplan-plan";
+  j["version"] = 1;
+  j["truss"] = ordered_json::parse(write_truss_json(s));
+  j["facility"] = ordered_json::parse(facility_file_text(costs.facility()));
+  j["cost"] = weights.expression;
+  j["method"] = r.method;
+  j["status"] = to_string(r.status);
+  j["objective"] = number_or_null(r.objective);
+  j["lower_bound"] = number_or_null(r.lower_bound);
+  j["upper_bound"] = number_or_null(r.upper_bound);
+  if (r.dead_end_after >= 0) j["dead_end_after"] = r.dead_end_after;
+  auto& tasks = j["tasks"] = ordered_json::array();
+  for (std::size_t k = 0; k < r.tasks.size(); ++k) {
+    const PlannedTask& t = r.tasks[k];
+    const Piece& p = s.piece(t.piece);
+    const LabPose lab = costs.lab_pose({p.cell, t.direction});
+    ordered_json task;
+    task["step"] = k + 1;
+    task["piece"] = piece_label(p);
+    task["kind"] = kind_name(p.kind);
+    task["role"] = to_string(t.role);
+    task["cell"] = {p.cell.i, p.cell.j};
+    if (p.is_pentahedral()) task["apex"] = p.apex.clock();
+    task["direction"] = t.direction.clock();
+    task["turntable_deg"] = lab.theta_degrees;
+    task["carriage_m"] = lab.x + 0.0;  // + 0.0: no "-0" in the file
+    task["base_m"] = lab.y + 0.0;
+    auto& struts = task["struts"] = ordered_json::array();
+    for (const StrutMotion& m : strut_motions(s, t, rep.added[std::min(k, rep.added.size() - 1)])) {
+      const Strut& st = s.strut(m.strut);
+      struts.push_back({{"id", m.strut},
+                        {"from", {s.node(st.a).cell.i, s.node(st.a).cell.j}},
+                        {"to", {s.node(st.b).cell.i, s.node(st.b).cell.j}},
+                        {"motion", m.motion}});
+    }
+    task["costs"] = costs_json(rep.costs[k]);
+    tasks.push_back(std::move(task));
+  }
+  j["totals"] = costs_json(rep.totals);
+  if (greedy != nullptr) {
+    ordered_json g;
+    g["status"] = to_string(greedy->status);
+    g["objective"] = number_or_null(greedy->objective);
+    if (greedy->dead_end_after >= 0) g["dead_end_after"] = greedy->dead_end_after;
+    if (greedy->status == PlanStatus::Feasible && std::isfinite(r.objective)) {
+      g["saving"] = greedy->objective - r.objective;
+    }
+    j["greedy"] = g;
+  }
+  ordered_json stats;
+  stats["states_expanded"] = r.stats.states_expanded;
+  stats["states_generated"] = r.stats.states_generated;
+  stats["alive_states"] = r.stats.alive_states;
+  stats["stability_analyses"] = r.stats.stability_analyses;
+  stats["seconds"] = r.stats.seconds;
+  stats["memory_bytes"] = r.stats.memory_bytes;
+  j["statistics"] = stats;
+  return j;
+}
+
+std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                       const PlanResult& r, const PlanResult* greedy) {
+  const Replayed rep = replay(s, costs, r);
+  std::string out = fmt::format("{}: {} plan, cost {}, {} ({} tasks)\n",
+                                s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
+                                weights.expression, to_string(r.status), r.tasks.size());
+  out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n", "step",
+                     "piece", "role", "dir", "table", "carriage", "base", "struts (motion)", "rotation",
+                     "transl.", "time");
+  for (std::size_t k = 0; k < r.tasks.size(); ++k) {
+    const PlannedTask& t = r.tasks[k];
+    const Piece& p = s.piece(t.piece);
+    const LabPose lab = costs.lab_pose({p.cell, t.direction});
+    std::string motions;
+    for (const StrutMotion& m : strut_motions(s, t, rep.added[std::min(k, rep.added.size() - 1)])) {
+      motions += (motions.empty() ? "" : " ") + m.motion;
+    }
+    const CostVector& c = rep.costs[k];
+    out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° {:>7.3f}m {:>7.1f}s\n",
+                       k + 1, piece_label(p), to_string(t.role), t.direction.clock(),
+                       lab.theta_degrees + 0.0, lab.x + 0.0, lab.y + 0.0, motions,
+                       c[index_of(CostTerm::Rotation)], c[index_of(CostTerm::Translation)],
+                       c[index_of(CostTerm::Time)]);
+  }
+  out += "totals:";
+  for (CostTerm t : kAllCostTerms) {
+    out += fmt::format(" {} {:.6g} {};", to_string(t), rep.totals[index_of(t)], unit_of(t));
+  }
+  out.back() = '\n';
+  out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
+  if (r.status == PlanStatus::Incomplete) {
+    out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound, r.upper_bound);
+  }
+  out += "\n";
+  if (greedy != nullptr) {
+    if (greedy->status == PlanStatus::Feasible) {
+      const double saving = greedy->objective - r.objective;
+      out += fmt::format("greedy (cheapest next task): {:.6f}; the optimum saves {:.6f} ({:.1f} %)\n",
+                         greedy->objective, saving,
+                         greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
+    } else {
+      out += fmt::format("greedy (cheapest next task) walks into a dead end after {} tasks from every "
+                         "first piece: the truss can no longer be completed\n",
+                         greedy->dead_end_after);
+    }
+  }
+  out += fmt::format("search: {} states expanded, {} generated, {} alive states, {} stability analyses, "
+                     "{:.3f} s\n",
+                     r.stats.states_expanded, r.stats.states_generated, r.stats.alive_states,
+                     r.stats.stability_analyses, r.stats.seconds);
+  return out;
+}
+
+}  // namespace trussplan::io
