@@ -437,6 +437,21 @@ TEST(Stability, TrivialStatesDeflectNothing) {
   EXPECT_EQ(r.free_dofs, 0);
 }
 
+TEST(Stability, IdsOutsideTheStructureThrowAndLeaveTheEvaluatorUsable) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  const std::vector<StrutId> bad_strut = {0, 999};
+  const std::vector<NodeId> bad_node = {-1};
+  EXPECT_THROW(costs.stability(bad_strut, {}), std::out_of_range);
+  EXPECT_THROW(costs.stability(all_struts(s), bad_node), std::out_of_range);
+  EXPECT_THROW(costs.structure_inertia(bad_strut), std::out_of_range);
+  const StrutId radial = strut(s, node(s, 0, 0), node(s, 0, 2));
+  EXPECT_NEAR(costs.structure_inertia(std::vector<StrutId>{radial}), 8.0 / 3.0 + 2.0, kTolerance);
+  const StabilityResult floating = costs.stability(all_struts(s), std::vector<NodeId>{});
+  EXPECT_EQ(floating.free_dofs, 30);  // nothing fixed: the whole truss floats
+  EXPECT_TRUE(floating.mechanism);
+}
+
 TEST(Stability, RepeatedStrutsAndUntouchedFixedNodesChangeNothing) {
   const Structure s = generate::hexagon(1);
   const CostEvaluator costs(s, default_facility());

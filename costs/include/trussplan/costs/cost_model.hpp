@@ -82,11 +82,14 @@ class CostEvaluator {
   double motion_energy(Pose from, Pose to, double structure_inertia) const;
   /// Moment of inertia about the turntable axis of the installed struts, kg m^2: each a thin
   /// uniform rod, m (|a|^2 + a.b + |b|^2) / 3 with a, b its endpoints' projected offsets from the
-  /// axis, plus a node mass on every node those struts touch (each node once). Struts may repeat.
+  /// axis, plus a node mass on every node those struts touch (each node once). Struts may repeat;
+  /// an id outside the structure throws std::out_of_range.
   double structure_inertia(std::span<const StrutId> installed) const;
   /// Self-weight analysis of the installed struts with the given nodes fixed (see stability.hpp).
   /// Struts may repeat; fixed nodes that no installed strut touches are ignored. No struts, or
-  /// every touched node fixed: deflection 0.
+  /// every touched node fixed: deflection 0. An id outside the structure throws
+  /// std::out_of_range. About 30 us on the 102-strut truss, whatever the state: the matrix is
+  /// always factorised in the whole truss's pattern.
   StabilityResult stability(std::span<const StrutId> installed,
                             std::span<const NodeId> fixed_nodes) const;
 
