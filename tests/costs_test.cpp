@@ -56,8 +56,9 @@ UnitId unit_of_kind(const Structure& s, UnitKind kind, Cell cell) {
 
 std::vector<StrutId> all_struts(const Structure& s) {
   std::vector<StrutId> out(s.struts().size());
-  for (std::size_t k = 0; k < out.size(); ++k)
+  for (std::size_t k = 0; k < out.size(); ++k) {
     out[k] = static_cast<StrutId>(k);
+  }
   return out;
 }
 
@@ -297,8 +298,9 @@ DenseResult dense_stability(const Structure& s, const Facility& f,
                             const std::vector<NodeId>& fixed) {
   const std::set<StrutId> struts(installed.begin(), installed.end());
   std::vector<int> state(s.nodes().size(), 0);  // 0 absent, 1 free, 2 fixed
-  for (const StrutId id : struts)
+  for (const StrutId id : struts) {
     state[s.strut(id).a] = state[s.strut(id).b] = 1;
+  }
   for (const NodeId id : fixed) {
     if (state[id] == 1) state[id] = 2;
   }
@@ -330,8 +332,9 @@ DenseResult dense_stability(const Structure& s, const Facility& f,
       k.block<3, 3>(3 * ib, 3 * ia) -= block;
     }
   }
-  for (int i = 0; i < free_nodes; ++i)
+  for (int i = 0; i < free_nodes; ++i) {
     load(3 * i + 2) -= f.node_mass * f.gravity;
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(k, Eigen::EigenvaluesOnly);
   const Eigen::VectorXd& lambda = eigen.eigenvalues();
   if (lambda(0) <= 1e-10 * lambda(lambda.size() - 1)) {
@@ -429,8 +432,9 @@ TEST(Stability, TrivialStatesDeflectNothing) {
   EXPECT_EQ(r.max_deflection, 0.0);
   EXPECT_EQ(r.free_dofs, 0);
   std::vector<NodeId> every_node(s.nodes().size());
-  for (std::size_t n = 0; n < every_node.size(); ++n)
+  for (std::size_t n = 0; n < every_node.size(); ++n) {
     every_node[n] = static_cast<NodeId>(n);
+  }
   r = costs.stability(all_struts(s), every_node);
   EXPECT_FALSE(r.mechanism);
   EXPECT_EQ(r.max_deflection, 0.0);
@@ -457,8 +461,9 @@ TEST(Stability, RepeatedStrutsAndUntouchedFixedNodesChangeNothing) {
   const CostEvaluator costs(s, default_facility());
   const Piece& first = s.piece(0);
   std::vector<StrutId> twice;
-  for (const Piece& p : s.pieces())
+  for (const Piece& p : s.pieces()) {
     twice.insert(twice.end(), p.struts.begin(), p.struts.end());
+  }
   const StabilityResult once = costs.stability(all_struts(s), first.nodes);
   const StabilityResult repeated = costs.stability(twice, first.nodes);
   ASSERT_FALSE(once.mechanism);
@@ -475,8 +480,9 @@ TEST(Stability, RepeatedStrutsAndUntouchedFixedNodesChangeNothing) {
 /// Pieces in order of distance from `first`'s cell (ties by id): a plausible growth order.
 std::vector<PieceId> pieces_by_distance(const Structure& s, PieceId first) {
   std::vector<PieceId> order(s.pieces().size());
-  for (std::size_t k = 0; k < order.size(); ++k)
+  for (std::size_t k = 0; k < order.size(); ++k) {
     order[k] = static_cast<PieceId>(k);
+  }
   const Cell c = s.piece(first).cell;
   const auto distance = [&](PieceId p) {
     const double dx = s.geometry().x_of(s.piece(p).cell) - s.geometry().x_of(c);
@@ -583,8 +589,9 @@ TEST(Stability, ConcurrentCallsAgreeWithSerialOnes) {
   }
   const std::vector<NodeId>& fixed = s.piece(0).nodes;
   std::vector<StabilityResult> serial;
-  for (const auto& state : states)
+  for (const auto& state : states) {
     serial.push_back(costs.stability(state, fixed));
+  }
   std::vector<int> mismatches(4, 0);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
@@ -600,10 +607,12 @@ TEST(Stability, ConcurrentCallsAgreeWithSerialOnes) {
       }
     });
   }
-  for (std::thread& thread : threads)
+  for (std::thread& thread : threads) {
     thread.join();
-  for (int t = 0; t < 4; ++t)
+  }
+  for (int t = 0; t < 4; ++t) {
     EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+  }
 }
 
 TEST(CostEvaluator, RejectsAnUnusableFacilityAndShares) {

@@ -61,8 +61,9 @@ class ExpressionParser {
       skip_spaces();
     }
     bool any_positive = false;
-    for (const double w : result.weights)
+    for (const double w : result.weights) {
       any_positive = any_positive || w > 0.0;
+    }
     if (!any_positive) fail(0, "every weight is zero: the cost would make every plan optimal");
     const std::size_t first = text_.find_first_not_of(" \t");
     const std::size_t last = text_.find_last_not_of(" \t");
@@ -85,8 +86,9 @@ class ExpressionParser {
       if (!at_end() && text_[pos_] == '-') fail(pos_, "weights cannot be negative");
     }
     const std::size_t start = pos_;
-    while (!at_end() && is_name_char(text_[pos_]))
+    while (!at_end() && is_name_char(text_[pos_])) {
       ++pos_;
+    }
     const std::string_view name = text_.substr(start, pos_ - start);
     if (name.empty()) {
       fail(start, at_end() ? "expected a term's name (terms: " + term_list() + ")"
@@ -123,8 +125,9 @@ class ExpressionParser {
   }
 
   void skip_spaces() {
-    while (!at_end() && is_space(text_[pos_]))
+    while (!at_end() && is_space(text_[pos_])) {
       ++pos_;
+    }
   }
   bool at_end() const { return pos_ >= text_.size(); }
   [[noreturn]] void fail(std::size_t position, const std::string& problem) const {

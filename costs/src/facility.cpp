@@ -113,8 +113,9 @@ constexpr const char* kReferenceNotes =
 
 std::vector<const Parameter*> all_parameters() {
   std::vector<const Parameter*> out;
-  for (const Parameter& p : kParameters)
+  for (const Parameter& p : kParameters) {
     out.push_back(&p);
+  }
   out.push_back(&kGravity);
   return out;
 }
@@ -214,14 +215,16 @@ class FacilityReader {
     }
 
     std::set<std::string> known = {"format", "version", "name", "notes", kTravelLimitName};
-    for (const Parameter* p : all_parameters())
+    for (const Parameter* p : all_parameters()) {
       known.insert(p->group ? p->group : p->name);
+    }
     reject_unknown(document, known, "");
     for (const char* group : {"turntable", "carriage", "base"}) {
       const auto it = document.find(group);
       if (it == document.end()) fail(group, "required field is missing");
-      if (!it->is_object())
+      if (!it->is_object()) {
         fail(group, "expected an object of axis parameters, got " + describe(*it));
+      }
       std::set<std::string> axis_known;
       for (const Parameter* p : all_parameters()) {
         if (p->group != nullptr && std::string(p->group) == group) axis_known.insert(p->name);
@@ -272,8 +275,9 @@ class FacilityReader {
     for (const auto& [key, value] : object.items()) {
       if (!known.contains(key)) {
         std::string list;
-        for (const std::string& k : known)
+        for (const std::string& k : known) {
           list += (list.empty() ? "" : ", ") + k;
+        }
         fail(path.empty() ? key : path + "." + key, "unknown field (known: " + list + ")");
       }
     }
@@ -363,8 +367,9 @@ FacilityError::FacilityError(std::string file, std::string item, std::string pro
 Facility default_facility() {
   Facility facility;
   facility.name = kReferenceName;
-  for (const Parameter* p : all_parameters())
+  for (const Parameter* p : all_parameters()) {
     *p->field(facility) = p->reference;
+  }
   facility.turntable_travel_limit_degrees = std::nullopt;
   return facility;
 }
@@ -399,8 +404,9 @@ Facility read_facility_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw FacilityError(source, "", std::string("cannot open: ") + std::strerror(errno));
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad())
+  if (in.bad()) {
     throw FacilityError(source, "", std::string("cannot read: ") + std::strerror(errno));
+  }
   return parse_facility(text, source);
 }
 

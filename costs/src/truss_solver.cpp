@@ -94,13 +94,15 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
   // block and each strut's coupling block.
   std::vector<std::array<int, 2>> entries;
   for (int node = 0; node < node_count_; ++node) {
-    for (const auto& [r, s] : kUpperBlock)
+    for (const auto& [r, s] : kUpperBlock) {
       entries.push_back({3 * node + r, 3 * node + s});
+    }
   }
   for (const Strut& strut : struts_) {
     for (int r = 0; r < 3; ++r) {
-      for (int s = 0; s < 3; ++s)
+      for (int s = 0; s < 3; ++s) {
         entries.push_back({3 * strut.a + r, 3 * strut.b + s});
+      }
     }
   }
 
@@ -108,8 +110,9 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
   // every workspace factorise it in natural order: CHOLMOD would otherwise build the permuted
   // copy A(p,p) (two transposes and their allocations) on every factorisation.
   dof_position_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof)
+  for (int dof = 0; dof < dof_count_; ++dof) {
     dof_position_[dof] = dof;
+  }
   build_pattern(entries);
   {
     cholmod_common common;
@@ -126,8 +129,9 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
       throw std::runtime_error("CHOLMOD could not order the truss stiffness pattern");
     }
     const auto* permutation = static_cast<const int*>(symbolic->Perm);
-    for (int k = 0; k < dof_count_; ++k)
+    for (int k = 0; k < dof_count_; ++k) {
       dof_position_[permutation[k]] = k;
+    }
     cholmod_free_factor(&symbolic, &common);
     cholmod_finish(&common);
   }
@@ -142,11 +146,13 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     return static_cast<int>(std::lower_bound(begin, end, row) - row_indices_.begin());
   };
   diagonal_entry_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof)
+  for (int dof = 0; dof < dof_count_; ++dof) {
     diagonal_entry_[dof] = entry(dof, dof);
+  }
   diagonal_of_position_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof)
+  for (int dof = 0; dof < dof_count_; ++dof) {
     diagonal_of_position_[dof_position_[dof]] = diagonal_entry_[dof];
+  }
 
   double stiffness_sum = 0.0;
   for (const Strut& strut : struts_) {
@@ -275,8 +281,9 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     if (w.node_state[node] == kFree) {
       load[dof_position_[3 * node + 2]] -= node_weight_;
     } else {
-      for (int r = 0; r < 3; ++r)
+      for (int r = 0; r < 3; ++r) {
         values[diagonal_entry_[3 * node + r]] = decoupled_stiffness_;
+      }
     }
   }
   for (const StrutId id : installed) {
@@ -287,22 +294,26 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     const bool a_free = w.node_state[strut.a] == kFree;
     const bool b_free = w.node_state[strut.b] == kFree;
     if (a_free) {
-      for (std::size_t k = 0; k < 6; ++k)
+      for (std::size_t k = 0; k < 6; ++k) {
         values[entries.block_a[k]] += entries.block_value[k];
+      }
       load[dof_position_[3 * strut.a + 2]] -= 0.5 * strut_weight_;
     }
     if (b_free) {
-      for (std::size_t k = 0; k < 6; ++k)
+      for (std::size_t k = 0; k < 6; ++k) {
         values[entries.block_b[k]] += entries.block_value[k];
+      }
       load[dof_position_[3 * strut.b + 2]] -= 0.5 * strut_weight_;
     }
     if (a_free && b_free) {
-      for (std::size_t k = 0; k < 9; ++k)
+      for (std::size_t k = 0; k < 9; ++k) {
         values[entries.coupling[k]] -= entries.coupling_value[k];
+      }
     }
   }
-  for (const StrutId id : installed)
+  for (const StrutId id : installed) {
     w.strut_seen[id] = 0;
+  }
 
   cholmod_factorize(w.matrix, w.factor, &w.common);
   bool singular = w.common.status != CHOLMOD_OK;
@@ -331,8 +342,9 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
   for (int node = 0; node < node_count_; ++node) {
     if (w.node_state[node] != kFree) continue;
     double squared = 0.0;
-    for (int r = 0; r < 3; ++r)
+    for (int r = 0; r < 3; ++r) {
       squared += u[dof_position_[3 * node + r]] * u[dof_position_[3 * node + r]];
+    }
     max_squared = std::max(max_squared, squared);
   }
   result.max_deflection = std::sqrt(max_squared);
