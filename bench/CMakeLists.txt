@@ -5,3 +5,6 @@ function(trussplan_add_benchmark name)
 endfunction()
 
 trussplan_add_benchmark(enumerate_bench enumerate_bench.cpp)
+trussplan_add_benchmark(plan_bench plan_bench.cpp)
+target_link_libraries(plan_bench PRIVATE trussplan::io)
+target_compile_definitions(plan_bench PRIVATE TRUSSPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

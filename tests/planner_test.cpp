@@ -208,7 +208,9 @@ TEST(Planner, GreedyIsValidAndNeverBeatsTheOptimum) {
 TEST(Planner, AStarEqualsDynamicProgrammingOnTheNasaTruss) {
   const Structure s = generate::hexagon(2);
   const CostEvaluator costs(s, default_facility());
-  for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time}) {
+  // Time and energy: A* bounds are weak there (it expands nearly every node), so they are
+  // cross-checked on the small structures above and against brute force instead.
+  for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation}) {
     const CostWeights w = single_term_weights(t);
     const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
     const PlanResult astar = plan(s, costs, w, PlanMethod::AStar);

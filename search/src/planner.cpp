@@ -447,20 +447,37 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     std::int32_t slot;
     bool closed;
   };
-  struct Key {
-    State state;
-    std::int32_t pose;
-    std::int32_t first;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return static_cast<std::size_t>(k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 7) * 0x9e3779b97f4a7c15ULL) ^
-                                      (static_cast<std::uint64_t>(k.first + 3) << 40));
-    }
-  };
   std::vector<Node> nodes;
-  std::unordered_map<Key, std::int32_t, KeyHash> index;
+  // Node ids in an open-addressing table, compared through `nodes` (as StateRegistry does).
+  std::vector<std::int32_t> slots(1 << 16, -1);
+  auto key_hash = [](const State& state, std::int32_t pose, std::int32_t first) {
+    std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
+    h ^= static_cast<std::uint64_t>(first + 3) * 0xc2b2ae3d27d4eb4fULL;
+    return h ^ (h >> 29);
+  };
+  auto find_or_add = [&](const State& state, std::int32_t pose, std::int32_t first,
+                         const Node& fresh) -> std::pair<std::int32_t, bool> {
+    if ((nodes.size() + 1) * 2 > slots.size()) {
+      std::vector<std::int32_t> bigger(slots.size() * 2, -1);
+      for (std::int32_t id : slots) {
+        if (id < 0) continue;
+        const Node& n = nodes[static_cast<std::size_t>(id)];
+        std::size_t at = key_hash(n.state, n.pose, n.first) & (bigger.size() - 1);
+        while (bigger[at] >= 0) at = (at + 1) & (bigger.size() - 1);
+        bigger[at] = id;
+      }
+      slots.swap(bigger);
+    }
+    std::size_t at = key_hash(state, pose, first) & (slots.size() - 1);
+    while (slots[at] >= 0) {
+      const Node& n = nodes[static_cast<std::size_t>(slots[at])];
+      if (n.pose == pose && n.first == first && n.state == state) return {slots[at], false};
+      at = (at + 1) & (slots.size() - 1);
+    }
+    slots[at] = static_cast<std::int32_t>(nodes.size());
+    nodes.push_back(fresh);
+    return {slots[at], true};
+  };
   using Entry = std::pair<double, std::int32_t>;  // f, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
 
@@ -469,8 +486,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     result.status = PlanStatus::Infeasible;
     return result;
   }
-  nodes.push_back({empty, -1, -1, 0.0, -1, -1, -1, false});
-  index.emplace(Key{empty, -1, -1}, 0);
+  find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, -1, -1, -1, false});
   open.push({0.0, 0});
   const State goal = rules.complete_state();
   std::int32_t found = -1;
@@ -488,7 +504,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     }
     if ((++expansions & 1023) == 0) {
       const RunStatus status = options.budget.check_time();
-      const std::size_t bytes = nodes.capacity() * sizeof(Node) + index.size() * (sizeof(Key) + 24) + model.memo_bytes();
+      const std::size_t bytes =
+          nodes.capacity() * sizeof(Node) + slots.size() * sizeof(std::int32_t) + model.memo_bytes();
       if (status != RunStatus::Complete || options.budget.memory_exceeded(bytes)) {
         result.run_status = status != RunStatus::Complete ? status : RunStatus::OutOfMemory;
         result.lower_bound = f;
@@ -517,10 +534,10 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
         const int q = model.pose_of(rule_index, d);
         if (!model.reachable(q)) continue;
         const double child_g = g + paid + (first_task ? 0.0 : model.motion(pose, q, inertia));
-        const Key key{next, q, child_first};
-        const auto [it, inserted] = index.emplace(key, static_cast<std::int32_t>(nodes.size()));
+        const auto [child, inserted] =
+            find_or_add(next, q, child_first, Node{next, q, child_first, child_g, id, rule_index, d, false});
         if (!inserted) {
-          Node& old = nodes[static_cast<std::size_t>(it->second)];
+          Node& old = nodes[static_cast<std::size_t>(child)];
           if (child_g >= old.g - 1e-12) continue;
           // A better path to a known node (also re-opens closed ones: the bound need not be
           // consistent, only admissible).
@@ -529,18 +546,17 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
           old.rule = rule_index;
           old.slot = d;
           old.closed = false;
-          open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), it->second});
-          continue;
+        } else {
+          ++result.stats.states_generated;
         }
-        nodes.push_back({next, q, child_first, child_g, id, rule_index, d, false});
-        ++result.stats.states_generated;
-        open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), it->second});
+        open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), child});
       }
     });
   }
   result.stats.states_expanded = expansions;
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes = nodes.capacity() * sizeof(Node) + index.size() * (sizeof(Key) + 24) + model.memo_bytes();
+  result.stats.memory_bytes =
+      nodes.capacity() * sizeof(Node) + slots.size() * sizeof(std::int32_t) + model.memo_bytes();
   if (found < 0) {
     if (result.run_status == RunStatus::Complete) {
       result.status = PlanStatus::Infeasible;

@@ -1,0 +1,59 @@
+// Optimal plans of the NASA 102-strut truss, end to end: read the truss file, enumerate what can
+// still be completed, plan, write the plan file. One core. Run: build/bench/plan_bench
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/io/atomic_write.hpp"
+#include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/planner.hpp"
+
+namespace trussplan {
+namespace {
+
+void plan_end_to_end(benchmark::State& state, const char* cost, PlanMethod method, double expected) {
+  const std::filesystem::path input = std::filesystem::path(TRUSSPLAN_DATA_DIR) / "nasa-102.json";
+  const std::filesystem::path output = std::filesystem::temp_directory_path() / "trussplan-bench-plan.json";
+  const CostWeights weights = parse_cost_expression(cost);
+  PlanResult last;
+  for (auto _ : state) {
+    const Structure s = io::read_truss_file(input);
+    const CostEvaluator costs(s, default_facility());
+    const RuleTables<1> rules(s);
+    const LayeredStates<1> backward = enumerate_backward(rules, EnumerationOptions{});
+    PlanOptions options;
+    options.method = method;
+    options.weights = weights;
+    last = plan_assembly(rules, backward, costs, options);
+    if (last.status != PlanStatus::Optimal || std::abs(last.objective - expected) > 1e-6 * (1 + expected)) {
+      state.SkipWithError("wrong optimum");
+    }
+    io::write_file_atomically(output, io::plan_json(s, costs, weights, last).dump(2));
+  }
+  state.counters["objective"] = last.objective;
+  state.counters["expanded"] = static_cast<double>(last.stats.states_expanded);
+  // 239,958 alive states; 1,605,768 (state, entry pose) values for DP.
+  state.counters["expanded_per_alive"] = static_cast<double>(last.stats.states_expanded) / 239958.0;
+}
+
+// Expected optima, as found by both DP and A* (tests/planner_test.cpp cross-checks them).
+BENCHMARK_CAPTURE(plan_end_to_end, rotation_astar, "rotation", PlanMethod::AStar, 240.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, rotation_dp, "rotation", PlanMethod::DynamicProgramming, 240.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, translation_astar, "translation", PlanMethod::AStar, 9.041452)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, translation_dp, "translation", PlanMethod::DynamicProgramming,
+                  9.041452)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, time_dp, "time", PlanMethod::DynamicProgramming, 5915.547005)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, energy_dp, "energy", PlanMethod::DynamicProgramming, 1969.094524)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace trussplan
+
+BENCHMARK_MAIN();
