@@ -1,6 +1,6 @@
 # Reading and writing trusses (the JSON truss format), output files, and text views of a structure.
-add_library(trussplan_io src/errors.cpp src/atomic_write.cpp src/truss_file.cpp src/grid_drawing.cpp
-                         src/summary.cpp src/plan_writer.cpp)
+add_library(trussplan_io src/errors.cpp src/atomic_write.cpp src/json_reading.cpp src/truss_file.cpp
+                         src/grid_drawing.cpp src/summary.cpp src/plan_writer.cpp)
 add_library(trussplan::io ALIAS trussplan_io)
 target_include_directories(trussplan_io PUBLIC include)
 # summary.hpp hands out nlohmann::json so that later outputs can embed the summary.
