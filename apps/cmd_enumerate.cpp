@@ -66,7 +66,8 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options, Repor
   report.sequences = alive.count_sequences().str();
   report.alive_per_layer.assign(static_cast<std::size_t>(s.task_count()) + 1, 0);
   for (int k = 0; k < alive.layer_count(); ++k) {
-    report.alive_per_layer[static_cast<std::size_t>(k)] = alive.layer_begin(k + 1) - alive.layer_begin(k);
+    report.alive_per_layer[static_cast<std::size_t>(k)] =
+        alive.layer_begin(k + 1) - alive.layer_begin(k);
   }
   EnumerationOptions forward_options = options;
   forward_options.budget.max_memory_bytes =
@@ -102,31 +103,38 @@ void print_text(const Report& r) {
                 static_cast<unsigned long long>(c.states - alive));
   }
   const std::uint64_t reachable = r.forward.total_states();
-  std::printf("%5s %14llu %14llu %12llu %14llu\n", "total", static_cast<unsigned long long>(reachable),
-              static_cast<unsigned long long>(r.forward.total_edges()),
-              static_cast<unsigned long long>(r.alive_states), static_cast<unsigned long long>(dead));
+  std::printf(
+      "%5s %14llu %14llu %12llu %14llu\n", "total", static_cast<unsigned long long>(reachable),
+      static_cast<unsigned long long>(r.forward.total_edges()),
+      static_cast<unsigned long long>(r.alive_states), static_cast<unsigned long long>(dead));
   if (r.status == RunStatus::Complete) {
-    std::printf("dead-end fraction: %s of reachable states\n",
-                percent(reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable)).c_str());
+    std::printf(
+        "dead-end fraction: %s of reachable states\n",
+        percent(reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable))
+            .c_str());
   } else {
-    std::printf("stopped: %s in %s (budget %s); the rows above are complete layers, the alive states "
-                "and sequences below are exact\n",
-                to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
+    std::printf(
+        "stopped: %s in %s (budget %s); the rows above are complete layers, the alive states "
+        "and sequences below are exact\n",
+        to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
   }
   std::printf("alive states: %llu (%llu task-direction edges among them)\n",
-              static_cast<unsigned long long>(r.alive_states), static_cast<unsigned long long>(r.alive_edges));
+              static_cast<unsigned long long>(r.alive_states),
+              static_cast<unsigned long long>(r.alive_edges));
   std::printf("complete sequences: %s\n", r.sequences.empty() ? "unknown" : r.sequences.c_str());
-  std::printf("wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s); peak memory %s "
-              "(engine data %s)\n",
-              r.total_seconds, r.backward_seconds, r.alive_seconds, r.forward.seconds,
-              format_bytes(peak_resident_bytes()).c_str(), format_bytes(r.peak_bytes).c_str());
+  std::printf(
+      "wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s); peak memory %s "
+      "(engine data %s)\n",
+      r.total_seconds, r.backward_seconds, r.alive_seconds, r.forward.seconds,
+      format_bytes(peak_resident_bytes()).c_str(), format_bytes(r.peak_bytes).c_str());
 }
 
 void print_json(const Report& r) {
   nlohmann::ordered_json j;
   j["structure"] = r.structure;
   j["tasks"] = r.tasks;
-  j["first_piece"] = r.first_piece.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.first_piece);
+  j["first_piece"] =
+      r.first_piece.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.first_piece);
   j["status"] = to_string(r.status);
   if (!r.stopped_in.empty()) j["stopped_in"] = r.stopped_in;
   auto& layers = j["layers"] = nlohmann::ordered_json::array();
@@ -135,7 +143,10 @@ void print_json(const Report& r) {
     const LayerCounts& c = r.forward.layers[k];
     const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k] : 0;
     dead += c.states - alive;
-    layers.push_back({{"layer", k}, {"reachable", c.states}, {"edges", c.edges}, {"alive", alive},
+    layers.push_back({{"layer", k},
+                      {"reachable", c.states},
+                      {"edges", c.edges},
+                      {"alive", alive},
                       {"dead_ends", c.states - alive}});
   }
   const std::uint64_t reachable = r.forward.total_states();
@@ -144,10 +155,13 @@ void print_json(const Report& r) {
   j["alive_states"] = r.alive_states;
   j["alive_edges"] = r.alive_edges;
   j["dead_ends"] = dead;
-  j["dead_end_fraction"] = reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable);
+  j["dead_end_fraction"] =
+      reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable);
   j["complete_sequences"] = r.sequences;  // a decimal string: it passes 2^64
-  j["seconds"] = {{"total", r.total_seconds}, {"backward", r.backward_seconds},
-                  {"alive_graph", r.alive_seconds}, {"forward", r.forward.seconds}};
+  j["seconds"] = {{"total", r.total_seconds},
+                  {"backward", r.backward_seconds},
+                  {"alive_graph", r.alive_seconds},
+                  {"forward", r.forward.seconds}};
   j["peak_resident_bytes"] = peak_resident_bytes();
   j["engine_peak_bytes"] = r.peak_bytes;
   j["memory_budget_bytes"] = r.budget_bytes;

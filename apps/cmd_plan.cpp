@@ -40,10 +40,14 @@ PlanMethod choose_method(const std::string& name, const CostWeights& weights) {
 ExitCode exit_code_of(const PlanResult& r) {
   switch (r.status) {
     case PlanStatus::Optimal:
-    case PlanStatus::Feasible: return ExitCode::kSuccess;
-    case PlanStatus::Infeasible: return ExitCode::kInfeasible;
-    case PlanStatus::DeadEnd: return ExitCode::kDeadEnd;
-    case PlanStatus::Incomplete: return RunControl::exit_code(r.run_status);
+    case PlanStatus::Feasible:
+      return ExitCode::kSuccess;
+    case PlanStatus::Infeasible:
+      return ExitCode::kInfeasible;
+    case PlanStatus::DeadEnd:
+      return ExitCode::kDeadEnd;
+    case PlanStatus::Incomplete:
+      return RunControl::exit_code(r.run_status);
   }
   return ExitCode::kInternal;
 }
@@ -68,7 +72,8 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   PlanOptions plan_options;
   plan_options.method = choose_method(options.method, weights);
   plan_options.weights = weights;
-  if (!options.first.empty()) plan_options.first_piece = parse_piece_spec(s, "--first", options.first);
+  if (!options.first.empty())
+    plan_options.first_piece = parse_piece_spec(s, "--first", options.first);
   plan_options.budget = options.control.budget();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   plan_options.progress = progress.get();
@@ -114,12 +119,14 @@ Subcommand add_plan_command(CLI::App& app) {
   auto options = std::make_shared<PlanCommandOptions>();
   options->source.add_options(*command);
   options->control.add_options(*command);
-  command->add_option("--cost", options->cost,
-                      "Cost term or weighted sum: rotation, translation, time, energy, stability, "
-                      "e.g. \"1*rotation+0.5*time\"")
+  command
+      ->add_option("--cost", options->cost,
+                   "Cost term or weighted sum: rotation, translation, time, energy, stability, "
+                   "e.g. \"1*rotation+0.5*time\"")
       ->capture_default_str();
-  command->add_option("--method", options->method,
-                      "auto (A* for rotation/translation, DP otherwise), dp, astar or greedy")
+  command
+      ->add_option("--method", options->method,
+                   "auto (A* for rotation/translation, DP otherwise), dp, astar or greedy")
       ->check(CLI::IsMember({"auto", "dp", "astar", "greedy"}))
       ->capture_default_str();
   command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");

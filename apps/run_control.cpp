@@ -16,7 +16,9 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void on_stop_signal(int) { g_interrupted.store(true); }
+extern "C" void on_stop_signal(int) {
+  g_interrupted.store(true);
+}
 
 /// Redraws one line on stderr at most ten times a second, and only once the work has run for a
 /// second: short runs print nothing.
@@ -41,13 +43,14 @@ class ProgressBar final : public ProgressObserver {
     last_ = now;
     drawn_ = true;
     constexpr int kWidth = 30;
-    const double fraction = total_ == 0 ? 0.0 : static_cast<double>(done) / static_cast<double>(total_);
+    const double fraction =
+        total_ == 0 ? 0.0 : static_cast<double>(done) / static_cast<double>(total_);
     const int filled = static_cast<int>(std::lround(fraction * kWidth));
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     std::fprintf(stderr, "\r\033[K%-12.12s [%s%s] %5.1f%% %.1fs", phase_.c_str(),
                  std::string(static_cast<std::size_t>(filled), '=').c_str(),
-                 std::string(static_cast<std::size_t>(kWidth - filled), ' ').c_str(), fraction * 100.0,
-                 elapsed);
+                 std::string(static_cast<std::size_t>(kWidth - filled), ' ').c_str(),
+                 fraction * 100.0, elapsed);
     std::fflush(stderr);
   }
 
@@ -70,10 +73,14 @@ std::size_t parse_byte_size(const std::string& option, const std::string& text) 
   }
   double scale = 1.0;
   const std::string suffix = text.substr(pos);
-  if (suffix == "K" || suffix == "KiB") scale = 1024.0;
-  else if (suffix == "M" || suffix == "MiB") scale = 1024.0 * 1024.0;
-  else if (suffix == "G" || suffix == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
-  else if (!suffix.empty()) pos = 0;
+  if (suffix == "K" || suffix == "KiB")
+    scale = 1024.0;
+  else if (suffix == "M" || suffix == "MiB")
+    scale = 1024.0 * 1024.0;
+  else if (suffix == "G" || suffix == "GiB")
+    scale = 1024.0 * 1024.0 * 1024.0;
+  else if (!suffix.empty())
+    pos = 0;
   if (pos == 0 || !(value > 0.0) || value * scale > 1e18) {
     throw UsageError(option + " " + text + ": expected a positive size such as 512M or 8G");
   }
@@ -88,9 +95,10 @@ std::string format_bytes(std::size_t bytes) {
 
 void RunControl::add_options(CLI::App& command) {
   const std::string group = "Budgets";
-  command.add_option("--max-memory", max_memory_,
-                     "Stop cleanly before the engine's data passes SIZE (e.g. 512M, 8G); default 60% "
-                     "of physical memory")
+  command
+      .add_option("--max-memory", max_memory_,
+                  "Stop cleanly before the engine's data passes SIZE (e.g. 512M, 8G); default 60% "
+                  "of physical memory")
       ->group(group);
   command.add_option("--time-limit", time_limit_seconds_, "Stop cleanly after SECONDS (0: none)")
       ->check(CLI::NonNegativeNumber)
@@ -107,7 +115,8 @@ int RunControl::threads() const {
 }
 
 std::size_t RunControl::max_memory_bytes() const {
-  return max_memory_.empty() ? default_memory_budget() : parse_byte_size("--max-memory", max_memory_);
+  return max_memory_.empty() ? default_memory_budget()
+                             : parse_byte_size("--max-memory", max_memory_);
 }
 
 Budget RunControl::budget() const {
@@ -131,10 +140,14 @@ std::unique_ptr<ProgressObserver> RunControl::progress() const {
 
 ExitCode RunControl::exit_code(RunStatus status) {
   switch (status) {
-    case RunStatus::Complete: return ExitCode::kSuccess;
-    case RunStatus::OutOfMemory: return ExitCode::kMemoryBudget;
-    case RunStatus::OutOfTime: return ExitCode::kTimeLimit;
-    case RunStatus::Interrupted: return ExitCode::kInterrupted;
+    case RunStatus::Complete:
+      return ExitCode::kSuccess;
+    case RunStatus::OutOfMemory:
+      return ExitCode::kMemoryBudget;
+    case RunStatus::OutOfTime:
+      return ExitCode::kTimeLimit;
+    case RunStatus::Interrupted:
+      return ExitCode::kInterrupted;
   }
   return ExitCode::kInternal;
 }

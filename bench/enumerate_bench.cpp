@@ -27,10 +27,15 @@ void BM_ForwardNasa(benchmark::State& state) {
   }
   state.counters["states"] = static_cast<double>(states);
   state.counters["edges"] = static_cast<double>(edges);
-  state.counters["states_per_s"] =
-      benchmark::Counter(static_cast<double>(states), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["states_per_s"] = benchmark::Counter(
+      static_cast<double>(states), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_ForwardNasa)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ForwardNasa)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 void BM_BackwardNasa(benchmark::State& state) {
   const Structure s = generate::hexagon(2);

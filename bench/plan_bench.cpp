@@ -13,9 +13,11 @@
 namespace trussplan {
 namespace {
 
-void plan_end_to_end(benchmark::State& state, const char* cost, PlanMethod method, double expected) {
+void plan_end_to_end(benchmark::State& state, const char* cost, PlanMethod method,
+                     double expected) {
   const std::filesystem::path input = std::filesystem::path(TRUSSPLAN_DATA_DIR) / "nasa-102.json";
-  const std::filesystem::path output = std::filesystem::temp_directory_path() / "trussplan-bench-plan.json";
+  const std::filesystem::path output =
+      std::filesystem::temp_directory_path() / "trussplan-bench-plan.json";
   const CostWeights weights = parse_cost_expression(cost);
   PlanResult last;
   for (auto _ : state) {
@@ -27,7 +29,8 @@ void plan_end_to_end(benchmark::State& state, const char* cost, PlanMethod metho
     options.method = method;
     options.weights = weights;
     last = plan_assembly(rules, backward, costs, options);
-    if (last.status != PlanStatus::Optimal || std::abs(last.objective - expected) > 1e-6 * (1 + expected)) {
+    if (last.status != PlanStatus::Optimal ||
+        std::abs(last.objective - expected) > 1e-6 * (1 + expected)) {
       state.SkipWithError("wrong optimum");
     }
     io::write_file_atomically(output, io::plan_json(s, costs, weights, last).dump(2));

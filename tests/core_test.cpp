@@ -84,11 +84,14 @@ TEST(Adjacency, PaperFactsHoldOnTheThreeRingHexagon) {
 
 TEST(Generators, InvariantsHoldOnEveryShape) {
   for (LargeFace face : {LargeFace::Top, LargeFace::Bottom}) {
-    for (int rings = 1; rings <= 4; ++rings) generate::hexagon(rings, face).check_invariants();
+    for (int rings = 1; rings <= 4; ++rings)
+      generate::hexagon(rings, face).check_invariants();
     for (int w = 2; w <= 6; ++w) {
-      for (int l = 2; l <= 6; ++l) generate::parallelogram(w, l, face).check_invariants();
+      for (int l = 2; l <= 6; ++l)
+        generate::parallelogram(w, l, face).check_invariants();
     }
-    for (int side = 2; side <= 7; ++side) generate::triangle(side, face).check_invariants();
+    for (int side = 2; side <= 7; ++side)
+      generate::triangle(side, face).check_invariants();
   }
 }
 

@@ -217,7 +217,8 @@ TEST(BoostGraph, TopologicalOrderAndDagShortestPathsAgreeWithLayers) {
   std::vector<std::size_t> order;
   boost::topological_sort(g, std::back_inserter(order));  // reverse topological order
   std::vector<std::size_t> position(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) position[order[k]] = order.size() - 1 - k;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    position[order[k]] = order.size() - 1 - k;
   for (auto e : boost::make_iterator_range(boost::edges(g))) {
     EXPECT_LT(position[boost::source(e, g)], position[boost::target(e, g)]);
   }

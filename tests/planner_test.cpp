@@ -49,7 +49,9 @@ class BruteForceOptimum {
         auto it = deflection_.find(key);
         if (it == deflection_.end()) {
           it = deflection_
-                   .emplace(key, costs_.stability(replay_.present_struts(), s_.piece(next_fixture).nodes).cost())
+                   .emplace(key,
+                            costs_.stability(replay_.present_struts(), s_.piece(next_fixture).nodes)
+                                .cost())
                    .first;
         }
         deflection = it->second;
@@ -89,10 +91,11 @@ PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeight
 }
 
 /// Recomputes a plan's objective from its tasks alone.
-double replayed_objective(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
-                          const PlanResult& r) {
+double replayed_objective(const Structure& s, const CostEvaluator& costs,
+                          const CostWeights& weights, const PlanResult& r) {
   double total = 0.0;
-  for (const CostVector& v : task_cost_breakdown(s, costs, r.tasks)) total += weights.combine(v);
+  for (const CostVector& v : task_cost_breakdown(s, costs, r.tasks))
+    total += weights.combine(v);
   return total;
 }
 
@@ -123,13 +126,15 @@ TEST(Planner, RhombusReferenceRotationAndTranslation) {
   const CostEvaluator costs(s, default_facility());
   for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
     EXPECT_NEAR(plan(s, costs, single_term_weights(CostTerm::Rotation), m).objective, 180.0, 1e-9);
-    EXPECT_NEAR(plan(s, costs, single_term_weights(CostTerm::Translation), m).objective, 3.433938, 1e-6);
+    EXPECT_NEAR(plan(s, costs, single_term_weights(CostTerm::Translation), m).objective, 3.433938,
+                1e-6);
   }
 }
 
 std::vector<CostWeights> all_objectives() {
   std::vector<CostWeights> out;
-  for (CostTerm t : kAllCostTerms) out.push_back(single_term_weights(t));
+  for (CostTerm t : kAllCostTerms)
+    out.push_back(single_term_weights(t));
   out.push_back(parse_cost_expression("1*rotation+0.5*time+2*translation"));
   out.push_back(parse_cost_expression("energy+1000*stability"));
   return out;
@@ -180,14 +185,16 @@ TEST(Planner, UnassemblableStructureIsProvenInfeasible) {
   const Structure s = generate::parallelogram(2, 4);
   const CostEvaluator costs(s, default_facility());
   for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
-    EXPECT_EQ(plan(s, costs, single_term_weights(CostTerm::Rotation), m).status, PlanStatus::Infeasible);
+    EXPECT_EQ(plan(s, costs, single_term_weights(CostTerm::Rotation), m).status,
+              PlanStatus::Infeasible);
   }
   EXPECT_EQ(plan(s, costs, single_term_weights(CostTerm::Rotation), PlanMethod::Greedy).status,
             PlanStatus::DeadEnd);
 }
 
 TEST(Planner, GreedyIsValidAndNeverBeatsTheOptimum) {
-  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3), generate::hexagon(2)}) {
+  for (const Structure& s :
+       {generate::hexagon(1), generate::parallelogram(3, 3), generate::hexagon(2)}) {
     const CostEvaluator costs(s, default_facility());
     for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation}) {
       const CostWeights w = single_term_weights(t);

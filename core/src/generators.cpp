@@ -20,16 +20,19 @@ Structure complete(const std::set<Cell>& large_cells, LargeFace large, std::stri
   std::vector<Node> nodes;
   const Layer large_layer = large == LargeFace::Top ? Layer::Top : Layer::Bottom;
   const Layer small_layer = large == LargeFace::Top ? Layer::Bottom : Layer::Top;
-  for (Cell c : large_cells) nodes.push_back({c, large_layer});
+  for (Cell c : large_cells)
+    nodes.push_back({c, large_layer});
   // A small-face node sits at the large-face node + (or -) each top-to-bottom offset.
   const int sign = large == LargeFace::Top ? 1 : -1;
   std::set<Cell> small_cells;
   for (Cell c : large_cells) {
-    for (Cell d : kTopToBottomOffsets) small_cells.insert(c + Cell{sign * d.i, sign * d.j});
+    for (Cell d : kTopToBottomOffsets)
+      small_cells.insert(c + Cell{sign * d.i, sign * d.j});
   }
   for (Cell s : small_cells) {
     bool all = true;
-    for (Cell d : kTopToBottomOffsets) all = all && large_cells.count(s - Cell{sign * d.i, sign * d.j});
+    for (Cell d : kTopToBottomOffsets)
+      all = all && large_cells.count(s - Cell{sign * d.i, sign * d.j});
     if (all) nodes.push_back({s, small_layer});
   }
   StructureOptions options;
@@ -43,7 +46,9 @@ Structure complete(const std::set<Cell>& large_cells, LargeFace large, std::stri
   return Structure::build(std::move(nodes), std::move(options));
 }
 
-const char* face_name(LargeFace large) { return large == LargeFace::Top ? "top" : "bottom"; }
+const char* face_name(LargeFace large) {
+  return large == LargeFace::Top ? "top" : "bottom";
+}
 
 void require_size(bool ok, const std::string& item, const std::string& problem) {
   if (!ok) throw ModelError(item, problem);
@@ -71,7 +76,8 @@ Structure parallelogram(int width, int length, LargeFace large) {
                "width and length must be 2 to 200 nodes");
   std::set<Cell> cells;
   for (int p = 0; p < width; ++p) {
-    for (int q = 0; q < length; ++q) cells.insert(large_face_cell(p, q, large));
+    for (int q = 0; q < length; ++q)
+      cells.insert(large_face_cell(p, q, large));
   }
   return complete(cells, large,
                   "parallelogram-" + std::to_string(width) + "x" + std::to_string(length) + " (" +
@@ -85,9 +91,11 @@ Structure triangle(int side, LargeFace large) {
   // Oriented so that its corner triangles are tetrahedra: side 2 is one tetrahedron.
   for (int p = 0; p < side; ++p) {
     if (large == LargeFace::Top) {
-      for (int q = -p; q <= 0; ++q) cells.insert(large_face_cell(p, q, large));
+      for (int q = -p; q <= 0; ++q)
+        cells.insert(large_face_cell(p, q, large));
     } else {
-      for (int q = 0; p + q < side; ++q) cells.insert(large_face_cell(p, q, large));
+      for (int q = 0; p + q < side; ++q)
+        cells.insert(large_face_cell(p, q, large));
     }
   }
   return complete(cells, large,

@@ -9,36 +9,51 @@
 namespace trussplan {
 
 ModelError::ModelError(std::string item, std::string problem)
-    : std::runtime_error(item + ": " + problem), item_(std::move(item)), problem_(std::move(problem)) {}
+    : std::runtime_error(item + ": " + problem),
+      item_(std::move(item)),
+      problem_(std::move(problem)) {}
 
-std::string to_string(const Node& n) { return std::string(to_string(n.layer)) + " " + to_string(n.cell); }
+std::string to_string(const Node& n) {
+  return std::string(to_string(n.layer)) + " " + to_string(n.cell);
+}
 
 const char* to_string(UnitKind kind) {
   switch (kind) {
-    case UnitKind::TetrahedronUp: return "tetrahedron-up";
-    case UnitKind::TetrahedronDown: return "tetrahedron-down";
-    case UnitKind::Octahedron: return "octahedron";
-    case UnitKind::Pentahedron: return "pentahedron";
+    case UnitKind::TetrahedronUp:
+      return "tetrahedron-up";
+    case UnitKind::TetrahedronDown:
+      return "tetrahedron-down";
+    case UnitKind::Octahedron:
+      return "octahedron";
+    case UnitKind::Pentahedron:
+      return "pentahedron";
   }
   return "?";
 }
 
 std::string unit_label(const Unit& u) {
   switch (u.kind) {
-    case UnitKind::TetrahedronUp: return "T^" + to_string(u.cell);
-    case UnitKind::TetrahedronDown: return "Tv" + to_string(u.cell);
-    case UnitKind::Octahedron: return "O" + to_string(u.cell);
-    case UnitKind::Pentahedron: return "P" + to_string(u.apex) + to_string(u.cell);
+    case UnitKind::TetrahedronUp:
+      return "T^" + to_string(u.cell);
+    case UnitKind::TetrahedronDown:
+      return "Tv" + to_string(u.cell);
+    case UnitKind::Octahedron:
+      return "O" + to_string(u.cell);
+    case UnitKind::Pentahedron:
+      return "P" + to_string(u.apex) + to_string(u.cell);
   }
   return "?";
 }
 
 std::string piece_label(const Piece& p) {
   switch (p.kind) {
-    case PieceKind::TetrahedronUp: return "T^" + to_string(p.cell);
-    case PieceKind::TetrahedronDown: return "Tv" + to_string(p.cell);
+    case PieceKind::TetrahedronUp:
+      return "T^" + to_string(p.cell);
+    case PieceKind::TetrahedronDown:
+      return "Tv" + to_string(p.cell);
     case PieceKind::PeripheralPentahedron:
-    case PieceKind::HalfOctahedron: return "P" + to_string(p.apex) + to_string(p.cell);
+    case PieceKind::HalfOctahedron:
+      return "P" + to_string(p.apex) + to_string(p.cell);
   }
   return "?";
 }
@@ -51,10 +66,14 @@ std::uint64_t pair_key(NodeId a, NodeId b) {
          static_cast<std::uint32_t>(b);
 }
 
-Layer layer_of_role(CellRole role) { return role == CellRole::TopNode ? Layer::Top : Layer::Bottom; }
+Layer layer_of_role(CellRole role) {
+  return role == CellRole::TopNode ? Layer::Top : Layer::Bottom;
+}
 
 /// Node hours of an octahedron: 12, 4 and 8 are top nodes, 2, 6 and 10 bottom nodes.
-Layer layer_of_hour(Hour h) { return h.index() % 2 == 0 ? Layer::Top : Layer::Bottom; }
+Layer layer_of_hour(Hour h) {
+  return h.index() % 2 == 0 ? Layer::Top : Layer::Bottom;
+}
 
 bool is_lattice_strut(const Node& p, const Node& q) {
   const Cell d = q.cell - p.cell;
@@ -67,7 +86,9 @@ bool is_lattice_strut(const Node& p, const Node& q) {
          kTopToBottomOffsets.end();
 }
 
-std::string strut_item(Cell a, Cell b) { return "strut " + to_string(a) + "-" + to_string(b); }
+std::string strut_item(Cell a, Cell b) {
+  return "strut " + to_string(a) + "-" + to_string(b);
+}
 
 /// Node cells of the tetrahedron centred at `c` (first its apex node at `c` itself).
 std::array<Cell, 4> tetrahedron_cells(Cell c, bool up) {
@@ -117,7 +138,8 @@ int Structure::count_units(UnitKind kind) const {
 
 int Structure::task_count() const {
   int tasks = 0;
-  for (const Unit& u : units_) tasks += u.kind == UnitKind::Octahedron ? 2 : 1;
+  for (const Unit& u : units_)
+    tasks += u.kind == UnitKind::Octahedron ? 2 : 1;
   return tasks;
 }
 
@@ -151,11 +173,12 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
     }
     if (layer_of_role(role) != n.layer) {
       throw ModelError(item, std::string("off the lattice: given as a ") + to_string(n.layer) +
-                                 " node, but this cell holds a " +
-                                 to_string(layer_of_role(role)) + " node");
+                                 " node, but this cell holds a " + to_string(layer_of_role(role)) +
+                                 " node");
     }
   }
-  std::sort(nodes.begin(), nodes.end(), [](const Node& a, const Node& b) { return a.cell < b.cell; });
+  std::sort(nodes.begin(), nodes.end(),
+            [](const Node& a, const Node& b) { return a.cell < b.cell; });
   for (std::size_t k = 1; k < nodes.size(); ++k) {
     if (nodes[k].cell == nodes[k - 1].cell) {
       throw ModelError("node " + to_string(nodes[k].cell), "listed more than once");
@@ -175,11 +198,14 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
       const std::string item = strut_item(ca, cb);
       const NodeId a = s.node_at(ca);
       const NodeId b = s.node_at(cb);
-      if (a == kNone) throw ModelError(item, "end " + to_string(ca) + " is not a node of the structure");
-      if (b == kNone) throw ModelError(item, "end " + to_string(cb) + " is not a node of the structure");
+      if (a == kNone)
+        throw ModelError(item, "end " + to_string(ca) + " is not a node of the structure");
+      if (b == kNone)
+        throw ModelError(item, "end " + to_string(cb) + " is not a node of the structure");
       if (a == b) throw ModelError(item, "both ends are the same node");
       if (!is_lattice_strut(s.node(a), s.node(b))) {
-        throw ModelError(item, "wrong length: its nodes are not one strut length apart on the lattice");
+        throw ModelError(item,
+                         "wrong length: its nodes are not one strut length apart on the lattice");
       }
       if (!seen.insert(pair_key(a, b)).second) throw ModelError(item, "listed more than once");
       struts.push_back({std::min(a, b), std::max(a, b)});
@@ -191,8 +217,10 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
         const NodeId m = s.node_at(other);
         if (m != kNone && m > static_cast<NodeId>(k)) struts.push_back({static_cast<NodeId>(k), m});
       };
-      for (Cell d : kSameLayerStrutOffsets) add(n.cell + d);
-      for (Cell d : kTopToBottomOffsets) add(n.layer == Layer::Top ? n.cell + d : n.cell - d);
+      for (Cell d : kSameLayerStrutOffsets)
+        add(n.cell + d);
+      for (Cell d : kTopToBottomOffsets)
+        add(n.layer == Layer::Top ? n.cell + d : n.cell - d);
     }
   }
   std::sort(struts.begin(), struts.end());
@@ -276,11 +304,15 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
       continue;
     }
     std::vector<Cell> cells;
-    for (Hour h : hours) cells.push_back(c + clock_offset(h));
-    auto not_opposite = [&](std::size_t x, std::size_t y) { return hours[x].opposite() != hours[y]; };
+    for (Hour h : hours)
+      cells.push_back(c + clock_offset(h));
+    auto not_opposite = [&](std::size_t x, std::size_t y) {
+      return hours[x].opposite() != hours[y];
+    };
     if (collect(cells, u.nodes, u.struts, not_opposite)) units.push_back(std::move(u));
   }
-  std::sort(units.begin(), units.end(), [](const Unit& a, const Unit& b) { return a.cell < b.cell; });
+  std::sort(units.begin(), units.end(),
+            [](const Unit& a, const Unit& b) { return a.cell < b.cell; });
   s.units_ = std::move(units);
   for (std::size_t k = 0; k < s.units_.size(); ++k) {
     s.unit_by_cell_.emplace(s.units_[k].cell, static_cast<UnitId>(k));
@@ -290,12 +322,13 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
   std::vector<char> node_covered(s.nodes_.size(), 0);
   std::vector<char> strut_covered(s.struts_.size(), 0);
   for (const Unit& u : s.units_) {
-    for (NodeId id : u.nodes) node_covered[static_cast<std::size_t>(id)] = 1;
-    for (StrutId id : u.struts) strut_covered[static_cast<std::size_t>(id)] = 1;
+    for (NodeId id : u.nodes)
+      node_covered[static_cast<std::size_t>(id)] = 1;
+    for (StrutId id : u.struts)
+      strut_covered[static_cast<std::size_t>(id)] = 1;
   }
-  if (options.drop_unused &&
-      (std::count(node_covered.begin(), node_covered.end(), 0) != 0 ||
-       std::count(strut_covered.begin(), strut_covered.end(), 0) != 0)) {
+  if (options.drop_unused && (std::count(node_covered.begin(), node_covered.end(), 0) != 0 ||
+                              std::count(strut_covered.begin(), strut_covered.end(), 0) != 0)) {
     std::vector<Node> kept_nodes;
     for (std::size_t k = 0; k < s.nodes_.size(); ++k) {
       if (node_covered[k]) kept_nodes.push_back(s.nodes_[k]);
@@ -346,9 +379,9 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
     }
     for (std::size_t k = 0; k < s.nodes_.size(); ++k) {
       if (!reached[k]) {
-        throw ModelError("node " + to_string(s.nodes_[k].cell),
-                         "disconnected: no chain of struts joins it to node " +
-                             to_string(s.nodes_[0].cell));
+        throw ModelError(
+            "node " + to_string(s.nodes_[k].cell),
+            "disconnected: no chain of struts joins it to node " + to_string(s.nodes_[0].cell));
       }
     }
   }
@@ -383,11 +416,18 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
       s.pieces_.push_back(std::move(p));
     };
     switch (u.kind) {
-      case UnitKind::TetrahedronUp: add_piece(PieceKind::TetrahedronUp, {}, 0); break;
-      case UnitKind::TetrahedronDown: add_piece(PieceKind::TetrahedronDown, {}, 0); break;
-      case UnitKind::Pentahedron: add_piece(PieceKind::PeripheralPentahedron, u.apex, 0); break;
+      case UnitKind::TetrahedronUp:
+        add_piece(PieceKind::TetrahedronUp, {}, 0);
+        break;
+      case UnitKind::TetrahedronDown:
+        add_piece(PieceKind::TetrahedronDown, {}, 0);
+        break;
+      case UnitKind::Pentahedron:
+        add_piece(PieceKind::PeripheralPentahedron, u.apex, 0);
+        break;
       case UnitKind::Octahedron:
-        for (Hour h : kAllHours) add_piece(PieceKind::HalfOctahedron, h, static_cast<std::size_t>(h.index()));
+        for (Hour h : kAllHours)
+          add_piece(PieceKind::HalfOctahedron, h, static_cast<std::size_t>(h.index()));
         break;
     }
     if (u.is_octahedral()) {
@@ -418,7 +458,8 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
       sx += s.geometry_.x_of(n.cell);
       sy += s.geometry_.y_of(n.cell);
     }
-    s.origin_ = {sx / static_cast<double>(s.nodes_.size()), sy / static_cast<double>(s.nodes_.size())};
+    s.origin_ = {sx / static_cast<double>(s.nodes_.size()),
+                 sy / static_cast<double>(s.nodes_.size())};
   }
   return s;
 }
@@ -426,7 +467,8 @@ Structure Structure::build(std::vector<Node> nodes, StructureOptions options) {
 void Structure::check_invariants() const {
   auto fail = [](const std::string& what) { throw std::logic_error("invariant: " + what); };
   std::vector<std::pair<Cell, Cell>> strut_cells;
-  for (const Strut& st : struts_) strut_cells.emplace_back(node(st.a).cell, node(st.b).cell);
+  for (const Strut& st : struts_)
+    strut_cells.emplace_back(node(st.a).cell, node(st.b).cell);
   StructureOptions options;
   options.geometry = geometry_;
   options.struts = strut_cells;
@@ -457,7 +499,9 @@ void Structure::check_invariants() const {
   for (std::size_t k = 0; k < units_.size(); ++k) {
     const Unit& u = units_[k];
     const std::size_t want_nodes = u.is_tetrahedron() ? 4 : u.kind == UnitKind::Octahedron ? 6 : 5;
-    const std::size_t want_struts = u.is_tetrahedron() ? 6 : u.kind == UnitKind::Octahedron ? 12 : 8;
+    const std::size_t want_struts = u.is_tetrahedron()               ? 6
+                                    : u.kind == UnitKind::Octahedron ? 12
+                                                                     : 8;
     if (u.nodes.size() != want_nodes || u.struts.size() != want_struts) {
       fail("unit " + unit_label(u) + " has the wrong number of nodes or struts");
     }
@@ -479,10 +523,8 @@ void Structure::check_invariants() const {
   }
   if (pieces_.size() != expected_pieces) fail("piece count");
   for (const Piece& p : pieces_) {
-    const std::size_t want = p.kind == PieceKind::HalfOctahedron ||
-                                     p.kind == PieceKind::PeripheralPentahedron
-                                 ? 8
-                                 : 6;
+    const std::size_t want =
+        p.kind == PieceKind::HalfOctahedron || p.kind == PieceKind::PeripheralPentahedron ? 8 : 6;
     if (p.struts.size() != want) fail("piece " + piece_label(p) + " strut count");
   }
 }

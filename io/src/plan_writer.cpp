@@ -17,10 +17,14 @@ using nlohmann::ordered_json;
 /// The configuration whose precompiled motions install a piece: one per geometric kind of task.
 std::string configuration(const Piece& p, TaskRole role) {
   switch (role) {
-    case TaskRole::Tetrahedron: return p.kind == PieceKind::TetrahedronUp ? "TU" : "TD";
-    case TaskRole::PeripheralPentahedron: return "P" + to_string(p.apex) + "p";
-    case TaskRole::FirstHalf: return "P" + to_string(p.apex) + "a";
-    case TaskRole::SecondHalf: return "P" + to_string(p.apex) + "b";
+    case TaskRole::Tetrahedron:
+      return p.kind == PieceKind::TetrahedronUp ? "TU" : "TD";
+    case TaskRole::PeripheralPentahedron:
+      return "P" + to_string(p.apex) + "p";
+    case TaskRole::FirstHalf:
+      return "P" + to_string(p.apex) + "a";
+    case TaskRole::SecondHalf:
+      return "P" + to_string(p.apex) + "b";
   }
   return "?";
 }
@@ -36,10 +40,14 @@ std::pair<Cell, Cell> local_ends(const Structure& s, const Piece& p, StrutId id)
 
 const char* kind_name(PieceKind kind) {
   switch (kind) {
-    case PieceKind::TetrahedronUp: return "tetrahedron-up";
-    case PieceKind::TetrahedronDown: return "tetrahedron-down";
-    case PieceKind::PeripheralPentahedron: return "peripheral pentahedron";
-    case PieceKind::HalfOctahedron: return "half octahedron";
+    case PieceKind::TetrahedronUp:
+      return "tetrahedron-up";
+    case PieceKind::TetrahedronDown:
+      return "tetrahedron-down";
+    case PieceKind::PeripheralPentahedron:
+      return "peripheral pentahedron";
+    case PieceKind::HalfOctahedron:
+      return "half octahedron";
   }
   return "?";
 }
@@ -53,7 +61,9 @@ ordered_json costs_json(const CostVector& v) {
   return j;
 }
 
-ordered_json number_or_null(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
+ordered_json number_or_null(double x) {
+  return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
+}
 
 /// Per task: struts added (before installing it) and the cost breakdown.
 struct Replayed {
@@ -72,7 +82,8 @@ Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult
   }
   out.costs = task_cost_breakdown(s, costs, r.tasks);
   for (const CostVector& v : out.costs) {
-    for (std::size_t k = 0; k < v.size(); ++k) out.totals[k] += v[k];
+    for (std::size_t k = 0; k < v.size(); ++k)
+      out.totals[k] += v[k];
   }
   return out;
 }
@@ -83,9 +94,8 @@ std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& ta
                                        const std::vector<StrutId>& added) {
   const Piece& p = s.piece(task.piece);
   std::vector<StrutId> order = p.struts;
-  std::sort(order.begin(), order.end(), [&](StrutId x, StrutId y) {
-    return local_ends(s, p, x) < local_ends(s, p, y);
-  });
+  std::sort(order.begin(), order.end(),
+            [&](StrutId x, StrutId y) { return local_ends(s, p, x) < local_ends(s, p, y); });
   std::vector<StrutMotion> out;
   const std::string config = configuration(p, task.role);
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -165,9 +175,9 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   std::string out = fmt::format("{}: {} plan, cost {}, {} ({} tasks)\n",
                                 s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
                                 weights.expression, to_string(r.status), r.tasks.size());
-  out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n", "step",
-                     "piece", "role", "dir", "table", "carriage", "base", "struts (motion)", "rotation",
-                     "transl.", "time");
+  out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n",
+                     "step", "piece", "role", "dir", "table", "carriage", "base", "struts (motion)",
+                     "rotation", "transl.", "time");
   for (std::size_t k = 0; k < r.tasks.size(); ++k) {
     const PlannedTask& t = r.tasks[k];
     const Piece& p = s.piece(t.piece);
@@ -177,11 +187,12 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
       motions += (motions.empty() ? "" : " ") + m.motion;
     }
     const CostVector& c = rep.costs[k];
-    out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° {:>7.3f}m {:>7.1f}s\n",
-                       k + 1, piece_label(p), to_string(t.role), t.direction.clock(),
-                       lab.theta_degrees + 0.0, lab.x + 0.0, lab.y + 0.0, motions,
-                       c[index_of(CostTerm::Rotation)], c[index_of(CostTerm::Translation)],
-                       c[index_of(CostTerm::Time)]);
+    out += fmt::format(
+        "{:>4}  {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° {:>7.3f}m "
+        "{:>7.1f}s\n",
+        k + 1, piece_label(p), to_string(t.role), t.direction.clock(), lab.theta_degrees + 0.0,
+        lab.x + 0.0, lab.y + 0.0, motions, c[index_of(CostTerm::Rotation)],
+        c[index_of(CostTerm::Translation)], c[index_of(CostTerm::Time)]);
   }
   out += "totals:";
   for (CostTerm t : kAllCostTerms) {
@@ -190,25 +201,29 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   out.back() = '\n';
   out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
   if (r.status == PlanStatus::Incomplete) {
-    out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound, r.upper_bound);
+    out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound,
+                       r.upper_bound);
   }
   out += "\n";
   if (greedy != nullptr) {
     if (greedy->status == PlanStatus::Feasible) {
       const double saving = greedy->objective - r.objective;
-      out += fmt::format("greedy (cheapest next task): {:.6f}; the optimum saves {:.6f} ({:.1f} %)\n",
-                         greedy->objective, saving,
-                         greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
+      out +=
+          fmt::format("greedy (cheapest next task): {:.6f}; the optimum saves {:.6f} ({:.1f} %)\n",
+                      greedy->objective, saving,
+                      greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
     } else {
-      out += fmt::format("greedy (cheapest next task) walks into a dead end after {} tasks from every "
-                         "first piece: the truss can no longer be completed\n",
-                         greedy->dead_end_after);
+      out += fmt::format(
+          "greedy (cheapest next task) walks into a dead end after {} tasks from every "
+          "first piece: the truss can no longer be completed\n",
+          greedy->dead_end_after);
     }
   }
-  out += fmt::format("search: {} states expanded, {} generated, {} alive states, {} stability analyses, "
-                     "{:.3f} s\n",
-                     r.stats.states_expanded, r.stats.states_generated, r.stats.alive_states,
-                     r.stats.stability_analyses, r.stats.seconds);
+  out += fmt::format(
+      "search: {} states expanded, {} generated, {} alive states, {} stability analyses, "
+      "{:.3f} s\n",
+      r.stats.states_expanded, r.stats.states_generated, r.stats.alive_states,
+      r.stats.stability_analyses, r.stats.seconds);
   return out;
 }
 

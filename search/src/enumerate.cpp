@@ -10,13 +10,15 @@ namespace trussplan {
 
 std::uint64_t EnumerationSummary::total_states() const {
   std::uint64_t n = 0;
-  for (const LayerCounts& c : layers) n += c.states;
+  for (const LayerCounts& c : layers)
+    n += c.states;
   return n;
 }
 
 std::uint64_t EnumerationSummary::total_edges() const {
   std::uint64_t n = 0;
-  for (const LayerCounts& c : layers) n += c.edges;
+  for (const LayerCounts& c : layers)
+    n += c.edges;
   return n;
 }
 
@@ -52,7 +54,8 @@ struct ForwardExpand {
 }  // namespace
 
 template <int W>
-EnumerationSummary enumerate_forward(const RuleTables<W>& rules, const EnumerationOptions& options) {
+EnumerationSummary enumerate_forward(const RuleTables<W>& rules,
+                                     const EnumerationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   EnumerationSummary summary;
   std::optional<Bits<W>> first;
@@ -68,8 +71,8 @@ EnumerationSummary enumerate_forward(const RuleTables<W>& rules, const Enumerati
     counts.states = current.size();
     if (counts.states == 0) break;
     const std::size_t held = current.memory_bytes() + next.memory_bytes();
-    summary.status =
-        expander.expand_layer("layer " + std::to_string(layer), current, next, counts, held, expand);
+    summary.status = expander.expand_layer("layer " + std::to_string(layer), current, next, counts,
+                                           held, expand);
     if (summary.status != RunStatus::Complete) break;
     summary.layers.push_back(counts);
     std::swap(current, next);
@@ -120,9 +123,10 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
   return result;
 }
 
-#define TRUSSPLAN_INSTANTIATE(W)                                                                   \
-  template Bits<W> first_piece_state<W>(const RuleTables<W>&, PieceId);                            \
-  template EnumerationSummary enumerate_forward<W>(const RuleTables<W>&, const EnumerationOptions&); \
+#define TRUSSPLAN_INSTANTIATE(W)                                               \
+  template Bits<W> first_piece_state<W>(const RuleTables<W>&, PieceId);        \
+  template EnumerationSummary enumerate_forward<W>(const RuleTables<W>&,       \
+                                                   const EnumerationOptions&); \
   template LayeredStates<W> enumerate_backward<W>(const RuleTables<W>&, const EnumerationOptions&);
 TRUSSPLAN_INSTANTIATE(1)
 TRUSSPLAN_INSTANTIATE(2)

@@ -16,18 +16,18 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string_view>
 #include <thread>
 #include <vector>
 
+#include "huge_page_allocator.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
-#include "huge_page_allocator.hpp"
 #include "trussplan/search/state_set.hpp"
 
 namespace trussplan::detail {
@@ -35,9 +35,11 @@ namespace trussplan::detail {
 /// Runs body(thread_index) on `threads` threads (the calling thread is thread 0).
 inline void run_on_threads(int threads, const std::function<void(int)>& body) {
   std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(body, t);
+  for (int t = 1; t < threads; ++t)
+    workers.emplace_back(body, t);
   body(0);
-  for (std::thread& w : workers) w.join();
+  for (std::thread& w : workers)
+    w.join();
 }
 
 /// A layer of states kept as the buckets phase 2 produced.
@@ -50,18 +52,21 @@ struct SegmentedLayer {
 
   std::size_t size() const {
     std::size_t n = 0;
-    for (const auto& s : segments) n += s.size();
+    for (const auto& s : segments)
+      n += s.size();
     return n;
   }
   std::size_t memory_bytes() const {
     std::size_t n = 0;
-    for (const auto& s : segments) n += s.capacity() * sizeof(Bits<W>);
+    for (const auto& s : segments)
+      n += s.capacity() * sizeof(Bits<W>);
     return n;
   }
   std::vector<Bits<W>> flatten() const {
     std::vector<Bits<W>> out;
     out.reserve(size());
-    for (const auto& s : segments) out.insert(out.end(), s.begin(), s.end());
+    for (const auto& s : segments)
+      out.insert(out.end(), s.begin(), s.end());
     return out;
   }
 };
@@ -109,14 +114,16 @@ class LayerExpander {
     std::vector<std::uint64_t> edges(static_cast<std::size_t>(threads_), 0);
     std::vector<std::uint64_t> transitions(static_cast<std::size_t>(threads_), 0);
     std::vector<std::atomic<std::size_t>> thread_bytes(static_cast<std::size_t>(threads_));
-    for (auto& b : thread_bytes) b = 0;
+    for (auto& b : thread_bytes)
+      b = 0;
     std::vector<std::size_t> thread_peak(static_cast<std::size_t>(threads_), 0);
     if (progress_ != nullptr) progress_->begin(label, n);
     const auto phase1_start = std::chrono::steady_clock::now();
 
     run_on_threads(threads_, [&](int t) {
       auto& mine = buckets_[static_cast<std::size_t>(t)];
-      for (auto& bucket : mine) bucket.clear();
+      for (auto& bucket : mine)
+        bucket.clear();
       std::uint64_t my_edges = 0;
       std::uint64_t my_transitions = 0;
       auto emit = [&](const State& successor, unsigned edge_count) {
@@ -127,14 +134,18 @@ class LayerExpander {
       while (stop.load(std::memory_order_relaxed) == static_cast<int>(RunStatus::Complete)) {
         const std::size_t c = next_chunk.fetch_add(1, std::memory_order_relaxed);
         if (c >= chunks.size()) break;
-        for (const State* state = chunks[c].begin; state != chunks[c].end; ++state) expand(*state, emit);
+        for (const State* state = chunks[c].begin; state != chunks[c].end; ++state)
+          expand(*state, emit);
 
         std::size_t bytes = 0;
-        for (const auto& bucket : mine) bytes += bucket.capacity() * sizeof(State);
+        for (const auto& bucket : mine)
+          bytes += bucket.capacity() * sizeof(State);
         thread_bytes[static_cast<std::size_t>(t)].store(bytes, std::memory_order_relaxed);
         std::size_t total = held_bytes + resident_bytes();
-        for (const auto& b : thread_bytes) total += b.load(std::memory_order_relaxed);
-        thread_peak[static_cast<std::size_t>(t)] = std::max(thread_peak[static_cast<std::size_t>(t)], total);
+        for (const auto& b : thread_bytes)
+          total += b.load(std::memory_order_relaxed);
+        thread_peak[static_cast<std::size_t>(t)] =
+            std::max(thread_peak[static_cast<std::size_t>(t)], total);
         RunStatus status = budget_.check_time();
         if (status == RunStatus::Complete && budget_.memory_exceeded(total)) {
           status = RunStatus::OutOfMemory;
@@ -146,7 +157,8 @@ class LayerExpander {
       transitions[static_cast<std::size_t>(t)] = my_transitions;
     });
     if (progress_ != nullptr) progress_->end();
-    for (std::size_t peak : thread_peak) peak_bytes_ = std::max(peak_bytes_, peak);
+    for (std::size_t peak : thread_peak)
+      peak_bytes_ = std::max(peak_bytes_, peak);
     const auto status = static_cast<RunStatus>(stop.load());
     if (status != RunStatus::Complete) return status;
     for (int t = 0; t < threads_; ++t) {
@@ -163,7 +175,8 @@ class LayerExpander {
         const std::size_t b = next_bucket.fetch_add(1, std::memory_order_relaxed);
         if (b >= kBuckets) break;
         std::size_t total = 0;
-        for (const auto& per_thread : buckets_) total += per_thread[b].size();
+        for (const auto& per_thread : buckets_)
+          total += per_thread[b].size();
         StateBuffer<W>& out = unique_[b];
         out.clear();
         seen.reset(total);
@@ -173,7 +186,8 @@ class LayerExpander {
         for (const auto& per_thread : buckets_) {
           const StateBuffer<W>& in = per_thread[b];
           const std::size_t m = in.size();
-          for (std::size_t k = 0; k < std::min(m, kAhead); ++k) seen.prefetch(in[k].hash());
+          for (std::size_t k = 0; k < std::min(m, kAhead); ++k)
+            seen.prefetch(in[k].hash());
           for (std::size_t k = 0; k < m; ++k) {
             if (k + kAhead < m) seen.prefetch(in[k + kAhead].hash());
             if (seen.insert(in[k])) out.push_back(in[k]);
@@ -182,7 +196,8 @@ class LayerExpander {
         if (sorted_output_) std::sort(out.begin(), out.end());
       }
     });
-    phase_seconds_[1] += std::chrono::duration<double>(std::chrono::steady_clock::now() - phase2_start).count();
+    phase_seconds_[1] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - phase2_start).count();
     // The buckets become the next layer; the next layer's old buffers are reused next time.
     next.segments.resize(kBuckets);
     next.segments.swap(unique_);
@@ -197,8 +212,10 @@ class LayerExpander {
   /// Bytes of the buffers this engine keeps between layers.
   std::size_t resident_bytes() const {
     std::size_t bytes = 0;
-    for (const auto& out : unique_) bytes += out.capacity() * sizeof(State);
-    for (const auto& d : dedup_) bytes += d.memory_bytes();
+    for (const auto& out : unique_)
+      bytes += out.capacity() * sizeof(State);
+    for (const auto& d : dedup_)
+      bytes += d.memory_bytes();
     return bytes;
   }
 

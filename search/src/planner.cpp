@@ -16,20 +16,28 @@ namespace trussplan {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Optimal: return "optimal";
-    case PlanStatus::Infeasible: return "infeasible";
-    case PlanStatus::Feasible: return "feasible";
-    case PlanStatus::DeadEnd: return "dead end";
-    case PlanStatus::Incomplete: return "incomplete";
+    case PlanStatus::Optimal:
+      return "optimal";
+    case PlanStatus::Infeasible:
+      return "infeasible";
+    case PlanStatus::Feasible:
+      return "feasible";
+    case PlanStatus::DeadEnd:
+      return "dead end";
+    case PlanStatus::Incomplete:
+      return "incomplete";
   }
   return "?";
 }
 
 const char* to_string(PlanMethod method) {
   switch (method) {
-    case PlanMethod::DynamicProgramming: return "dp";
-    case PlanMethod::AStar: return "astar";
-    case PlanMethod::Greedy: return "greedy";
+    case PlanMethod::DynamicProgramming:
+      return "dp";
+    case PlanMethod::AStar:
+      return "astar";
+    case PlanMethod::Greedy:
+      return "greedy";
   }
   return "?";
 }
@@ -50,9 +58,9 @@ std::vector<CostVector> task_cost_breakdown(const Structure& structure, const Co
     const double deflection = costs.stability(replay.present_struts(), fixed).cost();
     if (stability_analyses != nullptr) ++*stability_analyses;
     const PlannedTask& before = tasks[k - 1];
-    out[k] = costs.task_costs({structure.piece(before.piece).cell, before.direction},
-                              {structure.piece(t.piece).cell, t.direction}, added, inertia,
-                              deflection);
+    out[k] =
+        costs.task_costs({structure.piece(before.piece).cell, before.direction},
+                         {structure.piece(t.piece).cell, t.direction}, added, inertia, deflection);
   }
   return out;
 }
@@ -97,8 +105,9 @@ class TaskCostModel {
         motion_[p * poses_ + q] = weights_.combine(v);
         if (weights_.uses(CostTerm::Energy)) {
           // Energy is linear in the turntable inertia: E(I) = E(0) + I * (E(1) - E(0)).
-          per_inertia_[p * poses_ + q] = weights_.weights[index_of(CostTerm::Energy)] *
-                                         (costs_.motion_energy(a, b, 1.0) - costs_.motion_energy(a, b, 0.0));
+          per_inertia_[p * poses_ + q] =
+              weights_.weights[index_of(CostTerm::Energy)] *
+              (costs_.motion_energy(a, b, 1.0) - costs_.motion_energy(a, b, 0.0));
         }
       }
     }
@@ -106,7 +115,8 @@ class TaskCostModel {
     piece_struts_.assign(structure_.pieces().size() * strut_words_, 0);
     for (std::size_t k = 0; k < structure_.pieces().size(); ++k) {
       for (StrutId id : structure_.pieces()[k].struts) {
-        piece_struts_[k * strut_words_ + static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+        piece_struts_[k * strut_words_ + static_cast<std::size_t>(id) / 64] |= std::uint64_t{1}
+                                                                               << (id % 64);
       }
     }
     install_weight_ = weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(1);
@@ -119,7 +129,8 @@ class TaskCostModel {
   }
   int pose_of(int rule, int direction_slot) const {
     const TaskRule<W>& r = rules_.rule(rule);
-    return static_cast<int>(r.unit) * 6 + r.directions[static_cast<std::size_t>(direction_slot)].index();
+    return static_cast<int>(r.unit) * 6 +
+           r.directions[static_cast<std::size_t>(direction_slot)].index();
   }
   bool reachable(int pose) const { return reachable_[static_cast<std::size_t>(pose)] != 0; }
   /// Weighted motion from one pose to the next with the given structure turning on the table.
@@ -127,7 +138,9 @@ class TaskCostModel {
     const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
     return motion_[at] + inertia * per_inertia_[at];
   }
-  double raw_motion(int from, int to) const { return motion_[static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to)]; }
+  double raw_motion(int from, int to) const {
+    return motion_[static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to)];
+  }
 
   /// Struts installed in `s`, as a bit set over strut ids.
   std::vector<std::uint64_t> present(const State& s) const {
@@ -138,7 +151,8 @@ class TaskCostModel {
       const bool full = structure_.units()[u].kind == UnitKind::Octahedron &&
                         s.field6(rules_.layout().offset(static_cast<UnitId>(u))) == 63u;
       const auto& struts = full ? structure_.units()[u].struts : structure_.piece(p).struts;
-      for (StrutId id : struts) bits[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+      for (StrutId id : struts)
+        bits[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
     }
     return bits;
   }
@@ -196,7 +210,8 @@ class TaskCostModel {
   std::uint64_t analyses() const { return analyses_; }
   std::size_t memo_bytes() const {
     std::size_t n = inertia_.size();
-    for (const auto& [k, m] : stability_) n += m.size();
+    for (const auto& [k, m] : stability_)
+      n += m.size();
     return n * (sizeof(State) + sizeof(double) + 32);
   }
 
@@ -204,7 +219,8 @@ class TaskCostModel {
   PieceId installed_piece(const State& s, UnitId unit) const {
     const Unit& u = structure_.unit(unit);
     const int offset = rules_.layout().offset(unit);
-    if (u.kind != UnitKind::Octahedron) return s.test(offset) ? structure_.piece_of(unit, u.apex) : kNone;
+    if (u.kind != UnitKind::Octahedron)
+      return s.test(offset) ? structure_.piece_of(unit, u.apex) : kNone;
     const unsigned code = s.field6(offset);
     if (code == 0) return kNone;
     if (code == 63u) return structure_.piece_of(unit, Hour::from_index(0));
@@ -256,8 +272,9 @@ struct DpOutcome {
 };
 
 template <int W>
-DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g, TaskCostModel<W>& model,
-                         PieceId first, const Budget& budget, RunStatus& run_status) {
+DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
+                         TaskCostModel<W>& model, PieceId first, const Budget& budget,
+                         RunStatus& run_status) {
   using Id = typename AliveGraph<W>::Id;
   DpOutcome<W> out;
   if (!g.feasible()) return out;
@@ -297,7 +314,8 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g, Tas
         if (!(e.directions & (1u << d))) continue;
         const int q = model.pose_of(e.rule, d);
         if (!model.reachable(q)) continue;
-        const auto at = std::lower_bound(target_poses.begin(), target_poses.end(), q) - target_poses.begin();
+        const auto at =
+            std::lower_bound(target_poses.begin(), target_poses.end(), q) - target_poses.begin();
         const double rest = paid + value[e.target][static_cast<std::size_t>(at)];
         if (rest < kInfinity) candidates.push_back({q, rest, e.rule, d});
       }
@@ -318,7 +336,8 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g, Tas
     const double inertia = model.inertia(g.state(id));
     for (std::size_t k = 0; k < entry[id].size(); ++k) {
       double best = kInfinity;
-      for (const Candidate& c : candidates) best = std::min(best, model.motion(entry[id][k], c.pose, inertia) + c.rest);
+      for (const Candidate& c : candidates)
+        best = std::min(best, model.motion(entry[id][k], c.pose, inertia) + c.rest);
       value[id][k] = best;
       ++out.values;
     }
@@ -379,7 +398,8 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
   // The stability term depends on the first piece (the fixture): then one DP per first piece.
   std::vector<std::optional<PieceId>> runs;
   if (options.weights.uses(CostTerm::Stability) && !options.first_piece) {
-    for (PieceId p : first_pieces(rules, options)) runs.push_back(p);
+    for (PieceId p : first_pieces(rules, options))
+      runs.push_back(p);
   } else {
     runs.push_back(options.first_piece);
   }
@@ -391,7 +411,8 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
     RunStatus status = RunStatus::Complete;
     // Without stability the fixture never matters; with it, `first` is set.
     const PieceId fixture = first.value_or(kNone);
-    const DpOutcome<W> o = dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, status);
+    const DpOutcome<W> o =
+        dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, status);
     result.stats.states_expanded += o.values;
     if (status != RunStatus::Complete) {
       result.run_status = status;
@@ -430,10 +451,12 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
   FlatStateSet<W> can_finish;
   std::size_t total = 0;
-  for (const auto& layer : backward.layers) total += layer.size();
+  for (const auto& layer : backward.layers)
+    total += layer.size();
   can_finish.reset(total);
   for (const auto& layer : backward.layers) {
-    for (const State& s : layer) can_finish.insert(s);
+    for (const State& s : layer)
+      can_finish.insert(s);
   }
   const bool fixture_matters = options.weights.uses(CostTerm::Stability);
 
@@ -463,7 +486,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
         if (id < 0) continue;
         const Node& n = nodes[static_cast<std::size_t>(id)];
         std::size_t at = key_hash(n.state, n.pose, n.first) & (bigger.size() - 1);
-        while (bigger[at] >= 0) at = (at + 1) & (bigger.size() - 1);
+        while (bigger[at] >= 0)
+          at = (at + 1) & (bigger.size() - 1);
         bigger[at] = id;
       }
       slots.swap(bigger);
@@ -504,8 +528,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     }
     if ((++expansions & 1023) == 0) {
       const RunStatus status = options.budget.check_time();
-      const std::size_t bytes =
-          nodes.capacity() * sizeof(Node) + slots.size() * sizeof(std::int32_t) + model.memo_bytes();
+      const std::size_t bytes = nodes.capacity() * sizeof(Node) +
+                                slots.size() * sizeof(std::int32_t) + model.memo_bytes();
       if (status != RunStatus::Complete || options.budget.memory_exceeded(bytes)) {
         result.run_status = status != RunStatus::Complete ? status : RunStatus::OutOfMemory;
         result.lower_bound = f;
@@ -534,8 +558,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
         const int q = model.pose_of(rule_index, d);
         if (!model.reachable(q)) continue;
         const double child_g = g + paid + (first_task ? 0.0 : model.motion(pose, q, inertia));
-        const auto [child, inserted] =
-            find_or_add(next, q, child_first, Node{next, q, child_first, child_g, id, rule_index, d, false});
+        const auto [child, inserted] = find_or_add(
+            next, q, child_first, Node{next, q, child_first, child_g, id, rule_index, d, false});
         if (!inserted) {
           Node& old = nodes[static_cast<std::size_t>(child)];
           if (child_g >= old.g - 1e-12) continue;
@@ -566,13 +590,15 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     }
     return result;
   }
-  for (std::int32_t at = found; nodes[static_cast<std::size_t>(at)].parent >= 0; at = nodes[static_cast<std::size_t>(at)].parent) {
+  for (std::int32_t at = found; nodes[static_cast<std::size_t>(at)].parent >= 0;
+       at = nodes[static_cast<std::size_t>(at)].parent) {
     const Node& n = nodes[static_cast<std::size_t>(at)];
     result.tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
   }
   std::reverse(result.tasks.begin(), result.tasks.end());
   result.status = PlanStatus::Optimal;
-  result.objective = result.lower_bound = result.upper_bound = nodes[static_cast<std::size_t>(found)].g;
+  result.objective = result.lower_bound = result.upper_bound =
+      nodes[static_cast<std::size_t>(found)].g;
   return result;
 }
 
@@ -590,7 +616,8 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
   TaskCostModel<W> model(rules, costs, options.weights);
   FlatStateSet<W> can_finish;
   for (const auto& layer : backward.layers) {
-    for (const State& s : layer) can_finish.insert(s);
+    for (const State& s : layer)
+      can_finish.insert(s);
   }
   double best = kInfinity;
   int longest = -1;
@@ -667,16 +694,22 @@ PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& bac
   const auto start = std::chrono::steady_clock::now();
   PlanResult result;
   switch (options.method) {
-    case PlanMethod::DynamicProgramming: result = plan_dp(rules, backward, costs, options); break;
-    case PlanMethod::AStar: result = plan_astar(rules, backward, costs, options); break;
-    case PlanMethod::Greedy: result = plan_greedy(rules, backward, costs, options); break;
+    case PlanMethod::DynamicProgramming:
+      result = plan_dp(rules, backward, costs, options);
+      break;
+    case PlanMethod::AStar:
+      result = plan_astar(rules, backward, costs, options);
+      break;
+    case PlanMethod::Greedy:
+      result = plan_greedy(rules, backward, costs, options);
+      break;
   }
   result.stats.seconds = seconds_since(start);
   return result;
 }
 
-#define TRUSSPLAN_INSTANTIATE(W)                                                               \
-  template PlanResult plan_assembly<W>(const RuleTables<W>&, const LayeredStates<W>&,          \
+#define TRUSSPLAN_INSTANTIATE(W)                                                      \
+  template PlanResult plan_assembly<W>(const RuleTables<W>&, const LayeredStates<W>&, \
                                        const CostEvaluator&, const PlanOptions&);
 TRUSSPLAN_INSTANTIATE(1)
 TRUSSPLAN_INSTANTIATE(2)

@@ -6,7 +6,9 @@
 namespace trussplan {
 
 AssemblyReplay::AssemblyReplay(const Structure& structure)
-    : s_(&structure), status_(structure.units().size(), '\0'), total_tasks_(structure.task_count()) {}
+    : s_(&structure),
+      status_(structure.units().size(), '\0'),
+      total_tasks_(structure.task_count()) {}
 
 bool AssemblyReplay::holds_face(UnitId o, Hour hour) const {
   const char st = status_[static_cast<std::size_t>(o)];
@@ -29,7 +31,8 @@ int AssemblyReplay::tetrahedra_installed_around(const Unit& o, Hour apex) const 
   int n = 0;
   for (int dh : {-2, 0, 2}) {
     const UnitId t = s_->unit_at(o.cell + clock_offset(apex.plus(dh)));
-    if (t != kNone && s_->unit(t).is_tetrahedron() && status_[static_cast<std::size_t>(t)] != 0) ++n;
+    if (t != kNone && s_->unit(t).is_tetrahedron() && status_[static_cast<std::size_t>(t)] != 0)
+      ++n;
   }
   return n;
 }
@@ -47,8 +50,9 @@ UnitId AssemblyReplay::first_obstacle(Cell c, Hour d) const {
 std::string AssemblyReplay::clearance_problem(Cell c, Hour d) const {
   const UnitId obstacle = first_obstacle(c, d);
   if (obstacle == kNone) return "";
-  return "clearance: " + unit_label(s_->unit(obstacle)) + " lies on the robot's side when approaching " +
-         to_string(c) + " from hour " + to_string(d);
+  return "clearance: " + unit_label(s_->unit(obstacle)) +
+         " lies on the robot's side when approaching " + to_string(c) + " from hour " +
+         to_string(d);
 }
 
 AssemblyReplay::Verdict AssemblyReplay::check(PieceId piece, bool explain) const {
@@ -66,12 +70,13 @@ AssemblyReplay::Verdict AssemblyReplay::check(PieceId piece, bool explain) const
     v.role = TaskRole::Tetrahedron;
     if (st != 0) return fail([&] { return piece_label(p) + " is already installed"; });
     if (!empty() && !tetrahedron_attached(u)) {
-      return fail([&] { return "attachment: no installed piece holds a face of " + piece_label(p); });
+      return fail(
+          [&] { return "attachment: no installed piece holds a face of " + piece_label(p); });
     }
     allowed.assign(kAllHours.begin(), kAllHours.end());
   } else if (p.kind == PieceKind::PeripheralPentahedron || st == 0) {
     v.role = p.kind == PieceKind::PeripheralPentahedron ? TaskRole::PeripheralPentahedron
-                                                       : TaskRole::FirstHalf;
+                                                        : TaskRole::FirstHalf;
     if (st != 0) return fail([&] { return piece_label(p) + " is already installed"; });
     if (!empty() && tetrahedra_installed_around(u, p.apex) < 2) {
       return fail([&] {
@@ -104,13 +109,15 @@ AssemblyReplay::Verdict AssemblyReplay::check(PieceId piece, bool explain) const
 std::string AssemblyReplay::problem_with(PieceId piece, Hour direction) const {
   const Verdict v = check(piece, true);
   if (!v.feasible()) return v.problem;
-  if (std::find(v.directions.begin(), v.directions.end(), direction) != v.directions.end()) return "";
+  if (std::find(v.directions.begin(), v.directions.end(), direction) != v.directions.end())
+    return "";
   const Piece& p = s_->piece(piece);
   if (!p.is_tetrahedron()) {
     const Hour required = v.role == TaskRole::SecondHalf ? p.apex : p.apex.opposite();
     if (direction != required) {
       return "approach direction: " + piece_label(p) + " as " + to_string(v.role) +
-             " must be approached from hour " + to_string(required) + ", not " + to_string(direction);
+             " must be approached from hour " + to_string(required) + ", not " +
+             to_string(direction);
     }
   }
   return clearance_problem(p.cell, direction);

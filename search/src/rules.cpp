@@ -4,10 +4,14 @@ namespace trussplan {
 
 const char* to_string(TaskRole role) {
   switch (role) {
-    case TaskRole::Tetrahedron: return "tetrahedron";
-    case TaskRole::PeripheralPentahedron: return "peripheral pentahedron";
-    case TaskRole::FirstHalf: return "first half";
-    case TaskRole::SecondHalf: return "second half";
+    case TaskRole::Tetrahedron:
+      return "tetrahedron";
+    case TaskRole::PeripheralPentahedron:
+      return "peripheral pentahedron";
+    case TaskRole::FirstHalf:
+      return "first half";
+    case TaskRole::SecondHalf:
+      return "second half";
   }
   return "?";
 }
@@ -35,7 +39,8 @@ template <int W>
 Bits<W> unit_bits(const Structure& s, const StateLayout& layout, UnitId unit) {
   Bits<W> b;
   const int width = s.unit(unit).kind == UnitKind::Octahedron ? 6 : 1;
-  for (int k = 0; k < width; ++k) b.set(layout.offset(unit) + k);
+  for (int k = 0; k < width; ++k)
+    b.set(layout.offset(unit) + k);
   return b;
 }
 
@@ -185,7 +190,8 @@ void RuleTables<W>::build_kernel() {
       kernel_adds_[k] = rule.adds.w[0];
       b.unit_mask[lane] = rule.unit_mask.w[0];
       b.attach[lane] = rule.attach_any.w[0];
-      for (int d = 0; d < 6; ++d) b.blocked[d][lane] = rule.blocked[static_cast<std::size_t>(d)].w[0];
+      for (int d = 0; d < 6; ++d)
+        b.blocked[d][lane] = rule.blocked[static_cast<std::size_t>(d)].w[0];
     }
     const std::size_t first_pentahedron_lane = tetrahedron_blocks_.size() * kLanes;
     for (std::size_t k = 0; k < pentahedron_blocks_.size() * kLanes; ++k) {
@@ -235,7 +241,8 @@ std::string RuleTables<W>::describe(const State& s) const {
       if (code == 63u) {
         add("O" + to_string(unit.cell));
       } else if (code != 0u) {
-        add(piece_label(structure_->piece(rules_[static_cast<std::size_t>(u.first_rule + apex_slot_of_half(code))].piece)));
+        add(piece_label(structure_->piece(
+            rules_[static_cast<std::size_t>(u.first_rule + apex_slot_of_half(code))].piece)));
       }
     } else if (s.test(u.offset)) {
       add(unit_label(unit));

@@ -15,7 +15,8 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
   for (int k = 0; k <= tasks; ++k) {
     const auto& layer = backward.layers[static_cast<std::size_t>(k)];
     can_finish[static_cast<std::size_t>(k)].reset(layer.size());
-    for (const State& s : layer) can_finish[static_cast<std::size_t>(k)].insert(s);
+    for (const State& s : layer)
+      can_finish[static_cast<std::size_t>(k)].insert(s);
     total += layer.size();
   }
   g.layer_begin_.push_back(0);
@@ -45,7 +46,8 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
     }
   }
   // layer_begin_ ends with one past the last layer's end.
-  while (g.layer_begin_.size() > static_cast<std::size_t>(tasks) + 2) g.layer_begin_.pop_back();
+  while (g.layer_begin_.size() > static_cast<std::size_t>(tasks) + 2)
+    g.layer_begin_.pop_back();
   g.goal_ = g.registry_.find(rules.complete_state());
   // Under a first-piece restriction that leads nowhere, not even the empty state is alive.
   if (g.goal_ == kAbsent) return no_states();
@@ -69,7 +71,8 @@ int AliveGraph<W>::layer_of(Id id) const {
 template <int W>
 std::uint64_t AliveGraph<W>::edge_count() const {
   std::uint64_t n = 0;
-  for (const Edge& e : edges_) n += static_cast<std::uint64_t>(std::popcount(e.directions));
+  for (const Edge& e : edges_)
+    n += static_cast<std::uint64_t>(std::popcount(e.directions));
   return n;
 }
 
@@ -80,7 +83,8 @@ boost::multiprecision::cpp_int AliveGraph<W>::count_sequences() const {
   std::vector<cpp_int> paths(size());
   paths[source()] = 1;
   for (Id id = 0; id < size(); ++id) {
-    for (const Edge& e : out_edges(id)) paths[e.target] += paths[id];
+    for (const Edge& e : out_edges(id))
+      paths[e.target] += paths[id];
   }
   return paths[goal_];
 }

@@ -47,9 +47,12 @@ enum class CellRole : std::uint8_t { TopNode, BottomNode, Octahedral };
 
 constexpr CellRole role_of(Cell c) {
   switch (floor_mod(c.i, 3)) {
-    case 0: return CellRole::TopNode;
-    case 2: return CellRole::BottomNode;
-    default: return CellRole::Octahedral;
+    case 0:
+      return CellRole::TopNode;
+    case 2:
+      return CellRole::BottomNode;
+    default:
+      return CellRole::Octahedral;
   }
 }
 
@@ -65,7 +68,9 @@ class Hour {
   static constexpr Hour from_index(int index) { return Hour(floor_mod(index, 6)); }
   /// From a clock value; any even integer is reduced modulo 12 (0 and 12 are the same hour).
   static constexpr Hour from_clock(int clock) { return Hour(floor_mod(clock / 2, 6)); }
-  static constexpr bool is_clock_value(int clock) { return clock >= 1 && clock <= 12 && clock % 2 == 0; }
+  static constexpr bool is_clock_value(int clock) {
+    return clock >= 1 && clock <= 12 && clock % 2 == 0;
+  }
 
   constexpr int index() const { return index_; }
   constexpr int clock() const { return index_ == 0 ? 12 : 2 * index_; }
@@ -92,7 +97,9 @@ constexpr std::array<Hour, 6> kAllHours = {Hour::from_index(0), Hour::from_index
 /// CLOCK[h]: the cell offset of the octahedron node (and direction) at hour h, by hour index.
 constexpr std::array<Cell, 6> kClockOffsets = {Cell{2, 0},  Cell{1, 1},   Cell{-1, 1},
                                                Cell{-2, 0}, Cell{-1, -1}, Cell{1, -1}};
-constexpr Cell clock_offset(Hour h) { return kClockOffsets[static_cast<std::size_t>(h.index())]; }
+constexpr Cell clock_offset(Hour h) {
+  return kClockOffsets[static_cast<std::size_t>(h.index())];
+}
 
 /// Cell offsets between nodes of the same layer that are one strut apart.
 constexpr std::array<Cell, 6> kSameLayerStrutOffsets = {Cell{0, 2},  Cell{0, -2}, Cell{3, 1},
@@ -116,8 +123,8 @@ struct LatticeGeometry {
 template <>
 struct std::hash<trussplan::Cell> {
   std::size_t operator()(const trussplan::Cell& c) const noexcept {
-    return std::hash<std::uint64_t>{}((static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.i))
-                                       << 32) |
-                                      static_cast<std::uint32_t>(c.j));
+    return std::hash<std::uint64_t>{}(
+        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.i)) << 32) |
+        static_cast<std::uint32_t>(c.j));
   }
 };

@@ -140,8 +140,8 @@ class Structure {
   /// True when the struts are exactly the lattice struts between the nodes (no explicit subset).
   bool has_all_lattice_struts() const { return all_lattice_struts_; }
 
-  NodeId node_at(Cell c) const;                   // kNone when absent
-  UnitId unit_at(Cell c) const;                   // kNone when absent
+  NodeId node_at(Cell c) const;                     // kNone when absent
+  UnitId unit_at(Cell c) const;                     // kNone when absent
   StrutId strut_between(NodeId a, NodeId b) const;  // kNone when absent
   /// The piece of `unit` with apex `apex` (tetrahedra: apex ignored); kNone when absent.
   PieceId piece_of(UnitId unit, Hour apex = {}) const;
@@ -190,7 +190,7 @@ class Structure {
   std::unordered_map<Cell, NodeId> node_by_cell_;
   std::unordered_map<Cell, UnitId> unit_by_cell_;
   std::unordered_map<std::uint64_t, StrutId> strut_by_nodes_;
-  std::vector<std::array<UnitId, 6>> tetrahedron_by_hour_;  // per unit
+  std::vector<std::array<UnitId, 6>> tetrahedron_by_hour_;   // per unit
   std::vector<std::vector<FaceNeighbour>> face_neighbours_;  // per unit
   std::vector<std::array<PieceId, 6>> pieces_by_unit_;       // per unit, by apex hour index
 };

@@ -15,8 +15,8 @@ struct StateEdgeProperty {
   std::size_t alive_edge = 0;  // position in AliveGraph's edge order
 };
 
-using StateCsrGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property,
-                                                         StateEdgeProperty>;
+using StateCsrGraph =
+    boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, StateEdgeProperty>;
 
 template <int W>
 StateCsrGraph to_boost_graph(const AliveGraph<W>& g) {

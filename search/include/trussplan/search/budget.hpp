@@ -24,7 +24,9 @@ struct Budget {
 
   /// Complete while time remains and no interruption was asked for.
   RunStatus check_time() const;
-  bool memory_exceeded(std::size_t bytes) const { return max_memory_bytes != 0 && bytes > max_memory_bytes; }
+  bool memory_exceeded(std::size_t bytes) const {
+    return max_memory_bytes != 0 && bytes > max_memory_bytes;
+  }
 };
 
 /// A default memory budget: 60% of physical memory, so that the engine stops with a message

@@ -41,13 +41,15 @@ namespace trussplan {
 template <int W>
 class RemainingCostBound {
  public:
-  RemainingCostBound(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights)
+  RemainingCostBound(const RuleTables<W>& rules, const CostEvaluator& costs,
+                     const CostWeights& weights)
       : rules_(rules), costs_(costs), weights_(weights) {
     const Structure& s = rules.structure();
     units_ = s.units().size();
     poses_ = units_ * 6;
     for (int h0 = 0; h0 < 6; ++h0) {
-      for (unsigned mask = 0; mask < 64; ++mask) rotation_table_[h0][mask] = circle_walk(h0, mask);
+      for (unsigned mask = 0; mask < 64; ++mask)
+        rotation_table_[h0][mask] = circle_walk(h0, mask);
     }
     translation_.assign(poses_ * poses_, 0.0);
     time_.assign(poses_ * poses_, 0.0);
@@ -77,8 +79,8 @@ class RemainingCostBound {
     double translation = 0.0;
     double time = 0.0;
     double energy = 0.0;
-    const bool need_motion = weights_.uses(CostTerm::Translation) || weights_.uses(CostTerm::Time) ||
-                             weights_.uses(CostTerm::Energy);
+    const bool need_motion = weights_.uses(CostTerm::Translation) ||
+                             weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -131,7 +133,8 @@ class RemainingCostBound {
     for (int a = 0; a < 6; ++a) {
       for (int b = 0; a + b < 6; ++b) {
         unsigned covered = 0;
-        for (int k = -a; k <= b; ++k) covered |= 1u << ((h0 + k + 6) % 6);
+        for (int k = -a; k <= b; ++k)
+          covered |= 1u << ((h0 + k + 6) % 6);
         if ((covered & mask) != mask) continue;
         best = std::min(best, 60.0 * std::min(2 * a + b, a + 2 * b));
       }

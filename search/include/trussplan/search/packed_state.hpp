@@ -27,54 +27,65 @@ struct Bits {
 
   constexpr bool any() const {
     std::uint64_t acc = 0;
-    for (int k = 0; k < W; ++k) acc |= w[k];
+    for (int k = 0; k < W; ++k)
+      acc |= w[k];
     return acc != 0;
   }
   constexpr bool none() const { return !any(); }
   constexpr bool intersects(const Bits& o) const {
     std::uint64_t acc = 0;
-    for (int k = 0; k < W; ++k) acc |= w[k] & o.w[k];
+    for (int k = 0; k < W; ++k)
+      acc |= w[k] & o.w[k];
     return acc != 0;
   }
   constexpr int count() const {
     int n = 0;
-    for (int k = 0; k < W; ++k) n += std::popcount(w[k]);
+    for (int k = 0; k < W; ++k)
+      n += std::popcount(w[k]);
     return n;
   }
   constexpr int count_common(const Bits& o) const {
     int n = 0;
-    for (int k = 0; k < W; ++k) n += std::popcount(w[k] & o.w[k]);
+    for (int k = 0; k < W; ++k)
+      n += std::popcount(w[k] & o.w[k]);
     return n;
   }
   constexpr bool test(int bit) const { return (w[bit >> 6] >> (bit & 63)) & 1u; }
   constexpr void set(int bit) { w[bit >> 6] |= std::uint64_t{1} << (bit & 63); }
   constexpr void reset(int bit) { w[bit >> 6] &= ~(std::uint64_t{1} << (bit & 63)); }
   /// Six bits starting at `bit` (never straddling a word: the layout aligns them).
-  constexpr unsigned field6(int bit) const { return static_cast<unsigned>((w[bit >> 6] >> (bit & 63)) & 63u); }
+  constexpr unsigned field6(int bit) const {
+    return static_cast<unsigned>((w[bit >> 6] >> (bit & 63)) & 63u);
+  }
 
   constexpr Bits operator&(const Bits& o) const {
     Bits r;
-    for (int k = 0; k < W; ++k) r.w[k] = w[k] & o.w[k];
+    for (int k = 0; k < W; ++k)
+      r.w[k] = w[k] & o.w[k];
     return r;
   }
   constexpr Bits operator|(const Bits& o) const {
     Bits r;
-    for (int k = 0; k < W; ++k) r.w[k] = w[k] | o.w[k];
+    for (int k = 0; k < W; ++k)
+      r.w[k] = w[k] | o.w[k];
     return r;
   }
   constexpr Bits operator^(const Bits& o) const {
     Bits r;
-    for (int k = 0; k < W; ++k) r.w[k] = w[k] ^ o.w[k];
+    for (int k = 0; k < W; ++k)
+      r.w[k] = w[k] ^ o.w[k];
     return r;
   }
   constexpr Bits& operator|=(const Bits& o) {
-    for (int k = 0; k < W; ++k) w[k] |= o.w[k];
+    for (int k = 0; k < W; ++k)
+      w[k] |= o.w[k];
     return *this;
   }
   // Written out: the defaulted comparison of std::array compiles to a memcmp call.
   friend constexpr bool operator==(const Bits& a, const Bits& b) {
     std::uint64_t diff = 0;
-    for (int k = 0; k < W; ++k) diff |= a.w[k] ^ b.w[k];
+    for (int k = 0; k < W; ++k)
+      diff |= a.w[k] ^ b.w[k];
     return diff == 0;
   }
   /// An arbitrary total order (word-wise), for sorting and determinism.

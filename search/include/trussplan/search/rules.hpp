@@ -58,7 +58,8 @@ constexpr unsigned half_face_code(Hour apex) {
 inline constexpr std::array<std::int8_t, 64> kApexSlotOfHalfCode = [] {
   std::array<std::int8_t, 64> table{};
   table.fill(-1);
-  for (int k = 0; k < 6; ++k) table[half_face_code(Hour::from_index(k))] = static_cast<std::int8_t>(k);
+  for (int k = 0; k < 6; ++k)
+    table[half_face_code(Hour::from_index(k))] = static_cast<std::int8_t>(k);
   return table;
 }();
 
@@ -121,7 +122,8 @@ class RuleTables {
           const unsigned code = s.field6(u.offset);
           if (code == 63u) continue;
           if (code == 0u) {
-            for (int k = 0; k < 6; ++k) try_rule(s, u.first_rule + k, f);
+            for (int k = 0; k < 6; ++k)
+              try_rule(s, u.first_rule + k, f);
           } else {
             try_rule(s, u.first_rule + 6 + second_half_slot(code), f);
           }
@@ -149,7 +151,8 @@ class RuleTables {
         const unsigned code = s.field6(u.offset);
         if (code == 0u) continue;
         if (code == 63u) {
-          for (int k = 0; k < 6; ++k) try_removal(s, u.first_rule + 6 + k, f);
+          for (int k = 0; k < 6; ++k)
+            try_removal(s, u.first_rule + 6 + k, f);
         } else {
           try_removal(s, u.first_rule + apex_slot_of_half(code), f);
         }
@@ -202,7 +205,8 @@ class RuleTables {
     return _mm512_test_epi64_mask(reinterpret_cast<__m512i>(v), reinterpret_cast<__m512i>(v));
 #else
     unsigned mask = 0;
-    for (int k = 0; k < kLanes; ++k) mask |= static_cast<unsigned>(v[k] != 0) << k;
+    for (int k = 0; k < kLanes; ++k)
+      mask |= static_cast<unsigned>(v[k] != 0) << k;
     return mask;
 #endif
   }
@@ -217,7 +221,8 @@ class RuleTables {
     const Lanes own = s & b.unit_mask;
     const Lanes ok = (kRemoval ? own != 0 : own == 0) & ((s & b.attach) != 0);
     Lanes dirs = zero;
-    for (int d = 0; d < 6; ++d) dirs |= ((s & b.blocked[d]) == 0) & (one << d);
+    for (int d = 0; d < 6; ++d)
+      dirs |= ((s & b.blocked[d]) == 0) & (one << d);
     return dirs & ok;
   }
   template <bool kRemoval>
@@ -310,7 +315,8 @@ unsigned RuleTables<W>::attached_feasible_directions(const State& s, const TaskR
     case TaskRole::FirstHalf:
       if (s.count_common(r.support) < 2) return 0;
       break;
-    case TaskRole::SecondHalf: break;
+    case TaskRole::SecondHalf:
+      break;
   }
   unsigned dirs = 0;
   for (int d = 0; d < r.direction_count; ++d) {

@@ -109,7 +109,8 @@ class StateRegistry {
 
   /// The id of `s`, adding it when new.
   Id intern(const State& s) {
-    if ((states_.size() + 1) * 2 > table_.size()) rehash(std::max<std::size_t>(16, table_.size() * 2));
+    if ((states_.size() + 1) * 2 > table_.size())
+      rehash(std::max<std::size_t>(16, table_.size() * 2));
     std::size_t at = static_cast<std::size_t>(s.hash()) & (table_.size() - 1);
     while (true) {
       const Id id = table_[at];
@@ -145,7 +146,8 @@ class StateRegistry {
     table_.assign(slots, kAbsent);
     for (std::size_t id = 0; id < states_.size(); ++id) {
       std::size_t at = static_cast<std::size_t>(states_[id].hash()) & (slots - 1);
-      while (table_[at] != kAbsent) at = (at + 1) & (slots - 1);
+      while (table_[at] != kAbsent)
+        at = (at + 1) & (slots - 1);
       table_[at] = static_cast<Id>(id);
     }
   }
