@@ -244,6 +244,21 @@ class TaskCostModel {
   std::uint64_t analyses_ = 0;
 };
 
+/// Every state of the backward enumeration, as one set: the states that can still be completed.
+template <int W>
+FlatStateSet<W> completable_states(const LayeredStates<W>& backward) {
+  FlatStateSet<W> set;
+  std::size_t total = 0;
+  for (const auto& layer : backward.layers)
+    total += layer.size();
+  set.reset(total);
+  for (const auto& layer : backward.layers) {
+    for (const Bits<W>& s : layer)
+      set.insert(s);
+  }
+  return set;
+}
+
 /// The first pieces a plan may start with.
 template <int W>
 std::vector<PieceId> first_pieces(const RuleTables<W>& rules, const PlanOptions& options) {
@@ -449,15 +464,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   result.method = "astar";
   TaskCostModel<W> model(rules, costs, options.weights);
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
-  FlatStateSet<W> can_finish;
-  std::size_t total = 0;
-  for (const auto& layer : backward.layers)
-    total += layer.size();
-  can_finish.reset(total);
-  for (const auto& layer : backward.layers) {
-    for (const State& s : layer)
-      can_finish.insert(s);
-  }
+  const FlatStateSet<W> can_finish = completable_states(backward);
   const bool fixture_matters = options.weights.uses(CostTerm::Stability);
 
   struct Node {
@@ -614,11 +621,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
   result.method = "greedy";
   result.status = PlanStatus::DeadEnd;
   TaskCostModel<W> model(rules, costs, options.weights);
-  FlatStateSet<W> can_finish;
-  for (const auto& layer : backward.layers) {
-    for (const State& s : layer)
-      can_finish.insert(s);
-  }
+  const FlatStateSet<W> can_finish = completable_states(backward);
   double best = kInfinity;
   int longest = -1;
   for (PieceId first : first_pieces(rules, options)) {
