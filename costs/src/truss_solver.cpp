@@ -1,13 +1,9 @@
 #include "truss_solver.hpp"
 
-#include <cholmod.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <limits>
-#include <new>
 #include <stdexcept>
+#include <string>
 
 namespace trussplan::detail {
 namespace {
@@ -18,69 +14,60 @@ constexpr std::array<std::array<int, 2>, 6> kUpperBlock = {
 
 enum NodeState : std::uint8_t { kUntouched = 0, kFree = 1, kFixed = 2 };
 
+/// Sets up a cholmod_common for this solver's calls.
+void start_common(cholmod_common& common, int ordering) {
+  cholmod_start(&common);
+  common.print = 0;  // a mechanism is an expected outcome, not something to print
+  common.error_handler = nullptr;
+  // The matrices are small (3 DOF per node): simplicial LDL' has the least overhead per call
+  // (supernodal was three times slower on the 102-strut truss with the reference BLAS).
+  common.supernodal = CHOLMOD_SIMPLICIAL;
+  common.final_ll = false;
+  common.nmethods = 1;
+  common.method[0].ordering = ordering;
+  common.postorder = ordering != CHOLMOD_NATURAL;
+}
+
 }  // namespace
 
-/// Everything one call mutates. Built from the solver's pattern on first use in a thread that
-/// finds the pool empty, then recycled.
+/// Everything one call mutates, sized for the whole truss once and then recycled.
 struct TrussSolver::Workspace {
   cholmod_common common{};
-  cholmod_sparse* matrix = nullptr;
-  cholmod_factor* factor = nullptr;
-  cholmod_dense* load = nullptr;
-  cholmod_dense* displacement = nullptr;
-  cholmod_dense* solve_y = nullptr;  // cholmod_solve2's reusable scratch
+  cholmod_dense* displacement = nullptr;  // cholmod_solve2's reusable output and scratch
+  cholmod_dense* solve_y = nullptr;
   cholmod_dense* solve_e = nullptr;
   std::vector<std::uint8_t> node_state;
   std::vector<std::uint8_t> strut_seen;
+  std::vector<int> local_of_position;  // per position of the whole pattern, the free DOF's index
+  std::vector<int> local_entry;        // per entry of the whole pattern, its index in the state's
+  std::vector<int> column_starts;      // the state's matrix: upper triangle, compressed columns
+  std::vector<int> rows;
+  std::vector<double> values;
+  std::vector<int> diagonal_entry;
+  std::vector<double> load;
 
   explicit Workspace(const TrussSolver& solver) {
-    cholmod_start(&common);
-    common.print = 0;  // a mechanism is an expected outcome, not something to print
-    common.error_handler = nullptr;
-    // The matrices are small (3 DOF per node) and the factor is refactorised hundreds of
-    // thousands of times: simplicial LDL' has the least overhead per call (supernodal was three
-    // times slower on the 102-strut truss with the reference BLAS).
-    common.supernodal = CHOLMOD_SIMPLICIAL;
-    common.final_ll = false;
-    // The solver's pattern is already in fill-reducing order (see the constructor).
-    common.nmethods = 1;
-    common.method[0].ordering = CHOLMOD_NATURAL;
-    common.postorder = false;
-
+    start_common(common, CHOLMOD_NATURAL);  // the matrices come in fill-reducing order
     const auto n = static_cast<std::size_t>(solver.dof_count_);
     const std::size_t nnz = solver.row_indices_.size();
-    matrix = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/true, /*packed=*/true, /*stype=*/1,
-                                     CHOLMOD_REAL, &common);
-    load = cholmod_zeros(n, 1, CHOLMOD_REAL, &common);
-    if (matrix == nullptr || load == nullptr) {
-      destroy();
-      throw std::bad_alloc();
-    }
-    std::copy(solver.column_starts_.begin(), solver.column_starts_.end(),
-              static_cast<int*>(matrix->p));
-    std::copy(solver.row_indices_.begin(), solver.row_indices_.end(), static_cast<int*>(matrix->i));
-    std::fill_n(static_cast<double*>(matrix->x), nnz, 0.0);
-    factor = cholmod_analyze(matrix, &common);
-    if (factor == nullptr || factor->ordering != CHOLMOD_NATURAL) {
-      destroy();
-      throw std::runtime_error("CHOLMOD could not analyse the truss stiffness pattern");
-    }
     node_state.assign(static_cast<std::size_t>(solver.node_count_), kUntouched);
     strut_seen.assign(solver.struts_.size(), 0);
+    local_of_position.assign(n, -1);
+    local_entry.assign(nnz, -1);
+    column_starts.assign(n + 1, 0);
+    rows.assign(nnz, 0);
+    values.assign(nnz, 0.0);
+    diagonal_entry.assign(n, 0);
+    load.assign(n, 0.0);
   }
-  ~Workspace() { destroy(); }
-  Workspace(const Workspace&) = delete;
-  Workspace& operator=(const Workspace&) = delete;
-
-  void destroy() {
+  ~Workspace() {
     cholmod_free_dense(&solve_e, &common);
     cholmod_free_dense(&solve_y, &common);
     cholmod_free_dense(&displacement, &common);
-    cholmod_free_dense(&load, &common);
-    cholmod_free_factor(&factor, &common);
-    cholmod_free_sparse(&matrix, &common);
     cholmod_finish(&common);
   }
+  Workspace(const Workspace&) = delete;
+  Workspace& operator=(const Workspace&) = delete;
 };
 
 TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
@@ -106,9 +93,7 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     }
   }
 
-  // Order the DOFs once, with AMD and a postorder, then store the matrix already permuted and let
-  // every workspace factorise it in natural order: CHOLMOD would otherwise build the permuted
-  // copy A(p,p) (two transposes and their allocations) on every factorisation.
+  // Order the DOFs once, with AMD and a postorder, and store the pattern in that order.
   dof_position_.resize(static_cast<std::size_t>(dof_count_));
   for (int dof = 0; dof < dof_count_; ++dof) {
     dof_position_[dof] = dof;
@@ -116,19 +101,25 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
   build_pattern(entries);
   {
     cholmod_common common;
-    cholmod_start(&common);
-    common.print = 0;
-    common.supernodal = CHOLMOD_SIMPLICIAL;
-    common.nmethods = 1;
-    common.method[0].ordering = CHOLMOD_AMD;
-    common.postorder = true;
-    cholmod_sparse pattern = pattern_view(nullptr);
+    start_common(common, CHOLMOD_AMD);
+    cholmod_sparse pattern{};
+    pattern.nrow = pattern.ncol = static_cast<std::size_t>(dof_count_);
+    pattern.nzmax = row_indices_.size();
+    pattern.p = column_starts_.data();
+    pattern.i = row_indices_.data();
+    pattern.stype = 1;
+    pattern.itype = CHOLMOD_INT;
+    pattern.xtype = CHOLMOD_PATTERN;
+    pattern.dtype = CHOLMOD_DOUBLE;
+    pattern.sorted = true;
+    pattern.packed = true;
     cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
     if (symbolic == nullptr) {
       cholmod_finish(&common);
       throw std::runtime_error("CHOLMOD could not order the truss stiffness pattern");
     }
     const auto* permutation = static_cast<const int*>(symbolic->Perm);
+    dof_at_position_.assign(permutation, permutation + dof_count_);
     for (int k = 0; k < dof_count_; ++k) {
       dof_position_[permutation[k]] = k;
     }
@@ -145,23 +136,12 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     const auto end = row_indices_.begin() + column_starts_[column + 1];
     return static_cast<int>(std::lower_bound(begin, end, row) - row_indices_.begin());
   };
-  diagonal_entry_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof) {
-    diagonal_entry_[dof] = entry(dof, dof);
-  }
-  diagonal_of_position_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof) {
-    diagonal_of_position_[dof_position_[dof]] = diagonal_entry_[dof];
-  }
-
-  double stiffness_sum = 0.0;
   for (const Strut& strut : struts_) {
     const auto pa = structure.position(strut.a);
     const auto pb = structure.position(strut.b);
     const std::array<double, 3> d = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
     const double length = std::hypot(d[0], d[1], d[2]);
     const double stiffness = facility.youngs_modulus * facility.strut_area / length;
-    stiffness_sum += stiffness;
     StrutEntries strut_entries{};
     for (std::size_t k = 0; k < kUpperBlock.size(); ++k) {
       const auto [r, s] = kUpperBlock[k];
@@ -177,10 +157,8 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     }
     strut_entries_.push_back(strut_entries);
   }
-  if (!struts_.empty()) decoupled_stiffness_ = stiffness_sum / static_cast<double>(struts_.size());
 
-  // Build one workspace now: it checks that CHOLMOD accepts the pattern before any caller relies
-  // on it, and the first call then finds it ready.
+  // One workspace now, so that the first call finds it ready.
   release(std::make_unique<Workspace>(*this));
 }
 
@@ -200,22 +178,6 @@ void TrussSolver::build_pattern(const std::vector<std::array<int, 2>>& dof_entri
     column_starts_[column + 1] = column_starts_[column] + static_cast<int>(rows.size());
     row_indices_.insert(row_indices_.end(), rows.begin(), rows.end());
   }
-}
-
-cholmod_sparse TrussSolver::pattern_view(double* values) const {
-  cholmod_sparse view{};
-  view.nrow = view.ncol = static_cast<std::size_t>(dof_count_);
-  view.nzmax = row_indices_.size();
-  view.p = const_cast<int*>(column_starts_.data());
-  view.i = const_cast<int*>(row_indices_.data());
-  view.x = values;
-  view.stype = 1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = values == nullptr ? CHOLMOD_PATTERN : CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = true;
-  view.packed = true;
-  return view;
 }
 
 TrussSolver::~TrussSolver() = default;
@@ -267,24 +229,38 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     }
     if (w.node_state[id] == kFree) w.node_state[id] = kFixed;
   }
-  StabilityResult result;
-  for (int node = 0; node < node_count_; ++node) {
-    if (w.node_state[node] == kFree) result.free_dofs += 3;
-  }
-  if (result.free_dofs == 0) return result;
 
-  auto* values = static_cast<double*>(w.matrix->x);
-  auto* load = static_cast<double*>(w.load->x);
-  std::fill_n(values, row_indices_.size(), 0.0);
-  std::fill_n(load, dof_count_, 0.0);
-  for (int node = 0; node < node_count_; ++node) {
-    if (w.node_state[node] == kFree) {
-      load[dof_position_[3 * node + 2]] -= node_weight_;
-    } else {
-      for (int r = 0; r < 3; ++r) {
-        values[diagonal_entry_[3 * node + r]] = decoupled_stiffness_;
-      }
+  // The free DOFs, numbered in the order of the whole pattern: their matrix is a principal
+  // submatrix of the whole one, already in (restricted) fill-reducing order.
+  int size = 0;
+  for (int position = 0; position < dof_count_; ++position) {
+    const bool free = w.node_state[dof_at_position_[position] / 3] == kFree;
+    w.local_of_position[position] = free ? size++ : -1;
+  }
+  StabilityResult result;
+  result.free_dofs = size;
+  if (size == 0) return result;
+  int nonzeros = 0;
+  w.column_starts[0] = 0;
+  for (int position = 0; position < dof_count_; ++position) {
+    const int column = w.local_of_position[position];
+    if (column < 0) continue;
+    for (int e = column_starts_[position]; e < column_starts_[position + 1]; ++e) {
+      const int row = w.local_of_position[row_indices_[e]];
+      if (row < 0) continue;
+      w.rows[nonzeros] = row;
+      w.local_entry[e] = nonzeros++;
     }
+    w.column_starts[column + 1] = nonzeros;
+    w.diagonal_entry[column] = nonzeros - 1;  // rows are sorted and the diagonal is the last
+  }
+
+  // Stiffness of the installed struts between free nodes; self-weight on the free nodes.
+  std::fill_n(w.values.begin(), nonzeros, 0.0);
+  std::fill_n(w.load.begin(), size, 0.0);
+  const auto local_dof = [&](int dof) { return w.local_of_position[dof_position_[dof]]; };
+  for (int node = 0; node < node_count_; ++node) {
+    if (w.node_state[node] == kFree) w.load[local_dof(3 * node + 2)] -= node_weight_;
   }
   for (const StrutId id : installed) {
     if (w.strut_seen[id]) continue;  // a strut listed twice is still one strut
@@ -295,19 +271,19 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     const bool b_free = w.node_state[strut.b] == kFree;
     if (a_free) {
       for (std::size_t k = 0; k < 6; ++k) {
-        values[entries.block_a[k]] += entries.block_value[k];
+        w.values[w.local_entry[entries.block_a[k]]] += entries.block_value[k];
       }
-      load[dof_position_[3 * strut.a + 2]] -= 0.5 * strut_weight_;
+      w.load[local_dof(3 * strut.a + 2)] -= 0.5 * strut_weight_;
     }
     if (b_free) {
       for (std::size_t k = 0; k < 6; ++k) {
-        values[entries.block_b[k]] += entries.block_value[k];
+        w.values[w.local_entry[entries.block_b[k]]] += entries.block_value[k];
       }
-      load[dof_position_[3 * strut.b + 2]] -= 0.5 * strut_weight_;
+      w.load[local_dof(3 * strut.b + 2)] -= 0.5 * strut_weight_;
     }
     if (a_free && b_free) {
       for (std::size_t k = 0; k < 9; ++k) {
-        values[entries.coupling[k]] -= entries.coupling_value[k];
+        w.values[w.local_entry[entries.coupling[k]]] -= entries.coupling_value[k];
       }
     }
   }
@@ -315,35 +291,57 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     w.strut_seen[id] = 0;
   }
 
-  cholmod_factorize(w.matrix, w.factor, &w.common);
+  cholmod_sparse matrix{};
+  matrix.nrow = matrix.ncol = static_cast<std::size_t>(size);
+  matrix.nzmax = static_cast<std::size_t>(nonzeros);
+  matrix.p = w.column_starts.data();
+  matrix.i = w.rows.data();
+  matrix.x = w.values.data();
+  matrix.stype = 1;
+  matrix.itype = CHOLMOD_INT;
+  matrix.xtype = CHOLMOD_REAL;
+  matrix.dtype = CHOLMOD_DOUBLE;
+  matrix.sorted = true;
+  matrix.packed = true;
+  cholmod_factor* factor = cholmod_analyze(&matrix, &w.common);
+  if (factor == nullptr) throw std::runtime_error("CHOLMOD could not analyse a truss state");
+  cholmod_factorize(&matrix, factor, &w.common);
+
+  // CHOLMOD's LDL' refuses only exactly zero pivots; rounding turns the zero pivot of a mechanism
+  // into a tiny number of either sign, so each pivot is compared with its diagonal entry.
   bool singular = w.common.status != CHOLMOD_OK;
-  if (!singular) {
-    // CHOLMOD's LDL' only refuses exactly zero pivots; rounding turns the zero pivot of a
-    // mechanism into a tiny number of either sign, so compare each pivot with its diagonal.
-    const auto* column_start = static_cast<const int*>(w.factor->p);
-    const auto* factor_values = static_cast<const double*>(w.factor->x);
-    for (int j = 0; j < dof_count_ && !singular; ++j) {
-      const double pivot = factor_values[column_start[j]];
-      const double diagonal = values[diagonal_of_position_[j]];
-      singular = !(pivot > kRelativePivotTolerance * diagonal);
-    }
+  const auto* factor_columns = static_cast<const int*>(factor->p);
+  const auto* factor_values = static_cast<const double*>(factor->x);
+  for (int j = 0; j < size && !singular; ++j) {
+    const double pivot = factor_values[factor_columns[j]];
+    singular = !(pivot > kRelativePivotTolerance * w.values[w.diagonal_entry[j]]);
   }
   if (singular) {
+    cholmod_free_factor(&factor, &w.common);
     result.mechanism = true;
     return result;
   }
-  cholmod_solve2(CHOLMOD_A, w.factor, w.load, nullptr, &w.displacement, nullptr, &w.solve_y,
+  cholmod_dense load{};
+  load.nrow = load.nzmax = load.d = static_cast<std::size_t>(size);
+  load.ncol = 1;
+  load.x = w.load.data();
+  load.xtype = CHOLMOD_REAL;
+  load.dtype = CHOLMOD_DOUBLE;
+  cholmod_solve2(CHOLMOD_A, factor, &load, nullptr, &w.displacement, nullptr, &w.solve_y,
                  &w.solve_e, &w.common);
+  cholmod_free_factor(&factor, &w.common);
   if (w.displacement == nullptr || w.common.status != CHOLMOD_OK) {
     throw std::runtime_error("CHOLMOD failed to solve the truss equilibrium");
   }
+
   const auto* u = static_cast<const double*>(w.displacement->x);
   double max_squared = 0.0;
   for (int node = 0; node < node_count_; ++node) {
     if (w.node_state[node] != kFree) continue;
     double squared = 0.0;
     for (int r = 0; r < 3; ++r) {
-      squared += u[dof_position_[3 * node + r]] * u[dof_position_[3 * node + r]];
+      const double component = u[local_dof(3 * node + r)];
+      squared += component * component;
     }
     max_squared = std::max(max_squared, squared);
   }

@@ -1,18 +1,23 @@
 // Linear static analysis of a partly built pin-jointed truss under self-weight, with CHOLMOD.
 //
-// Why one fixed sparsity pattern: a search asks for hundreds of thousands of states of one
-// structure, each a different subset of its struts and possibly a different set of fixed nodes.
-// Every such stiffness matrix fits inside the pattern of the whole truss (3 DOF per node, a 3x3
-// block per node and per strut), so the matrix is always assembled into that one pattern: struts
-// not installed contribute explicit zeros, and the DOFs of nodes that are fixed or not yet touched
-// become decoupled identity rows (scaled like a strut, so pivot sizes stay comparable) with zero
-// load and hence zero displacement. One symbolic analysis (fill-reducing ordering, elimination
-// tree) then serves every call, and a call is only a numeric LDL' factorisation and a solve.
+// How one call stays cheap: a search asks for hundreds of thousands of states of one structure,
+// each a different subset of its struts and possibly a different set of fixed nodes. Every such
+// stiffness matrix is a principal submatrix (the free nodes' DOFs) of the matrix of the whole truss
+// with its uninstalled struts' entries zero. So the whole truss's pattern is built and ordered
+// (AMD) once; a call keeps the rows and columns of its free DOFs, in that order, and hands CHOLMOD
+// a matrix that is already in fill-reducing order. CHOLMOD's per-call symbolic work is then only
+// the elimination tree and column counts in natural order (no ordering, no permuted copy), and the
+// numeric LDL' works on the free DOFs alone. Measured on the 102-strut truss, this costs the same
+// as refactorising in the whole pattern with a reused analysis when nearly every node is free,
+// and a third of it when half are.
 //
-// Thread safety: CHOLMOD's cholmod_common and factor objects are mutable scratch. Each concurrent
-// caller takes a Workspace (its own common, matrix, factor and vectors) from a pool guarded by a
-// mutex and returns it afterwards, so steady-state calls allocate nothing and never share one.
+// Thread safety: CHOLMOD's cholmod_common is mutable scratch. Each concurrent caller takes a
+// Workspace (its own common and buffers) from a pool guarded by a mutex and returns it afterwards,
+// so callers never share one and the buffers are reused; the only per-call allocation is the
+// factor CHOLMOD builds for the state.
 #pragma once
+
+#include <cholmod.h>
 
 #include <array>
 #include <memory>
@@ -20,7 +25,6 @@
 #include <span>
 #include <vector>
 
-#include <cholmod.h>
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/facility.hpp"
 #include "trussplan/costs/stability.hpp"
@@ -46,7 +50,7 @@ class TrussSolver {
 
  private:
   struct Workspace;
-  /// Where one strut's stiffness goes in the values array of the upper-triangular matrix.
+  /// Where one strut's stiffness goes among the entries of the whole truss's pattern.
   struct StrutEntries {
     std::array<int, 6> block_a;            // upper triangle of the 3x3 block (a, a)
     std::array<int, 6> block_b;            // upper triangle of the 3x3 block (b, b)
@@ -59,11 +63,8 @@ class TrussSolver {
   void release(std::unique_ptr<Workspace> workspace) const;
   StabilityResult solve_in(Workspace& w, std::span<const StrutId> installed,
                            std::span<const NodeId> fixed_nodes) const;
-
   /// Sets the compressed-column pattern from (row, column) DOF pairs, through dof_position_.
   void build_pattern(const std::vector<std::array<int, 2>>& dof_entries);
-  /// A CHOLMOD header over the pattern (and `values`, or none for the pattern alone).
-  cholmod_sparse pattern_view(double* values) const;
 
   std::vector<Strut> struts_;
   int node_count_ = 0;
@@ -71,14 +72,12 @@ class TrussSolver {
   // Upper-triangular compressed-column pattern of the whole truss's stiffness matrix, its rows and
   // columns in fill-reducing order: DOF d is row and column dof_position_[d].
   std::vector<int> dof_position_;
+  std::vector<int> dof_at_position_;
   std::vector<int> column_starts_;
   std::vector<int> row_indices_;
-  std::vector<int> diagonal_entry_;        // per DOF, its index in the values array
-  std::vector<int> diagonal_of_position_;  // per matrix row, its diagonal's index in the values
   std::vector<StrutEntries> strut_entries_;
-  double decoupled_stiffness_ = 1.0;  // diagonal of a fixed or untouched DOF
-  double strut_weight_ = 0.0;         // N
-  double node_weight_ = 0.0;          // N
+  double strut_weight_ = 0.0;  // N
+  double node_weight_ = 0.0;   // N
 
   mutable std::mutex pool_mutex_;
   mutable std::vector<std::unique_ptr<Workspace>> pool_;

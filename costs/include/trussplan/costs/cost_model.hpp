@@ -2,8 +2,8 @@
 // lab pose) and what moving between two tasks costs in each of the five terms.
 //
 // A CostEvaluator is built once per (structure, facility) and precomputes everything that does not
-// depend on the state: every pose's lab position, every strut's contribution to the turntable
-// inertia, and the symbolic analysis of the stiffness matrix of the whole truss. All methods are
+// depend on the state: every strut's and node's contribution to the turntable inertia, and the
+// fill-reducing order and pattern of the whole truss's stiffness matrix. All methods are
 // const and safe to call from many threads at once (the stability solver keeps a pool of
 // workspaces, one per concurrent caller, reused across calls).
 //
@@ -88,8 +88,8 @@ class CostEvaluator {
   /// Self-weight analysis of the installed struts with the given nodes fixed (see stability.hpp).
   /// Struts may repeat; fixed nodes that no installed strut touches are ignored. No struts, or
   /// every touched node fixed: deflection 0. An id outside the structure throws
-  /// std::out_of_range. About 30 us on the 102-strut truss, whatever the state: the matrix is
-  /// always factorised in the whole truss's pattern.
+  /// std::out_of_range. Costs grow with the free nodes: on the 102-strut truss about 30 us with
+  /// every node free, 15 to 20 us half built.
   StabilityResult stability(std::span<const StrutId> installed,
                             std::span<const NodeId> fixed_nodes) const;
 
