@@ -3,6 +3,7 @@
 // term per task and in total, whatever was optimised. `trussplan check` replays them.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -16,7 +17,28 @@
 
 namespace trussplan::io {
 
-/// What a plan file holds, as read back.
+/// A strut as a task records it: its id, the cells of its two nodes and its arm motion.
+struct RecordedStrut {
+  StrutId id = kNone;
+  Cell from;
+  Cell to;
+  std::string motion;
+
+  friend bool operator==(const RecordedStrut&, const RecordedStrut&) = default;
+};
+
+/// What a task records besides its piece, role, direction and costs: values derived from the plan
+/// that the file may leave out and that the checker recomputes when they are there.
+struct RecordedTaskDetails {
+  std::optional<std::int64_t> step;  // the task's number as recorded (the checker wants k + 1)
+  std::optional<double> turntable_deg;
+  std::optional<double> carriage_m;
+  std::optional<double> base_m;
+  std::optional<std::vector<RecordedStrut>> struts;
+};
+
+/// What a plan file holds, as read back. A null cost or objective (a mechanism's stability) reads
+/// as +infinity.
 struct PlanDocument {
   std::shared_ptr<const Structure> structure;
   Facility facility;
@@ -24,9 +46,10 @@ struct PlanDocument {
   std::string method;
   std::string status;
   std::vector<PlannedTask> tasks;
-  std::vector<CostVector> task_costs;  // as recorded
-  CostVector totals{};                 // as recorded
-  double objective = 0.0;              // as recorded
+  std::vector<CostVector> task_costs;             // as recorded
+  std::vector<RecordedTaskDetails> task_details;  // as recorded, one per task
+  CostVector totals{};                            // as recorded
+  double objective = 0.0;                         // as recorded
 };
 
 /// The struts `task` installs, in the order of the piece's motion library, with each strut's
@@ -52,8 +75,10 @@ std::string plan_table(const Structure& structure, const CostEvaluator& costs,
                        const CostWeights& weights, const PlanResult& result,
                        const PlanResult* greedy = nullptr);
 
-/// Reads a plan file; throws InputError naming the file, the item and the problem. It does not
-/// judge the plan (that is the checker's job), only that the file is well formed.
+/// Reads a plan file; throws InputError naming the file, the item ("tasks[3].direction",
+/// "truss.nodes[2].layer") and the problem. It does not judge the plan (that is the checker's
+/// job), only that the file is well formed and agrees with itself: every task names a piece of the
+/// embedded truss, and the cell, kind and apex it records are that piece's.
 PlanDocument read_plan_file(const std::filesystem::path& file);
 PlanDocument read_plan_string(std::string_view text, const std::string& source);
 
