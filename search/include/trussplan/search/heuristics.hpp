@@ -67,6 +67,17 @@ class RemainingCostBound {
       }
     }
     install_per_strut_ = costs.install_time(1);
+    // The nearest pose of each unit from each pose, over every reachable direction.
+    nearest_translation_.assign(poses_ * units_, kInf);
+    nearest_time_.assign(poses_ * units_, kInf);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!reachable_[q]) continue;
+        const std::size_t at = p * units_ + q / 6;
+        nearest_translation_[at] = std::min(nearest_translation_[at], translation_[p * poses_ + q]);
+        nearest_time_[at] = std::min(nearest_time_[at], time_[p * poses_ + q]);
+      }
+    }
   }
 
   /// A lower bound on the cost of completing `s` after a task at `pose` (-1: nothing done yet,
@@ -95,18 +106,25 @@ class RemainingCostBound {
       }
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
       if (!need_motion) continue;
-      double best_t = kInf, best_time = kInf, best_e = kInf;
-      for (int d = 0; d < 6; ++d) {
-        if (fixed_direction >= 0 && d != fixed_direction) continue;
-        const std::size_t q = u * 6 + static_cast<std::size_t>(d);
-        if (!reachable_[q]) continue;
-        const std::size_t at = static_cast<std::size_t>(pose) * poses_ + q;
-        best_t = std::min(best_t, translation_[at]);
-        best_time = std::min(best_time, time_[at]);
-        best_e = std::min(best_e, energy0_[at] + inertia * energy1_[at]);
+      const std::size_t from = static_cast<std::size_t>(pose);
+      if (fixed_direction >= 0) {
+        const std::size_t q = u * 6 + static_cast<std::size_t>(fixed_direction);
+        const std::size_t at = from * poses_ + q;
+        const bool ok = reachable_[q] != 0;
+        translation = std::max(translation, ok ? translation_[at] : kInf);
+        time = std::max(time, ok ? time_[at] : kInf);
+        energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
+        continue;
       }
-      translation = std::max(translation, best_t);
-      time = std::max(time, best_time);
+      translation = std::max(translation, nearest_translation_[from * units_ + u]);
+      time = std::max(time, nearest_time_[from * units_ + u]);
+      if (!weights_.uses(CostTerm::Energy)) continue;
+      double best_e = kInf;
+      for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
+        if (reachable_[q])
+          best_e =
+              std::min(best_e, energy0_[from * poses_ + q] + inertia * energy1_[from * poses_ + q]);
+      }
       energy = std::max(energy, best_e);
     }
     CostVector bound{};
@@ -148,7 +166,8 @@ class RemainingCostBound {
   std::size_t units_ = 0;
   std::size_t poses_ = 0;
   std::array<std::array<double, 64>, 6> rotation_table_{};
-  std::vector<double> translation_, time_, energy0_, energy1_;
+  std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
+  std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
   std::vector<char> reachable_;
   double install_per_strut_ = 0.0;
 };
