@@ -1,5 +1,6 @@
 // The exit codes of `trussplan`. This table is the one source for the program, its --help footer
-// and the list in README.md. Codes 10-22 are the planner's outcomes, reserved ahead of it.
+// and the list in README.md. Codes 10-22 are the outcomes of planning and checking: no plan
+// (10, 11), an invalid plan (12), a run stopped early (20-22).
 #pragma once
 
 #include <array>
@@ -15,6 +16,7 @@ enum class ExitCode : int {
   kOutput = 4,
   kInfeasible = 10,
   kDeadEnd = 11,
+  kInvalidPlan = 12,
   kMemoryBudget = 20,
   kTimeLimit = 21,
   kInterrupted = 22,
@@ -26,13 +28,14 @@ struct ExitCodeMeaning {
   std::string_view meaning;
 };
 
-inline constexpr std::array<ExitCodeMeaning, 10> kExitCodeMeanings = {{
+inline constexpr std::array<ExitCodeMeaning, 11> kExitCodeMeanings = {{
     {ExitCode::kSuccess, "success"},
     {ExitCode::kUsage, "command-line usage error"},
     {ExitCode::kInput, "input error: unreadable or invalid file or model"},
     {ExitCode::kOutput, "an output file could not be written"},
     {ExitCode::kInfeasible, "proven infeasible: no complete assembly exists"},
     {ExitCode::kDeadEnd, "greedy walked into a dead end: no plan"},
+    {ExitCode::kInvalidPlan, "the plan is invalid"},
     {ExitCode::kMemoryBudget, "stopped by the memory budget"},
     {ExitCode::kTimeLimit, "stopped by the time limit"},
     {ExitCode::kInterrupted, "interrupted by a signal"},

@@ -25,7 +25,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(exit_codes_help());
   const std::vector<Subcommand> subcommands = {add_info_command(app), add_generate_command(app),
-                                               add_enumerate_command(app), add_plan_command(app)};
+                                               add_enumerate_command(app), add_plan_command(app),
+                                               add_check_command(app)};
 
   try {
     app.parse(argc, argv);
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
     return fail(ExitCode::kInput, e.what());
   } catch (const trussplan::io::OutputError& e) {
     return fail(ExitCode::kOutput, e.what());
+  } catch (const trussplan::apps::CommandFailure& e) {
+    return fail(e.code(), e.what());
   } catch (const std::exception& e) {
     return fail(ExitCode::kInternal, std::string("internal error: ") + e.what());
   } catch (...) {

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "exit_codes.hpp"
 
@@ -20,10 +21,23 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A verdict or outcome that ends the command with its own exit code and a one-line message (as
+/// `trussplan check` does for an invalid plan, exit code 12).
+class CommandFailure : public std::runtime_error {
+ public:
+  CommandFailure(ExitCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
+  ExitCode code() const { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
 struct Subcommand {
   CLI::App* command;
   /// Runs the subcommand once its options are parsed. Reports problems by throwing UsageError,
-  /// io::InputError or io::OutputError, which main turns into a message and an exit code.
+  /// io::InputError, io::OutputError or CommandFailure, which main turns into a message and an
+  /// exit code.
   std::function<ExitCode()> run;
 };
 
@@ -31,5 +45,6 @@ Subcommand add_info_command(CLI::App& app);
 Subcommand add_generate_command(CLI::App& app);
 Subcommand add_enumerate_command(CLI::App& app);
 Subcommand add_plan_command(CLI::App& app);
+Subcommand add_check_command(CLI::App& app);
 
 }  // namespace trussplan::apps

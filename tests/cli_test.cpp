@@ -3,10 +3,16 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "test_files.hpp"
 
@@ -153,6 +159,256 @@ TEST_F(CliTest, GenerateWritesATrussFileThatInfoReads) {
 TEST_F(CliTest, UnwritableOutputExitsWithFour) {
   const std::string file = quoted((scratch_ / "missing" / "out.json").string());
   expect_one_line_error(run("generate --hexagon 1 -o " + file), 4, file);
+}
+
+// --- plan and check ------------------------------------------------------------------------------
+
+struct PlanCase {
+  std::string file;  // under data/
+  std::string cost;
+  std::string method;
+};
+
+std::ostream& operator<<(std::ostream& os, const PlanCase& c) {
+  return os << c.file << " --cost " << c.cost << " --method " << c.method;
+}
+
+class PlanCheckTest : public CliTest, public testing::WithParamInterface<PlanCase> {};
+
+TEST_P(PlanCheckTest, CheckAcceptsThePlan) {
+  const PlanCase& c = GetParam();
+  const std::string plan_file = quoted((scratch_ / "plan.json").string());
+  const Result planned = run("plan " + quoted((kDataDir / c.file).string()) + " --cost " +
+                             quoted(c.cost) + " --method " + c.method + " -o " + plan_file);
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const nlohmann::json plan = nlohmann::json::parse(read_text(scratch_ / "plan.json"));
+  ASSERT_EQ(plan["status"], "optimal");
+
+  const Result checked = run("check " + plan_file);
+  EXPECT_EQ(checked.exit_code, 0) << checked.err;
+  EXPECT_TRUE(checked.err.empty()) << checked.err;
+  EXPECT_EQ(
+      checked.out.rfind(
+          "plan OK: " + std::to_string(plan["tasks"].size()) + " tasks, all preconditions hold", 0),
+      0u)
+      << checked.out;
+
+  const Result verdict = run("check --json " + plan_file);
+  ASSERT_EQ(verdict.exit_code, 0) << verdict.err;
+  const nlohmann::json j = nlohmann::json::parse(verdict.out);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_TRUE(j["violation"].is_null());
+  EXPECT_EQ(j["cost"], c.cost);
+  for (const auto& [term, value] : plan["totals"].items()) {
+    if (value.is_null()) {
+      EXPECT_TRUE(j["totals"][term].is_null()) << term;
+    } else {
+      EXPECT_NEAR(j["totals"][term].get<double>(), value.get<double>(),
+                  1e-9 * (1 + std::abs(value.get<double>())))
+          << term;
+    }
+  }
+}
+
+std::vector<PlanCase> plan_cases() {
+  std::vector<PlanCase> cases;
+  const std::vector<std::string> costs = {"rotation", "translation", "time", "1*rotation+0.5*time"};
+  for (const std::string file : {"hexagon-1.json", "rhombus-3x3.json"}) {
+    for (const std::string& cost : costs) {
+      for (const std::string method : {"dp", "astar"})
+        cases.push_back({file, cost, method});
+    }
+  }
+  // The 102-strut truss: a handful, each term once and both engines, to keep the suite fast
+  // (A* on time alone, whose bound is weak there, takes seconds).
+  cases.push_back({"nasa-102.json", "rotation", "astar"});
+  cases.push_back({"nasa-102.json", "translation", "dp"});
+  cases.push_back({"nasa-102.json", "time", "dp"});
+  cases.push_back({"nasa-102.json", "1*rotation+0.5*time", "dp"});
+  cases.push_back({"nasa-102.json", "1*rotation+0.5*time", "astar"});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(DataFiles, PlanCheckTest, testing::ValuesIn(plan_cases()),
+                         [](const testing::TestParamInfo<PlanCase>& info) {
+                           std::string name = info.param.file.substr(0, info.param.file.find('.')) +
+                                              "_" + info.param.cost + "_" + info.param.method;
+                           for (char& ch : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return name;
+                         });
+
+/// Corrupted copies of the optimal rotation plan of the 102-strut truss.
+class CorruptedPlanTest : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    const std::string file = quoted((scratch_ / "plan.json").string());
+    const Result planned = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +
+                               " --cost rotation -o " + file);
+    ASSERT_EQ(planned.exit_code, 0) << planned.err;
+    plan_ = nlohmann::ordered_json::parse(read_text(scratch_ / "plan.json"));
+    ASSERT_EQ(plan_["tasks"].size(), 37u);
+  }
+
+  /// Numbers the tasks 1, 2, ... again, so that an edit of the order is judged by the rules and
+  /// costs rather than by the step numbers.
+  void renumber() {
+    for (std::size_t k = 0; k < plan_["tasks"].size(); ++k)
+      plan_["tasks"][k]["step"] = k + 1;
+  }
+
+  std::string piece(std::size_t index) const { return plan_["tasks"][index]["piece"]; }
+
+  /// Checks the edited plan, expecting exit 12 and one line on stderr that starts with `where`.
+  std::string expect_invalid(const std::string& where) const {
+    const fs::path file = scratch_ / "corrupted.json";
+    {
+      std::ofstream out(file);
+      out << plan_.dump(2) << '\n';
+    }
+    const Result r = run("check " + quoted(file.string()));
+    expect_one_line_error(r, 12, where);
+    const std::string prefix = "trussplan: error: " + file.string() + ": " + where;
+    EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << "expected " << prefix << "\n got " << r.err;
+    return r.err;
+  }
+
+  nlohmann::ordered_json plan_;
+};
+
+TEST_F(CorruptedPlanTest, TwoTasksSwapped) {
+  auto& tasks = plan_["tasks"];
+  std::swap(tasks[1], tasks[36]);
+  renumber();
+  expect_invalid("step 2 (" + piece(1) + "): ");
+}
+
+TEST_F(CorruptedPlanTest, TwoTasksSwappedWithTheirStepNumbers) {
+  std::swap(plan_["tasks"][1], plan_["tasks"][36]);
+  expect_invalid("step 2 (" + piece(1) + "): ");
+}
+
+TEST_F(CorruptedPlanTest, ATaskRemoved) {
+  plan_["tasks"].erase(9);
+  renumber();
+  expect_invalid("step 10 (" + piece(9) + "): ");
+}
+
+TEST_F(CorruptedPlanTest, TheLastTaskRemoved) {
+  plan_["tasks"].erase(36);
+  const std::string err = expect_invalid("after the last task (step 36): ");
+  EXPECT_NE(err.find("the plan ends with the truss incomplete (1 units unfinished"),
+            std::string::npos)
+      << err;
+}
+
+TEST_F(CorruptedPlanTest, ATetrahedronApproachedThroughAnInstalledUnit) {
+  // The last tetrahedron of the plan: by then most units are installed, so some hours are blocked.
+  std::size_t last = 0;
+  for (std::size_t k = 0; k < plan_["tasks"].size(); ++k) {
+    if (plan_["tasks"][k]["role"] == "tetrahedron") last = k;
+  }
+  const std::string where = "step " + std::to_string(last + 1) + " (" + piece(last) + "): ";
+  const int recorded = plan_["tasks"][last]["direction"];
+  int blocked = 0;
+  for (int hour = 2; hour <= 12; hour += 2) {
+    if (hour == recorded) continue;
+    plan_["tasks"][last]["direction"] = hour;
+    // An hour the rules allow still contradicts the recorded pose and costs: invalid all the same.
+    if (expect_invalid(where).find(where + "clearance: ") != std::string::npos) ++blocked;
+  }
+  EXPECT_GT(blocked, 0);
+}
+
+TEST_F(CorruptedPlanTest, ARecordedCostEdited) {
+  plan_["tasks"][5]["costs"]["time"] = plan_["tasks"][5]["costs"]["time"].get<double>() + 1.0;
+  expect_invalid("step 6 (" + piece(5) + "): recorded time ");
+}
+
+TEST_F(CorruptedPlanTest, ARecordedCostOffByATenthOfAMicrometre) {
+  // Far below anything a person would notice, far above the checker's 1e-9 tolerance.
+  auto& translation = plan_["tasks"][20]["costs"]["translation"];
+  translation = translation.get<double>() + 1e-7;
+  expect_invalid("step 21 (" + piece(20) + "): recorded translation ");
+}
+
+TEST_F(CorruptedPlanTest, TheTotalsEdited) {
+  plan_["totals"]["energy"] = plan_["totals"]["energy"].get<double>() * 1.001;
+  expect_invalid("totals.energy: recorded ");
+}
+
+TEST_F(CorruptedPlanTest, TheObjectiveEdited) {
+  plan_["objective"] = plan_["objective"].get<double>() + 0.5;
+  expect_invalid("objective: recorded ");
+}
+
+TEST_F(CorruptedPlanTest, JsonVerdictNamesTheStep) {
+  plan_["tasks"][5]["costs"]["rotation"] = 1000;
+  const fs::path file = scratch_ / "corrupted.json";
+  {
+    std::ofstream out(file);
+    out << plan_.dump(2) << '\n';
+  }
+  const Result r = run("check --json " + quoted(file.string()));
+  EXPECT_EQ(r.exit_code, 12) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const nlohmann::json verdict = nlohmann::json::parse(r.out);
+  EXPECT_EQ(verdict["valid"], false);
+  EXPECT_EQ(verdict["violation"]["step"], 6);
+  EXPECT_EQ(verdict["violation"]["piece"], piece(5));
+  EXPECT_EQ(verdict["violation"]["item"], "tasks[5].costs.rotation");
+  EXPECT_NE(verdict["violation"]["problem"].get<std::string>().find("recorded rotation 1000 deg"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(CliTest, PlanOfATrussWithNoCompleteSequenceExitsWithTen) {
+  const std::string truss = quoted((scratch_ / "strip.json").string());
+  ASSERT_EQ(run("generate --parallelogram 2x4 -o " + truss).exit_code, 0);
+  const std::string plan = quoted((scratch_ / "plan.json").string());
+  const Result r = run("plan " + truss + " -o " + plan);
+  EXPECT_EQ(r.exit_code, 10) << r.err;
+  EXPECT_NE(r.out.find("infeasible"), std::string::npos) << r.out;
+  // Its plan file has no task: the checker says so rather than calling it valid.
+  const Result checked = run("check " + plan);
+  expect_one_line_error(checked, 12, "check infeasible");
+  EXPECT_NE(checked.err.find("the plan has no task: the plan ends with the truss incomplete"),
+            std::string::npos)
+      << checked.err;
+}
+
+TEST_F(CliTest, GreedyDeadEndExitsWithElevenAndItsPlanIsIncomplete) {
+  const std::string plan = quoted((scratch_ / "plan.json").string());
+  const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +
+                       " --cost rotation --method greedy -o " + plan);
+  EXPECT_EQ(r.exit_code, 11) << r.err;
+  EXPECT_NE(r.out.find("dead end"), std::string::npos) << r.out;
+  const Result checked = run("check " + plan);
+  expect_one_line_error(checked, 12, "check dead end");
+  EXPECT_NE(checked.err.find(": after the last task (step "), std::string::npos) << checked.err;
+}
+
+TEST_F(CliTest, PlanAndCheckRefuseBadArguments) {
+  const std::string hexagon = quoted((kDataDir / "hexagon-1.json").string());
+  const Result bad_cost = run("plan " + hexagon + " --cost '1*rotaton'");
+  expect_one_line_error(bad_cost, 2, "bad cost");
+  EXPECT_NE(bad_cost.err.find("unknown term \"rotaton\""), std::string::npos) << bad_cost.err;
+  expect_one_line_error(run("plan " + quoted((scratch_ / "absent.json").string())), 3, "absent");
+  expect_one_line_error(run("check"), 2, "check without a plan");
+  expect_one_line_error(run("check " + quoted((scratch_ / "absent.json").string())), 3, "absent");
+  const Result truss = run("check " + hexagon);
+  expect_one_line_error(truss, 3, "check of a truss file");
+  EXPECT_NE(truss.err.find(": format: expected \"trussplan-plan\", got string \"trussplan-truss\""),
+            std::string::npos)
+      << truss.err;
+}
+
+TEST_F(CliTest, ExitCodeTwelveIsDocumented) {
+  const Result help = run("--help");
+  EXPECT_NE(help.out.find("12  the plan is invalid"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
 }
 
 }  // namespace
