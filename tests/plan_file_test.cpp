@@ -126,8 +126,7 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
-// --- Malformed plan files
-// -------------------------------------------------------------------------
+// --- Malformed plan files ------------------------------------------------------------------------
 
 /// The optimal rotation plan of the 1-ring hexagon, as plan_json writes it.
 const ordered_json& hexagon_plan() {
@@ -353,8 +352,7 @@ TEST(MalformedPlanText, MissingFileAndDirectoryNameTheFile) {
   }
 }
 
-// --- What the reader accepts
-// -----------------------------------------------------------------------
+// --- What the reader accepts ---------------------------------------------------------------------
 
 TEST(PlanReading, NullCostsAndObjectiveAreInfinity) {
   ordered_json document = hexagon_plan();
