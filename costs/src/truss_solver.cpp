@@ -40,6 +40,7 @@ struct TrussSolver::Workspace {
   std::vector<std::uint8_t> strut_seen;
   std::vector<int> local_of_position;  // per position of the whole pattern, the free DOF's index
   std::vector<int> local_entry;        // per entry of the whole pattern, its index in the state's
+  std::vector<int> entry_of_local;     // and back
   std::vector<int> column_starts;      // the state's matrix: upper triangle, compressed columns
   std::vector<int> rows;
   std::vector<double> values;
@@ -54,6 +55,7 @@ struct TrussSolver::Workspace {
     strut_seen.assign(solver.struts_.size(), 0);
     local_of_position.assign(n, -1);
     local_entry.assign(nnz, -1);
+    entry_of_local.assign(nnz, -1);
     column_starts.assign(n + 1, 0);
     rows.assign(nnz, 0);
     values.assign(nnz, 0.0);
@@ -136,6 +138,13 @@ TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     const auto end = row_indices_.begin() + column_starts_[column + 1];
     return static_cast<int>(std::lower_bound(begin, end, row) - row_indices_.begin());
   };
+  node_block_entries_.resize(static_cast<std::size_t>(node_count_));
+  for (int node = 0; node < node_count_; ++node) {
+    for (std::size_t k = 0; k < kUpperBlock.size(); ++k) {
+      node_block_entries_[node][k] =
+          entry(3 * node + kUpperBlock[k][0], 3 * node + kUpperBlock[k][1]);
+    }
+  }
   for (const Strut& strut : struts_) {
     const auto pa = structure.position(strut.a);
     const auto pb = structure.position(strut.b);
@@ -240,15 +249,31 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
   StabilityResult result;
   result.free_dofs = size;
   if (size == 0) return result;
+  // The entries the state needs: each free node's own block and the coupling block of each
+  // installed strut between two free nodes. Leaving out the entries of struts not installed
+  // (zeros) keeps the factor's fill to the state's own.
+  constexpr int kWanted = -2;
+  for (int node = 0; node < node_count_; ++node) {
+    if (w.node_state[node] != kFree) continue;
+    for (const int e : node_block_entries_[node]) {
+      w.local_entry[e] = kWanted;
+    }
+  }
+  for (const StrutId id : installed) {
+    if (w.node_state[struts_[id].a] != kFree || w.node_state[struts_[id].b] != kFree) continue;
+    for (const int e : strut_entries_[id].coupling) {
+      w.local_entry[e] = kWanted;
+    }
+  }
   int nonzeros = 0;
   w.column_starts[0] = 0;
   for (int position = 0; position < dof_count_; ++position) {
     const int column = w.local_of_position[position];
     if (column < 0) continue;
     for (int e = column_starts_[position]; e < column_starts_[position + 1]; ++e) {
-      const int row = w.local_of_position[row_indices_[e]];
-      if (row < 0) continue;
-      w.rows[nonzeros] = row;
+      if (w.local_entry[e] != kWanted) continue;
+      w.rows[nonzeros] = w.local_of_position[row_indices_[e]];
+      w.entry_of_local[nonzeros] = e;
       w.local_entry[e] = nonzeros++;
     }
     w.column_starts[column + 1] = nonzeros;
@@ -289,6 +314,9 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
   }
   for (const StrutId id : installed) {
     w.strut_seen[id] = 0;
+  }
+  for (int k = 0; k < nonzeros; ++k) {
+    w.local_entry[w.entry_of_local[k]] = -1;
   }
 
   cholmod_sparse matrix{};

@@ -76,8 +76,9 @@ class TrussSolver {
   std::vector<int> column_starts_;
   std::vector<int> row_indices_;
   std::vector<StrutEntries> strut_entries_;
-  double strut_weight_ = 0.0;  // N
-  double node_weight_ = 0.0;   // N
+  std::vector<std::array<int, 6>> node_block_entries_;  // upper triangle of each node's own block
+  double strut_weight_ = 0.0;                           // N
+  double node_weight_ = 0.0;                            // N
 
   mutable std::mutex pool_mutex_;
   mutable std::vector<std::unique_ptr<Workspace>> pool_;
