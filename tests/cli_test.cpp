@@ -219,13 +219,12 @@ std::vector<PlanCase> plan_cases() {
         cases.push_back({file, cost, method});
     }
   }
-  // The 102-strut truss: a handful, each term once and both engines, to keep the suite fast
-  // (A* on time alone, whose bound is weak there, takes seconds).
+  // The 102-strut truss: a handful, each term once and both engines, to keep the suite fast (DP
+  // takes 0.8 s there whatever the cost, and A* on time alone, whose bound is weak, 7 s).
   cases.push_back({"nasa-102.json", "rotation", "astar"});
-  cases.push_back({"nasa-102.json", "translation", "dp"});
+  cases.push_back({"nasa-102.json", "translation", "astar"});
   cases.push_back({"nasa-102.json", "time", "dp"});
   cases.push_back({"nasa-102.json", "1*rotation+0.5*time", "dp"});
-  cases.push_back({"nasa-102.json", "1*rotation+0.5*time", "astar"});
   return cases;
 }
 
