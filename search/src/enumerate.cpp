@@ -71,8 +71,9 @@ EnumerationSummary enumerate_forward(const RuleTables<W>& rules,
     counts.states = current.size();
     if (counts.states == 0) break;
     const std::size_t held = current.memory_bytes() + next.memory_bytes();
-    summary.status = expander.expand_layer("layer " + std::to_string(layer), current, next, counts,
-                                           held, expand);
+    summary.status = expander.expand_layer(
+        "layer " + std::to_string(layer) + "/" + std::to_string(rules.task_count()), current, next,
+        counts, held, expand);
     if (summary.status != RunStatus::Complete) break;
     summary.layers.push_back(counts);
     std::swap(current, next);
@@ -107,8 +108,9 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
     if (counts.states == 0) break;
     // Edges are counted at the layer they leave in the forward direction: here, the layer below.
     LayerCounts into_below;
-    result.summary.status = expander.expand_layer("back " + std::to_string(layer), current, below,
-                                                  into_below, held + below.memory_bytes(), expand);
+    result.summary.status =
+        expander.expand_layer("back " + std::to_string(layer) + "/" + std::to_string(tasks),
+                              current, below, into_below, held + below.memory_bytes(), expand);
     if (result.summary.status != RunStatus::Complete) break;
     auto& lower = result.layers[static_cast<std::size_t>(layer) - 1];
     lower = below.flatten();
