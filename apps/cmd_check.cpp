@@ -5,12 +5,16 @@
 // violation, in plan order, is reported as one line naming the step and the piece; exit code 12.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "subcommands.hpp"
 #include "trussplan/io/plan_file.hpp"
@@ -25,10 +29,10 @@ struct CheckOptions {
   bool json = false;
 };
 
-/// Recorded numbers went through a decimal file and engines that sum in other orders than the
-/// replay, so they agree to rounding, not bit for bit. 1e-9, relative and absolute (the absolute
-/// part for values that are zero up to rounding, such as a carriage at -1e-16 m), is far below any
-/// difference a real error makes (the smallest cost step is a fraction of a millimetre or degree).
+/// Recorded numbers come from engines that sum in other orders than the replay, so they agree to
+/// rounding (about 1e-15 relative over a few dozen tasks), not bit for bit. 1e-9 relative, and 1e-9
+/// absolute for values that are zero up to rounding (a carriage at 4e-17 m), sits far above that
+/// and far below any edit a person or a bug makes.
 constexpr double kRelativeTolerance = 1e-9;
 constexpr double kAbsoluteTolerance = 1e-9;
 
@@ -85,8 +89,9 @@ std::string strut_text(const io::RecordedStrut& s) {
 
 std::string motions_text(const std::vector<io::RecordedStrut>& struts) {
   std::string out;
-  for (const io::RecordedStrut& s : struts)
+  for (const io::RecordedStrut& s : struts) {
     out += (out.empty() ? "" : " ") + s.motion;
+  }
   return out.empty() ? "none" : out;
 }
 

@@ -215,8 +215,9 @@ std::vector<PlanCase> plan_cases() {
   const std::vector<std::string> costs = {"rotation", "translation", "time", "1*rotation+0.5*time"};
   for (const std::string file : {"hexagon-1.json", "rhombus-3x3.json"}) {
     for (const std::string& cost : costs) {
-      for (const std::string method : {"dp", "astar"})
+      for (const std::string method : {"dp", "astar"}) {
         cases.push_back({file, cost, method});
+      }
     }
   }
   // The 102-strut truss: a handful, each term once and both engines, to keep the suite fast (DP
@@ -254,8 +255,9 @@ class CorruptedPlanTest : public CliTest {
   /// Numbers the tasks 1, 2, ... again, so that an edit of the order is judged by the rules and
   /// costs rather than by the step numbers.
   void renumber() {
-    for (std::size_t k = 0; k < plan_["tasks"].size(); ++k)
+    for (std::size_t k = 0; k < plan_["tasks"].size(); ++k) {
       plan_["tasks"][k]["step"] = k + 1;
+    }
   }
 
   std::string piece(std::size_t index) const { return plan_["tasks"][index]["piece"]; }

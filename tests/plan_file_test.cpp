@@ -89,8 +89,9 @@ TEST_P(RoundTripTest, ReadsBackTheSamePlan) {
     EXPECT_EQ(read.tasks[k].role, written.role);
     EXPECT_EQ(read.tasks[k].direction, written.direction);
     EXPECT_EQ(read.task_costs[k], breakdown[k]);
-    for (std::size_t t = 0; t < totals.size(); ++t)
+    for (std::size_t t = 0; t < totals.size(); ++t) {
       totals[t] += breakdown[k][t];
+    }
 
     const RecordedTaskDetails& details = read.task_details[k];
     const LabPose lab = costs.lab_pose({s.piece(written.piece).cell, written.direction});

@@ -244,8 +244,9 @@ class PlanReader : public detail::JsonReader {
   PieceId read_piece(const json& value, const std::string& item) const {
     constexpr std::string_view kExamples =
         "a piece label such as \"T^(0,0)\", \"Tv(2,0)\" or \"P8(1,1)\"";
-    if (!value.is_string())
+    if (!value.is_string()) {
       fail(item, fmt::format("expected {}, got {}", kExamples, describe(value)));
+    }
     const std::string label = value.get<std::string>();
     if (const auto it = piece_by_label_.find(label); it != piece_by_label_.end()) return it->second;
     const std::optional<Cell> cell = cell_of_label(label);
