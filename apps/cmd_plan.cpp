@@ -98,13 +98,12 @@ ExitCode run_plan(const PlanCommandOptions& options) {
       greedy = plan_assembly(rules, backward, costs, greedy_options);
     }
     const PlanResult* compare = greedy ? &*greedy : nullptr;
-    if (!options.output.empty()) {
-      io::write_file_atomically(options.output,
-                                io::plan_json(s, costs, weights, result, compare).dump(2) + "\n");
+    if (!options.output.empty() || options.json) {
+      const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
+      if (!options.output.empty()) io::write_file_atomically(options.output, text);
+      if (options.json) std::cout << text;
     }
-    if (options.json) {
-      std::cout << io::plan_json(s, costs, weights, result, compare).dump(2) << '\n';
-    } else {
+    if (!options.json) {
       std::cout << io::plan_table(s, costs, weights, result, compare);
     }
     return exit_code_of(result);

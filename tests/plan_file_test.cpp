@@ -96,9 +96,11 @@ TEST_P(RoundTripTest, ReadsBackTheSamePlan) {
     const RecordedTaskDetails& details = read.task_details[k];
     const LabPose lab = costs.lab_pose({s.piece(written.piece).cell, written.direction});
     EXPECT_EQ(details.step, static_cast<std::int64_t>(k + 1));
-    EXPECT_EQ(details.turntable_deg, lab.theta_degrees);
-    EXPECT_EQ(details.carriage_m, lab.x + 0.0);
-    EXPECT_EQ(details.base_m, lab.y + 0.0);
+    // The file drops rounding noise below 1e-12 (a 0 that the rotation made 3.8e-17).
+    ASSERT_TRUE(details.turntable_deg && details.carriage_m && details.base_m);
+    EXPECT_NEAR(*details.turntable_deg, lab.theta_degrees, 1e-12);
+    EXPECT_NEAR(*details.carriage_m, lab.x, 1e-12);
+    EXPECT_NEAR(*details.base_m, lab.y, 1e-12);
     std::vector<RecordedStrut> expected_struts;
     for (const StrutMotion& m : strut_motions(s, written, replay.struts_added_by(written.piece))) {
       const Strut& st = s.strut(m.strut);

@@ -21,8 +21,6 @@ using detail::index_path;
 using detail::json;
 using detail::nested_item;
 
-constexpr std::string_view kPlanFormatName = "trussplan-plan";
-constexpr int kPlanFormatVersion = 1;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Not constexpr: a constant initializer_list cannot point at its backing array.
@@ -42,21 +40,6 @@ constexpr PlanStatus kAllStatuses[] = {PlanStatus::Optimal, PlanStatus::Infeasib
                                        PlanStatus::Incomplete};
 constexpr PlanMethod kAllMethods[] = {PlanMethod::DynamicProgramming, PlanMethod::AStar,
                                       PlanMethod::Greedy};
-
-/// The words plan_writer.cpp writes for a piece's kind.
-std::string_view kind_word(PieceKind kind) {
-  switch (kind) {
-    case PieceKind::TetrahedronUp:
-      return "tetrahedron-up";
-    case PieceKind::TetrahedronDown:
-      return "tetrahedron-down";
-    case PieceKind::PeripheralPentahedron:
-      return "peripheral pentahedron";
-    case PieceKind::HalfOctahedron:
-      return "half octahedron";
-  }
-  return "?";
-}
 
 /// "\"a\", \"b\" or \"c\"": the accepted spellings of a word field.
 template <typename Range, typename Name>
@@ -276,8 +259,9 @@ class PlanReader : public detail::JsonReader {
     }
     if (task.contains("kind")) {
       const std::string item = field_path(path, "kind");
-      if (read_string(task["kind"], item) != kind_word(p.kind)) {
-        fail(item, fmt::format("{} but {} is a {}", task["kind"].dump(), label, kind_word(p.kind)));
+      if (read_string(task["kind"], item) != plan_kind_word(p.kind)) {
+        fail(item,
+             fmt::format("{} but {} is a {}", task["kind"].dump(), label, plan_kind_word(p.kind)));
       }
     }
     if (task.contains("apex")) {

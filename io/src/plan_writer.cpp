@@ -38,20 +38,6 @@ std::pair<Cell, Cell> local_ends(const Structure& s, const Piece& p, StrutId id)
   return {a, b};
 }
 
-const char* kind_name(PieceKind kind) {
-  switch (kind) {
-    case PieceKind::TetrahedronUp:
-      return "tetrahedron-up";
-    case PieceKind::TetrahedronDown:
-      return "tetrahedron-down";
-    case PieceKind::PeripheralPentahedron:
-      return "peripheral pentahedron";
-    case PieceKind::HalfOctahedron:
-      return "half octahedron";
-  }
-  return "?";
-}
-
 ordered_json costs_json(const CostVector& v) {
   ordered_json j = ordered_json::object();
   for (CostTerm t : kAllCostTerms) {
@@ -65,6 +51,11 @@ ordered_json number_or_null(double x) {
   return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
 }
 
+/// A lab coordinate without the rounding noise of the rotation (3.8e-17 for 0) or a "-0".
+double clean(double x) {
+  return std::abs(x) < 1e-12 ? 0.0 : x;
+}
+
 /// Per task: struts added (before installing it) and the cost breakdown.
 struct Replayed {
   std::vector<std::vector<StrutId>> added;
@@ -75,12 +66,19 @@ struct Replayed {
 Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
   Replayed out;
   AssemblyReplay replay(s);
+  // Engines only emit feasible tasks; a plan from elsewhere is replayed up to its first
+  // infeasible task, and what follows gets no struts and no costs.
+  std::vector<PlannedTask> feasible;
   for (const PlannedTask& t : r.tasks) {
-    out.added.push_back(replay.struts_added_by(t.piece));
-    if (!replay.check(t.piece).feasible()) break;  // a dead-end plan stops being replayable
-    replay.install(t.piece);
+    if (feasible.size() == out.added.size() && replay.check(t.piece).feasible()) {
+      out.added.push_back(replay.struts_added_by(t.piece));
+      replay.install(t.piece);
+      feasible.push_back(t);
+    }
   }
-  out.costs = task_cost_breakdown(s, costs, r.tasks);
+  out.added.resize(r.tasks.size());
+  out.costs = task_cost_breakdown(s, costs, feasible);
+  out.costs.resize(r.tasks.size(), CostVector{});
   for (const CostVector& v : out.costs) {
     for (std::size_t k = 0; k < v.size(); ++k)
       out.totals[k] += v[k];
@@ -89,6 +87,20 @@ Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult
 }
 
 }  // namespace
+
+std::string_view plan_kind_word(PieceKind kind) {
+  switch (kind) {
+    case PieceKind::TetrahedronUp:
+      return "tetrahedron-up";
+    case PieceKind::TetrahedronDown:
+      return "tetrahedron-down";
+    case PieceKind::PeripheralPentahedron:
+      return "peripheral pentahedron";
+    case PieceKind::HalfOctahedron:
+      return "half octahedron";
+  }
+  return "?";
+}
 
 std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& task,
                                        const std::vector<StrutId>& added) {
@@ -109,8 +121,8 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
                        const PlanResult& r, const PlanResult* greedy) {
   const Replayed rep = replay(s, costs, r);
   ordered_json j;
-  j["format"] = "trussplan-plan";
-  j["version"] = 1;
+  j["format"] = kPlanFormatName;
+  j["version"] = kPlanFormatVersion;
   j["truss"] = ordered_json::parse(write_truss_json(s));
   j["facility"] = ordered_json::parse(facility_file_text(costs.facility()));
   j["cost"] = weights.expression;
@@ -128,16 +140,16 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     ordered_json task;
     task["step"] = k + 1;
     task["piece"] = piece_label(p);
-    task["kind"] = kind_name(p.kind);
+    task["kind"] = plan_kind_word(p.kind);
     task["role"] = to_string(t.role);
     task["cell"] = {p.cell.i, p.cell.j};
     if (p.is_pentahedral()) task["apex"] = p.apex.clock();
     task["direction"] = t.direction.clock();
-    task["turntable_deg"] = lab.theta_degrees;
-    task["carriage_m"] = lab.x + 0.0;  // + 0.0: no "-0" in the file
-    task["base_m"] = lab.y + 0.0;
+    task["turntable_deg"] = clean(lab.theta_degrees);
+    task["carriage_m"] = clean(lab.x);
+    task["base_m"] = clean(lab.y);
     auto& struts = task["struts"] = ordered_json::array();
-    for (const StrutMotion& m : strut_motions(s, t, rep.added[std::min(k, rep.added.size() - 1)])) {
+    for (const StrutMotion& m : strut_motions(s, t, rep.added[k])) {
       const Strut& st = s.strut(m.strut);
       struts.push_back({{"id", m.strut},
                         {"from", {s.node(st.a).cell.i, s.node(st.a).cell.j}},
@@ -183,15 +195,15 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
     const Piece& p = s.piece(t.piece);
     const LabPose lab = costs.lab_pose({p.cell, t.direction});
     std::string motions;
-    for (const StrutMotion& m : strut_motions(s, t, rep.added[std::min(k, rep.added.size() - 1)])) {
+    for (const StrutMotion& m : strut_motions(s, t, rep.added[k])) {
       motions += (motions.empty() ? "" : " ") + m.motion;
     }
     const CostVector& c = rep.costs[k];
     out += fmt::format(
         "{:>4}  {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° {:>7.3f}m "
         "{:>7.1f}s\n",
-        k + 1, piece_label(p), to_string(t.role), t.direction.clock(), lab.theta_degrees + 0.0,
-        lab.x + 0.0, lab.y + 0.0, motions, c[index_of(CostTerm::Rotation)],
+        k + 1, piece_label(p), to_string(t.role), t.direction.clock(), clean(lab.theta_degrees),
+        clean(lab.x), clean(lab.y), motions, c[index_of(CostTerm::Rotation)],
         c[index_of(CostTerm::Translation)], c[index_of(CostTerm::Time)]);
   }
   out += "totals:";
@@ -199,7 +211,13 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
     out += fmt::format(" {} {:.6g} {};", to_string(t), rep.totals[index_of(t)], unit_of(t));
   }
   out.back() = '\n';
-  out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
+  if (std::isfinite(r.objective)) {
+    out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
+  } else {
+    out +=
+        fmt::format("objective ({}): none: {}", weights.expression,
+                    r.status == PlanStatus::Infeasible ? "no complete assembly exists" : "no plan");
+  }
   if (r.status == PlanStatus::Incomplete) {
     out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound,
                        r.upper_bound);
@@ -219,11 +237,12 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
           greedy->dead_end_after);
     }
   }
-  out += fmt::format(
-      "search: {} states expanded, {} generated, {} alive states, {} stability analyses, "
-      "{:.3f} s\n",
-      r.stats.states_expanded, r.stats.states_generated, r.stats.alive_states,
-      r.stats.stability_analyses, r.stats.seconds);
+  out += fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
+                     r.stats.states_generated);
+  // A* works on the completable states directly and builds no alive graph.
+  if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
+  out += fmt::format(", {} stability analyses, {:.3f} s\n", r.stats.stability_analyses,
+                     r.stats.seconds);
   return out;
 }
 

@@ -515,6 +515,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   const State empty{};
   if (!can_finish.contains(empty)) {
     result.status = PlanStatus::Infeasible;
+    result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
   }
   find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, -1, -1, -1, false});
@@ -589,8 +590,10 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   result.stats.memory_bytes =
       nodes.capacity() * sizeof(Node) + slots.size() * sizeof(std::int32_t) + model.memo_bytes();
   if (found < 0) {
+    result.objective = result.upper_bound = kInfinity;
     if (result.run_status == RunStatus::Complete) {
       result.status = PlanStatus::Infeasible;
+      result.lower_bound = kInfinity;
     } else {
       result.status = PlanStatus::Incomplete;
       result.upper_bound = kInfinity;

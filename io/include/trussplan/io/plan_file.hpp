@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "trussplan/core/structure.hpp"
@@ -16,6 +17,12 @@
 #include "trussplan/search/planner.hpp"
 
 namespace trussplan::io {
+
+inline constexpr std::string_view kPlanFormatName = "trussplan-plan";
+inline constexpr int kPlanFormatVersion = 1;
+
+/// The word a plan file uses for a piece's kind ("tetrahedron-up", "half octahedron", ...).
+std::string_view plan_kind_word(PieceKind kind);
 
 /// A strut as a task records it: its id, the cells of its two nodes and its arm motion.
 struct RecordedStrut {
