@@ -127,7 +127,7 @@ class LayerExpander {
       std::uint64_t my_edges = 0;
       std::uint64_t my_transitions = 0;
       auto emit = [&](const State& successor, unsigned edge_count) {
-        mine[static_cast<std::size_t>(successor.hash() >> (64 - kBucketBits))].push_back(successor);
+        mine[bucket_of(successor)].push_back(successor);
         my_edges += edge_count;
         ++my_transitions;
       };
@@ -186,11 +186,18 @@ class LayerExpander {
         for (const auto& per_thread : buckets_) {
           const StateBuffer<W>& in = per_thread[b];
           const std::size_t m = in.size();
-          for (std::size_t k = 0; k < std::min(m, kAhead); ++k)
-            seen.prefetch(in[k].hash());
+          std::uint64_t hashes[kAhead];  // hash of in[k] at k % kAhead, computed once
+          for (std::size_t k = 0; k < std::min(m, kAhead); ++k) {
+            hashes[k] = in[k].hash();
+            seen.prefetch(hashes[k]);
+          }
           for (std::size_t k = 0; k < m; ++k) {
-            if (k + kAhead < m) seen.prefetch(in[k + kAhead].hash());
-            if (seen.insert(in[k])) out.push_back(in[k]);
+            const std::uint64_t h = hashes[k % kAhead];
+            if (k + kAhead < m) {
+              hashes[k % kAhead] = in[k + kAhead].hash();
+              seen.prefetch(hashes[k % kAhead]);
+            }
+            if (seen.insert(in[k], h)) out.push_back(in[k]);
           }
         }
         if (sorted_output_) std::sort(out.begin(), out.end());
@@ -203,6 +210,15 @@ class LayerExpander {
     next.segments.swap(unique_);
     peak_bytes_ = std::max(peak_bytes_, held_bytes + resident_bytes() + next.memory_bytes());
     return RunStatus::Complete;
+  }
+
+  /// The bucket of a state: one multiplication, and independent of the table hash's low bits
+  /// that place it within its bucket's table.
+  static std::size_t bucket_of(const State& s) {
+    std::uint64_t h = 0;
+    for (int k = 0; k < W; ++k)
+      h = (h ^ s.w[k]) * 0x9e3779b97f4a7c15ULL;
+    return static_cast<std::size_t>(h >> (64 - kBucketBits));
   }
 
   std::size_t peak_bytes() const { return peak_bytes_; }
