@@ -189,4 +189,22 @@ Cell JsonReader::read_cell(const json& value, const std::string& item) const {
   return {ij[0], ij[1]};
 }
 
+void JsonReader::require_format(const json& document, std::string_view kind,
+                                std::string_view format_name, int format_version) const {
+  if (!document.is_object()) {
+    fail("", fmt::format("expected a {} object {{\"format\": \"{}\", ...}}, got {}", kind,
+                         format_name, describe(document)));
+  }
+  const json& format =
+      require(document, "format", "", fmt::format(" (is this a trussplan {} file?)", kind));
+  if (!format.is_string() || format.get<std::string>() != format_name) {
+    fail("format", fmt::format("expected \"{}\", got {}", format_name, describe(format)));
+  }
+  const std::int64_t version = read_integer(require(document, "version", ""), "version");
+  if (version != format_version) {
+    fail("version", fmt::format("unsupported version {} (this program reads version {})", version,
+                                format_version));
+  }
+}
+
 }  // namespace trussplan::io::detail

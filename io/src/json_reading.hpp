@@ -59,6 +59,12 @@ class JsonReader {
   void reject_unknown_fields(const json& object, std::initializer_list<std::string_view> known,
                              const std::string& path) const;
 
+  /// Checks that `document` is an object with "format": format_name and "version":
+  /// format_version, before anything else (for a file of some other kind that is the problem to
+  /// report). `kind` names the file kind in messages ("truss", "plan").
+  void require_format(const json& document, std::string_view kind, std::string_view format_name,
+                      int format_version) const;
+
   std::int64_t read_integer(const json& value, const std::string& item) const;
   double read_number(const json& value, const std::string& item) const;
   std::string read_string(const json& value, const std::string& item) const;

@@ -76,20 +76,7 @@ class PlanReader : public detail::JsonReader {
   using JsonReader::JsonReader;
 
   PlanDocument read(const json& document) {
-    if (!document.is_object()) {
-      fail("", "expected a plan object {\"format\": \"trussplan-plan\", ...}, got " +
-                   describe(document));
-    }
-    // Format and version first: for a file of some other kind, that is the problem to report.
-    const json& format = require(document, "format", "", " (is this a trussplan plan file?)");
-    if (!format.is_string() || format.get<std::string>() != kPlanFormatName) {
-      fail("format", fmt::format("expected \"{}\", got {}", kPlanFormatName, describe(format)));
-    }
-    const std::int64_t version = read_integer(require(document, "version", ""), "version");
-    if (version != kPlanFormatVersion) {
-      fail("version", fmt::format("unsupported version {} (this program reads version {})", version,
-                                  kPlanFormatVersion));
-    }
+    require_format(document, "plan", kPlanFormatName, kPlanFormatVersion);
     reject_unknown_fields(document, kTopLevelFields, "");
 
     PlanDocument plan;

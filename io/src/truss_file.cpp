@@ -29,20 +29,7 @@ class TrussReader : public detail::JsonReader {
   using JsonReader::JsonReader;
 
   Structure read(const json& document) const {
-    if (!document.is_object()) {
-      fail("", "expected a truss object {\"format\": \"trussplan-truss\", ...}, got " +
-                   describe(document));
-    }
-    // Format and version first: for a file of some other kind, that is the problem to report.
-    const json& format = require(document, "format", "", " (is this a trussplan truss file?)");
-    if (!format.is_string() || format.get<std::string>() != kTrussFormatName) {
-      fail("format", fmt::format("expected \"{}\", got {}", kTrussFormatName, describe(format)));
-    }
-    const std::int64_t version = read_integer(require(document, "version", ""), "version");
-    if (version != kTrussFormatVersion) {
-      fail("version", fmt::format("unsupported version {} (this program reads version {})", version,
-                                  kTrussFormatVersion));
-    }
+    require_format(document, "truss", kTrussFormatName, kTrussFormatVersion);
     reject_unknown_fields(document, kTopLevelFields, "");
 
     StructureOptions options;
