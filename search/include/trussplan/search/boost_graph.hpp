@@ -32,8 +32,13 @@ StateCsrGraph to_boost_graph(const AliveGraph<W>& g) {
     }
   }
   // Edges are produced source-sorted, as the CSR constructor for sorted input requires.
-  return StateCsrGraph(boost::edges_are_sorted, edges.begin(), edges.end(), properties.begin(),
-                       g.size());
+  // GCC 12 reports a false -Warray-bounds inside Boost's CSR construction once it is inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+  StateCsrGraph graph(boost::edges_are_sorted, edges.begin(), edges.end(), properties.begin(),
+                      g.size());
+#pragma GCC diagnostic pop
+  return graph;
 }
 
 }  // namespace trussplan
