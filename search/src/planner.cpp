@@ -1,6 +1,7 @@
 #include "trussplan/search/planner.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -477,9 +478,13 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     std::int32_t slot;
     bool closed;
   };
+  // Sized from the completable states up front: growing (relocating nodes, rehashing slots,
+  // first-touch page faults) was a third of the search time on the NASA truss.
   std::vector<Node> nodes;
+  nodes.reserve(can_finish.size());
   // Node ids in an open-addressing table, compared through `nodes` (as StateRegistry does).
-  std::vector<std::int32_t> slots(1 << 16, -1);
+  std::vector<std::int32_t> slots(
+      std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * can_finish.size())), -1);
   auto key_hash = [](const State& state, std::int32_t pose, std::int32_t first) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
     h ^= static_cast<std::uint64_t>(first + 3) * 0xc2b2ae3d27d4eb4fULL;
