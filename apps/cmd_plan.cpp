@@ -8,7 +8,7 @@
 #include "structure_source.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/atomic_write.hpp"
-#include "trussplan/io/errors.hpp"
+#include "trussplan/io/facility_file.hpp"
 #include "trussplan/io/plan_file.hpp"
 #include "trussplan/search/planner.hpp"
 
@@ -62,11 +62,7 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   }
   Facility facility = default_facility();
   if (!options.facility_file.empty()) {
-    try {
-      facility = read_facility_file(options.facility_file);
-    } catch (const FacilityError& e) {
-      throw io::InputError(e.file(), e.item(), e.problem());
-    }
+    facility = io::read_facility_file(options.facility_file);  // FacilityError is an InputError
   }
   const CostEvaluator costs(s, facility);
   PlanOptions plan_options;

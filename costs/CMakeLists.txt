@@ -1,10 +1,10 @@
-# The cost model: facility files, the five cost terms of reference-scenario section 5 (rotation,
-# translation, time, energy, stability by linear truss analysis with CHOLMOD) and cost expressions.
+# The cost model: the facility (its values and their checks; io reads and writes facility files),
+# the five cost terms of reference-scenario section 5 (rotation, translation, time, energy,
+# stability by linear truss analysis with CHOLMOD) and cost expressions.
 add_library(trussplan_costs src/cost_term.cpp src/cost_expression.cpp src/facility.cpp
                             src/cost_model.cpp src/truss_solver.cpp)
 add_library(trussplan::costs ALIAS trussplan_costs)
 target_include_directories(trussplan_costs PUBLIC include)
-# CHOLMOD and nlohmann stay in the sources: the public headers name neither.
+# CHOLMOD stays in the sources: the public headers do not name it.
 target_link_libraries(trussplan_costs PUBLIC trussplan::core
-                                      PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD
-                                              nlohmann_json::nlohmann_json)
+                                      PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD)

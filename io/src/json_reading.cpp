@@ -147,9 +147,19 @@ const json& JsonReader::require(const json& object, std::string_view key, const 
 void JsonReader::reject_unknown_fields(const json& object,
                                        std::initializer_list<std::string_view> known,
                                        const std::string& path) const {
+  reject_unknown_fields(object, std::span<const std::string_view>(known.begin(), known.size()),
+                        path);
+}
+
+void JsonReader::reject_unknown_fields(const json& object, std::span<const std::string_view> known,
+                                       const std::string& path) const {
   for (const auto& [key, value] : object.items()) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
-      fail(field_path(path, key), "unknown field (expected one of: " + join(known) + ")");
+      std::string list;
+      for (std::string_view k : known) {
+        list += (list.empty() ? "" : ", ") + std::string(k);
+      }
+      fail(field_path(path, key), "unknown field (expected one of: " + list + ")");
     }
   }
 }

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 
 #include "trussplan/core/cell.hpp"
 #include "trussplan/core/structure.hpp"
+#include "trussplan/costs/facility.hpp"
 #include "trussplan/io/errors.hpp"
 
 namespace trussplan::io::detail {
@@ -58,6 +60,8 @@ class JsonReader {
                       std::string_view hint = "") const;
   void reject_unknown_fields(const json& object, std::initializer_list<std::string_view> known,
                              const std::string& path) const;
+  void reject_unknown_fields(const json& object, std::span<const std::string_view> known,
+                             const std::string& path) const;
 
   /// Checks that `document` is an object with "format": format_name and "version":
   /// format_version, before anything else (for a file of some other kind that is the problem to
@@ -78,5 +82,9 @@ class JsonReader {
 /// A parsed truss document (the whole file, or one embedded in another file); items in errors are
 /// paths within `document`. Defined in truss_file.cpp.
 Structure read_truss_document(const json& document, const std::string& source);
+
+/// A parsed facility document (the whole file, or one embedded in another file); items in errors
+/// are paths within `document`. Defined in facility_file.cpp.
+Facility read_facility_document(const json& document, const std::string& source);
 
 }  // namespace trussplan::io::detail

@@ -119,11 +119,9 @@ class PlanReader : public detail::JsonReader {
   }
 
   Facility read_facility(const json& value) const {
-    // The facility reader reads text; the embedded object is valid JSON, so re-serialising it
-    // loses nothing its errors could name (repeated keys were already refused by our parse).
     try {
-      return parse_facility(value.dump(), source());
-    } catch (const FacilityError& e) {
+      return detail::read_facility_document(value, source());
+    } catch (const InputError& e) {
       fail(nested_item("facility", e.item()), e.problem());
     }
   }

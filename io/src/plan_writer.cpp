@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "trussplan/io/facility_file.hpp"
 #include "trussplan/io/plan_file.hpp"
 #include "trussplan/io/truss_file.hpp"
 #include "trussplan/search/reference_rules.hpp"

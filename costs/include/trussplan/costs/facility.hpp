@@ -4,14 +4,14 @@
 // The reference facility is the NASA Langley one of reference-scenario section 5. Only its strut
 // length (2 m, which lives in the truss file) and the 102-strut, 8 m truss are public figures; the
 // kinematic and mass figures are plausible assumptions, labelled as such in the data file and in
-// docs/facility.md. Nothing here depends on a particular truss.
+// docs/facility.md. Nothing here depends on a particular truss. Reading and writing facility files
+// is io's (trussplan/io/facility_file.hpp).
 #pragma once
 
-#include <filesystem>
+#include <cstdint>
 #include <optional>
-#include <stdexcept>
+#include <span>
 #include <string>
-#include <string_view>
 
 namespace trussplan {
 
@@ -60,37 +60,33 @@ struct FacilityProblem {
 /// negative or not finite); empty when every value is usable.
 std::optional<FacilityProblem> facility_problem(const Facility& facility);
 
-/// A facility file that cannot be used: what() is the single line "FILE: ITEM: PROBLEM" (or
-/// "FILE: PROBLEM" when the problem concerns the whole file, as when it cannot be read). ITEM is
-/// the parameter's path in the file, e.g. "turntable.max_speed".
-class FacilityError : public std::runtime_error {
- public:
-  FacilityError(std::string file, std::string item, std::string problem);
-  const std::string& file() const { return file_; }
-  const std::string& item() const { return item_; }
-  const std::string& problem() const { return problem_; }
+/// Whether a parameter must be positive or only not negative (and finite, either way).
+enum class FacilityBound : std::uint8_t { Positive, NonNegative };
 
- private:
-  std::string file_;
-  std::string item_;
-  std::string problem_;
+/// One numeric parameter of a facility: its path in a facility file ("carriage.max_speed"), its
+/// range and its reference value. default_facility(), facility_problem() and the facility file
+/// reader and writer (io/include/trussplan/io/facility_file.hpp) all walk facility_parameters(),
+/// so they cannot drift apart.
+struct FacilityParameter {
+  const char* group;  // "turntable", "carriage", "base", or nullptr at the top level
+  const char* name;
+  FacilityBound bound;
+  double* (*field)(Facility&);
+  double reference;
+
+  /// "carriage.max_speed", or the name alone at the top level.
+  std::string item() const;
 };
 
-/// Reads a facility file (format in docs/facility.md). Every parameter is required; each is an
-/// object {"value": V, "unit": U, "source": "measured"|"assumed", "note": TEXT} whose unit, when
-/// given, must be the documented one, or a bare number in the documented unit. Unknown fields,
-/// repeated fields and out-of-range values are errors: a misspelt parameter must not silently leave
-/// the facility different from what its author meant.
-Facility read_facility_file(const std::filesystem::path& file);
-/// Parses the text of a facility file; `source` names it in errors.
-Facility parse_facility(std::string_view text, const std::string& source);
+/// Every numeric parameter, in the order of the facility file.
+std::span<const FacilityParameter> facility_parameters();
 
-/// The facility as the text of a facility file that read_facility_file reads back to an equal
-/// Facility (every value written in the shortest form that reads back exactly). A value equal to
-/// the reference's is written with the reference's source and note, any other as "assumed" with a
-/// note saying it differs from the reference; so facility_file_text(default_facility()) is
-/// data/facility/nasa-langley.json byte for byte. Throws std::invalid_argument for a facility with
-/// a facility_problem.
-std::string facility_file_text(const Facility& facility);
+/// The one parameter that is not a plain number: the turntable's travel limit, in degrees, or
+/// null for none. Its item in a facility file; its bound is FacilityBound::Positive.
+inline constexpr const char* kTurntableTravelLimitItem = "turntable_travel_limit";
+
+/// "must be a finite number", "must be positive" or "must not be negative"; empty when `value`
+/// is within `bound`.
+std::optional<std::string> facility_bound_problem(double value, FacilityBound bound);
 
 }  // namespace trussplan
