@@ -15,7 +15,10 @@
 // - translation: lab positions are points in the plane and translation is their L1 distance,
 //   which obeys the triangle inequality; every remaining unit must still be visited at one of
 //   its allowed poses, so the rest of the plan is at least the distance to the farthest such
-//   unit's nearest pose.
+//   unit's nearest pose. Better, for any two remaining units u and v the plan reaches one of them
+//   first and then the other, so it is at least min(d(here, u), d(here, v)) + d(u, v), with d
+//   between units the distance of their nearest poses over all directions (a lower bound of the
+//   poses actually allowed); the bound is the larger of the two over all units and pairs.
 // - time: per axis, the trapezoidal move time t(d) is non-decreasing and subadditive
 //   (t(d1 + d2) <= t(d1) + t(d2): concave with t(0) = 0), and per-axis distances obey the triangle
 //   inequality, so the time of the max-of-axes move obeys it too: the farthest remaining unit's
@@ -67,6 +70,15 @@ class RemainingCostBound {
       }
     }
     install_per_strut_ = costs.install_time(1);
+    // The nearest poses of two units, over every reachable direction of each.
+    unit_distance_.assign(units_ * units_, kInf);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!reachable_[p] || !reachable_[q]) continue;
+        double& d = unit_distance_[(p / 6) * units_ + q / 6];
+        d = std::min(d, translation_[p * poses_ + q]);
+      }
+    }
     // The nearest pose of each unit from each pose, over every reachable direction.
     nearest_translation_.assign(poses_ * units_, kInf);
     nearest_time_.assign(poses_ * units_, kInf);
@@ -92,6 +104,9 @@ class RemainingCostBound {
     double energy = 0.0;
     const bool need_motion = weights_.uses(CostTerm::Translation) ||
                              weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
+    std::array<std::uint16_t, 256> remaining{};
+    std::array<double, 256> near{};
+    std::size_t remaining_count = 0;
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -117,6 +132,10 @@ class RemainingCostBound {
         continue;
       }
       translation = std::max(translation, nearest_translation_[from * units_ + u]);
+      if (remaining_count < remaining.size()) {
+        remaining[remaining_count] = static_cast<std::uint16_t>(u);
+        near[remaining_count++] = nearest_translation_[from * units_ + u];
+      }
       time = std::max(time, nearest_time_[from * units_ + u]);
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
@@ -126,6 +145,17 @@ class RemainingCostBound {
               std::min(best_e, energy0_[from * poses_ + q] + inertia * energy1_[from * poses_ + q]);
       }
       energy = std::max(energy, best_e);
+    }
+    // Two remaining units u, v: whichever comes first is reached from here, then the other from
+    // it, so the rest is at least min(d(here, u), d(here, v)) + d(u, v).
+    if (weights_.uses(CostTerm::Translation)) {
+      for (std::size_t a = 0; a < remaining_count; ++a) {
+        for (std::size_t b = a + 1; b < remaining_count; ++b) {
+          const double pair =
+              std::min(near[a], near[b]) + unit_distance_[remaining[a] * units_ + remaining[b]];
+          translation = std::max(translation, pair);
+        }
+      }
     }
     CostVector bound{};
     bound[index_of(CostTerm::Rotation)] = rotation_table_[pose % 6][headings];
@@ -168,6 +198,7 @@ class RemainingCostBound {
   std::array<std::array<double, 64>, 6> rotation_table_{};
   std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
   std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
+  std::vector<double> unit_distance_;                           // [unit][unit]
   std::vector<char> reachable_;
   double install_per_strut_ = 0.0;
 };
