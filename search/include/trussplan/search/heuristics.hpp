@@ -148,7 +148,26 @@ class RemainingCostBound {
     }
     // Two remaining units u, v: whichever comes first is reached from here, then the other from
     // it, so the rest is at least min(d(here, u), d(here, v)) + d(u, v).
+    // Any set of pairs gives a bound; the pairs among the kPairUnits farthest units give nearly
+    // all of it at a fraction of the cost of every pair.
     if (weights_.uses(CostTerm::Translation)) {
+      if (remaining_count > kPairUnits) {
+        std::array<std::size_t, 256> order{};
+        for (std::size_t k = 0; k < remaining_count; ++k)
+          order[k] = k;
+        std::partial_sort(order.begin(), order.begin() + kPairUnits,
+                          order.begin() + remaining_count,
+                          [&](std::size_t x, std::size_t y) { return near[x] > near[y]; });
+        std::array<std::uint16_t, kPairUnits> top_units{};
+        std::array<double, kPairUnits> top_near{};
+        for (std::size_t k = 0; k < kPairUnits; ++k) {
+          top_units[k] = remaining[order[k]];
+          top_near[k] = near[order[k]];
+        }
+        std::copy(top_units.begin(), top_units.end(), remaining.begin());
+        std::copy(top_near.begin(), top_near.end(), near.begin());
+        remaining_count = kPairUnits;
+      }
       for (std::size_t a = 0; a < remaining_count; ++a) {
         for (std::size_t b = a + 1; b < remaining_count; ++b) {
           const double pair =
@@ -168,6 +187,7 @@ class RemainingCostBound {
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr std::size_t kPairUnits = 8;
 
   Pose pose(std::size_t index) const {
     const Unit& u = rules_.structure().unit(static_cast<UnitId>(index / 6));
