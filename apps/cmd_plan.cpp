@@ -79,6 +79,7 @@ ExitCode run_plan(const PlanCommandOptions& options) {
     const RuleTables<W> rules(s);
     EnumerationOptions enumeration;
     enumeration.budget = plan_options.budget;
+    enumeration.threads = options.control.threads();
     enumeration.progress = plan_options.progress;
     const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
     if (backward.summary.status != RunStatus::Complete) {
