@@ -91,6 +91,61 @@ TEST_F(CliTest, InfoJsonCountsTheNasaTruss) {
   EXPECT_EQ(summary["tasks"], 37);
 }
 
+TEST_F(CliTest, EnumerateJsonGivesTheReferenceCounts) {
+  const Result r = run("enumerate --json " + quoted((kDataDir / "rhombus-3x3.json").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "complete");
+  EXPECT_EQ(j["reachable_states"], 112);
+  EXPECT_EQ(j["alive_states"], 105);
+  EXPECT_EQ(j["dead_ends"], 7);
+  EXPECT_EQ(j["complete_sequences"], "4040");
+  EXPECT_EQ(j["layers"].size(), 10u);
+}
+
+TEST_F(CliTest, EnumerateWithAFirstPieceCountsItsSequencesOnly) {
+  // The 1-ring's three pentahedra are symmetric; together they start all 120 sequences (a lone
+  // tetrahedron first is always a dead end).
+  const Result r =
+      run("enumerate --json --first 1,1:P8 " + quoted((kDataDir / "hexagon-1.json").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["complete_sequences"], "40");
+}
+
+TEST_F(CliTest, EnumerateStopsCleanlyAtTheMemoryBudget) {
+  const Result r =
+      run("enumerate --max-memory 8M " + quoted((kDataDir / "nasa-102.json").string()));
+  EXPECT_EQ(r.exit_code, 20) << r.err;
+  EXPECT_NE(r.out.find("stopped: out of memory budget in forward layer"), std::string::npos)
+      << r.out;
+  // What is exact regardless is still reported.
+  EXPECT_NE(r.out.find("complete sequences: 381465599990283852926870400"), std::string::npos);
+}
+
+TEST_F(CliTest, EnumerateStopsCleanlyAtTheTimeLimit) {
+  const Result r =
+      run("enumerate --time-limit 0.05 " + quoted((kDataDir / "nasa-102.json").string()));
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  EXPECT_NE(r.out.find("stopped: out of time"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, EnumerateStopsCleanlyOnSigint) {
+  // timeout sends SIGINT after 0.4 s and, with --preserve-status, exits as the program does.
+  const std::string command = "timeout --preserve-status -s INT 0.4 " + quoted(TRUSSPLAN_EXE) +
+                              " enumerate --threads 1 " +
+                              quoted((kDataDir / "nasa-102.json").string()) + " 2>/dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 22) << out;
+  EXPECT_NE(out.find("stopped: interrupted"), std::string::npos) << out;
+}
+
 TEST_F(CliTest, InfoOnGeneratorsMatchesTheirShapes) {
   const Result hexagon = run("info --json --hexagon 2");
   ASSERT_EQ(hexagon.exit_code, 0) << hexagon.err;
