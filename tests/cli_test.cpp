@@ -114,7 +114,7 @@ TEST_F(CliTest, EnumerateWithAFirstPieceCountsItsSequencesOnly) {
 
 TEST_F(CliTest, EnumerateStopsCleanlyAtTheMemoryBudget) {
   const Result r =
-      run("enumerate --max-memory 8M " + quoted((kDataDir / "nasa-102.json").string()));
+      run("enumerate --threads 1 --max-memory 8M " + quoted((kDataDir / "nasa-102.json").string()));
   EXPECT_EQ(r.exit_code, 20) << r.err;
   EXPECT_NE(r.out.find("stopped: out of memory budget in forward layer"), std::string::npos)
       << r.out;
