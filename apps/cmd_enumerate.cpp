@@ -123,9 +123,10 @@ void print_text(const Report& r) {
               static_cast<unsigned long long>(r.alive_edges));
   std::printf("complete sequences: %s\n", r.sequences.empty() ? "unknown" : r.sequences.c_str());
   std::printf(
-      "wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s); peak memory %s "
-      "(engine data %s)\n",
+      "wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s: expanding %.3f s, "
+      "deduplicating %.3f s); peak memory %s (engine data %s)\n",
       r.total_seconds, r.backward_seconds, r.alive_seconds, r.forward.seconds,
+      r.forward.phase_seconds[0], r.forward.phase_seconds[1],
       format_bytes(peak_resident_bytes()).c_str(), format_bytes(r.peak_bytes).c_str());
 }
 
@@ -161,7 +162,9 @@ void print_json(const Report& r) {
   j["seconds"] = {{"total", r.total_seconds},
                   {"backward", r.backward_seconds},
                   {"alive_graph", r.alive_seconds},
-                  {"forward", r.forward.seconds}};
+                  {"forward", r.forward.seconds},
+                  {"forward_expanding", r.forward.phase_seconds[0]},
+                  {"forward_deduplicating", r.forward.phase_seconds[1]}};
   j["peak_resident_bytes"] = peak_resident_bytes();
   j["engine_peak_bytes"] = r.peak_bytes;
   j["memory_budget_bytes"] = r.budget_bytes;

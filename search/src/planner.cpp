@@ -139,10 +139,6 @@ class TaskCostModel {
     const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
     return motion_[at] + inertia * per_inertia_[at];
   }
-  double raw_motion(int from, int to) const {
-    return motion_[static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to)];
-  }
-
   /// Struts installed in `s`, as a bit set over strut ids.
   std::vector<std::uint64_t> present(const State& s) const {
     std::vector<std::uint64_t> bits(strut_words_, 0);
@@ -315,6 +311,7 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
     double rest;  // install + stability of the target + its value
     std::int32_t rule;
     int slot;
+    Id target;
   };
   std::vector<Candidate> candidates;
   auto gather = [&](Id id, bool first_task) {
@@ -333,7 +330,7 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
         const auto at =
             std::lower_bound(target_poses.begin(), target_poses.end(), q) - target_poses.begin();
         const double rest = paid + value[e.target][static_cast<std::size_t>(at)];
-        if (rest < kInfinity) candidates.push_back({q, rest, e.rule, d});
+        if (rest < kInfinity) candidates.push_back({q, rest, e.rule, d, e.target});
       }
     }
   };
@@ -367,40 +364,22 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
   if (best == nullptr) return out;
   out.value = best->rest;
   // Follow the argmins forward.
-  Id id = g.source();
-  int pose = best->pose;
-  out.tasks.push_back(planned_task(rules.rule(best->rule), best->slot));
-  id = [&] {
-    for (const auto& e : g.out_edges(id)) {
-      if (e.rule == best->rule) return e.target;
-    }
-    return id;
-  }();
-  while (id != g.goal()) {
-    const auto& entries = entry[id];
-    const auto at = std::lower_bound(entries.begin(), entries.end(), pose) - entries.begin();
-    const double target = value[id][static_cast<std::size_t>(at)];
-    gather(id, false);
-    const double inertia = model.inertia(g.state(id));
+  Candidate step = *best;
+  while (true) {
+    out.tasks.push_back(planned_task(rules.rule(step.rule), step.slot));
+    if (step.target == g.goal()) break;
+    gather(step.target, false);
+    const double inertia = model.inertia(g.state(step.target));
     const Candidate* pick = nullptr;
     double pick_value = kInfinity;
     for (const Candidate& c : candidates) {
-      const double v = model.motion(pose, c.pose, inertia) + c.rest;
+      const double v = model.motion(step.pose, c.pose, inertia) + c.rest;
       if (v < pick_value) {
         pick_value = v;
         pick = &c;
       }
     }
-    (void)target;
-    const Candidate chosen = *pick;
-    out.tasks.push_back(planned_task(rules.rule(chosen.rule), chosen.slot));
-    for (const auto& e : g.out_edges(id)) {
-      if (e.rule == chosen.rule) {
-        id = e.target;
-        break;
-      }
-    }
-    pose = chosen.pose;
+    step = *pick;
   }
   return out;
 }

@@ -157,7 +157,6 @@ RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), 
       }
     }
   }
-  valid_bits_ = complete_;
   build_kernel();
 }
 
@@ -213,42 +212,6 @@ void RuleTables<W>::build_kernel() {
       b.blocked[lane] = rule.blocked[0].w[0];
     }
   }
-}
-
-template <int W>
-bool RuleTables<W>::is_valid_state(const State& s) const {
-  if ((s & valid_bits_) != s) return false;
-  for (const UnitRules& u : units_) {
-    if (!u.octahedron) continue;
-    const unsigned code = s.field6(u.offset);
-    if (code != 0 && code != 63 && apex_slot_of_half(code) < 0) return false;
-  }
-  return true;
-}
-
-template <int W>
-std::string RuleTables<W>::describe(const State& s) const {
-  std::string out;
-  auto add = [&](const std::string& label) {
-    if (!out.empty()) out += ' ';
-    out += label;
-  };
-  for (std::size_t k = 0; k < units_.size(); ++k) {
-    const UnitRules& u = units_[k];
-    const Unit& unit = structure_->unit(static_cast<UnitId>(k));
-    if (u.octahedron) {
-      const unsigned code = s.field6(u.offset);
-      if (code == 63u) {
-        add("O" + to_string(unit.cell));
-      } else if (code != 0u) {
-        add(piece_label(structure_->piece(
-            rules_[static_cast<std::size_t>(u.first_rule + apex_slot_of_half(code))].piece)));
-      }
-    } else if (s.test(u.offset)) {
-      add(unit_label(unit));
-    }
-  }
-  return out.empty() ? "(empty)" : out;
 }
 
 template class RuleTables<1>;

@@ -162,13 +162,6 @@ class RuleTables {
     }
   }
 
-  /// The installed pieces of a state, as (piece, role) in unit order; a full octahedron is
-  /// reported as its two halves along the 12|6 split (which split built it is not in the state).
-  std::string describe(const State& s) const;
-  /// Whether `s` is a well-formed state of this structure (every octahedron code legal, no stray
-  /// bits).
-  bool is_valid_state(const State& s) const;
-
  private:
   struct UnitRules {
     bool octahedron = false;
@@ -296,7 +289,6 @@ class RuleTables {
   std::vector<TaskRule<W>> rules_;
   std::vector<UnitRules> units_;
   State complete_;
-  State valid_bits_;
   int task_count_ = 0;
 
   std::vector<TetrahedronBlock> tetrahedron_blocks_;  // one-word states only
