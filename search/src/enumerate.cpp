@@ -130,12 +130,7 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
   template EnumerationSummary enumerate_forward<W>(const RuleTables<W>&,       \
                                                    const EnumerationOptions&); \
   template LayeredStates<W> enumerate_backward<W>(const RuleTables<W>&, const EnumerationOptions&);
-TRUSSPLAN_INSTANTIATE(1)
-TRUSSPLAN_INSTANTIATE(2)
-TRUSSPLAN_INSTANTIATE(4)
-TRUSSPLAN_INSTANTIATE(8)
-TRUSSPLAN_INSTANTIATE(16)
-TRUSSPLAN_INSTANTIATE(32)
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_INSTANTIATE)
 #undef TRUSSPLAN_INSTANTIATE
 
 }  // namespace trussplan

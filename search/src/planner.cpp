@@ -701,12 +701,7 @@ PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& bac
 #define TRUSSPLAN_INSTANTIATE(W)                                                      \
   template PlanResult plan_assembly<W>(const RuleTables<W>&, const LayeredStates<W>&, \
                                        const CostEvaluator&, const PlanOptions&);
-TRUSSPLAN_INSTANTIATE(1)
-TRUSSPLAN_INSTANTIATE(2)
-TRUSSPLAN_INSTANTIATE(4)
-TRUSSPLAN_INSTANTIATE(8)
-TRUSSPLAN_INSTANTIATE(16)
-TRUSSPLAN_INSTANTIATE(32)
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_INSTANTIATE)
 #undef TRUSSPLAN_INSTANTIATE
 
 }  // namespace trussplan

@@ -214,11 +214,8 @@ void RuleTables<W>::build_kernel() {
   }
 }
 
-template class RuleTables<1>;
-template class RuleTables<2>;
-template class RuleTables<4>;
-template class RuleTables<8>;
-template class RuleTables<16>;
-template class RuleTables<32>;
+#define TRUSSPLAN_DEFINE_RULETABLES(W) template class RuleTables<W>;
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_DEFINE_RULETABLES)
+#undef TRUSSPLAN_DEFINE_RULETABLES
 
 }  // namespace trussplan

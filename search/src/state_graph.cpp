@@ -95,11 +95,8 @@ std::size_t AliveGraph<W>::memory_bytes() const {
          edge_begin_.capacity() * sizeof(std::uint64_t) + layer_begin_.capacity() * sizeof(Id);
 }
 
-template class AliveGraph<1>;
-template class AliveGraph<2>;
-template class AliveGraph<4>;
-template class AliveGraph<8>;
-template class AliveGraph<16>;
-template class AliveGraph<32>;
+#define TRUSSPLAN_DEFINE_ALIVEGRAPH(W) template class AliveGraph<W>;
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_DEFINE_ALIVEGRAPH)
+#undef TRUSSPLAN_DEFINE_ALIVEGRAPH
 
 }  // namespace trussplan

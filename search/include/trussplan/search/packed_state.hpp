@@ -113,6 +113,10 @@ struct Bits {
 /// every unit were an octahedron (6 bits each).
 inline constexpr int kMaxStateWords = 32;
 
+/// Applies X(W) to every supported word count: the one list for the explicit instantiations of
+/// the engines. dispatch_word_count below picks among exactly these.
+#define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32)
+
 /// Calls f(std::integral_constant<int, W>{}) with the smallest supported W >= words.
 template <typename F>
 decltype(auto) dispatch_word_count(int words, F&& f) {

@@ -317,11 +317,8 @@ unsigned RuleTables<W>::attached_feasible_directions(const State& s, const TaskR
   return dirs;
 }
 
-extern template class RuleTables<1>;
-extern template class RuleTables<2>;
-extern template class RuleTables<4>;
-extern template class RuleTables<8>;
-extern template class RuleTables<16>;
-extern template class RuleTables<32>;
+#define TRUSSPLAN_DECLARE_RULETABLES(W) extern template class RuleTables<W>;
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_DECLARE_RULETABLES)
+#undef TRUSSPLAN_DECLARE_RULETABLES
 
 }  // namespace trussplan

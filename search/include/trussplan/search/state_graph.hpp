@@ -65,11 +65,8 @@ class AliveGraph {
   Id goal_ = kAbsent;
 };
 
-extern template class AliveGraph<1>;
-extern template class AliveGraph<2>;
-extern template class AliveGraph<4>;
-extern template class AliveGraph<8>;
-extern template class AliveGraph<16>;
-extern template class AliveGraph<32>;
+#define TRUSSPLAN_DECLARE_ALIVEGRAPH(W) extern template class AliveGraph<W>;
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_DECLARE_ALIVEGRAPH)
+#undef TRUSSPLAN_DECLARE_ALIVEGRAPH
 
 }  // namespace trussplan
