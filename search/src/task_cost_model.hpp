@@ -1,0 +1,221 @@
+// The weighted cost of a task as the engines see it, with what depends on a state memoised; and
+// the small helpers every engine over (state, pose) shares (planner.cpp, repair.cpp, ...).
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/planner.hpp"
+#include "trussplan/search/rules.hpp"
+#include "trussplan/search/state_set.hpp"
+
+namespace trussplan::detail {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+template <int W>
+struct StateHash {
+  std::size_t operator()(const Bits<W>& s) const { return static_cast<std::size_t>(s.hash()); }
+};
+
+/// The weighted cost of tasks, with what depends on a state memoised per state. A pose is
+/// unit * 6 + direction index (a pentahedron's pose is its octahedron's cell).
+template <int W>
+class TaskCostModel {
+ public:
+  using State = Bits<W>;
+
+  TaskCostModel(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights)
+      : rules_(rules), costs_(costs), weights_(weights), structure_(rules.structure()) {
+    const std::size_t units = structure_.units().size();
+    poses_ = units * 6;
+    motion_.assign(poses_ * poses_, 0.0);
+    per_inertia_.assign(poses_ * poses_, 0.0);
+    reachable_.assign(poses_, 1);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      reachable_[p] = costs_.reachable(pose(static_cast<int>(p))) ? 1 : 0;
+      for (std::size_t q = 0; q < poses_; ++q) {
+        const Pose a = pose(static_cast<int>(p));
+        const Pose b = pose(static_cast<int>(q));
+        CostVector v{};
+        v[index_of(CostTerm::Rotation)] = costs_.rotation(a, b);
+        v[index_of(CostTerm::Translation)] = costs_.translation(a, b);
+        v[index_of(CostTerm::Time)] = costs_.motion_time(a, b);
+        v[index_of(CostTerm::Energy)] = costs_.motion_energy(a, b, 0.0);
+        motion_[p * poses_ + q] = weights_.combine(v);
+        if (weights_.uses(CostTerm::Energy)) {
+          // Energy is linear in the turntable inertia: E(I) = E(0) + I * (E(1) - E(0)).
+          per_inertia_[p * poses_ + q] =
+              weights_.weights[index_of(CostTerm::Energy)] *
+              (costs_.motion_energy(a, b, 1.0) - costs_.motion_energy(a, b, 0.0));
+        }
+      }
+    }
+    strut_words_ = (structure_.struts().size() + 63) / 64;
+    piece_struts_.assign(structure_.pieces().size() * strut_words_, 0);
+    for (std::size_t k = 0; k < structure_.pieces().size(); ++k) {
+      for (StrutId id : structure_.pieces()[k].struts) {
+        piece_struts_[k * strut_words_ + static_cast<std::size_t>(id) / 64] |= std::uint64_t{1}
+                                                                               << (id % 64);
+      }
+    }
+    install_weight_ = weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(1);
+  }
+
+  std::size_t pose_count() const { return poses_; }
+  Pose pose(int index) const {
+    const Unit& u = structure_.unit(static_cast<UnitId>(index / 6));
+    return {u.cell, Hour::from_index(index % 6)};
+  }
+  int pose_of(int rule, int direction_slot) const {
+    const TaskRule<W>& r = rules_.rule(rule);
+    return static_cast<int>(r.unit) * 6 +
+           r.directions[static_cast<std::size_t>(direction_slot)].index();
+  }
+  bool reachable(int pose) const { return reachable_[static_cast<std::size_t>(pose)] != 0; }
+  /// Weighted motion from one pose to the next with the given structure turning on the table.
+  double motion(int from, int to, double inertia) const {
+    const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
+    return motion_[at] + inertia * per_inertia_[at];
+  }
+  /// Struts installed in `s`, as a bit set over strut ids.
+  std::vector<std::uint64_t> present(const State& s) const {
+    std::vector<std::uint64_t> bits(strut_words_, 0);
+    for (std::size_t u = 0; u < structure_.units().size(); ++u) {
+      const PieceId p = installed_piece(s, static_cast<UnitId>(u));
+      if (p == kNone) continue;
+      const bool full = structure_.units()[u].kind == UnitKind::Octahedron &&
+                        s.field6(rules_.layout().offset(static_cast<UnitId>(u))) == 63u;
+      const auto& struts = full ? structure_.units()[u].struts : structure_.piece(p).struts;
+      for (StrutId id : struts)
+        bits[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+    }
+    return bits;
+  }
+  static std::vector<StrutId> ids_of(const std::vector<std::uint64_t>& bits) {
+    std::vector<StrutId> ids;
+    for (std::size_t w = 0; w < bits.size(); ++w) {
+      for (std::uint64_t b = bits[w]; b != 0; b &= b - 1) {
+        ids.push_back(static_cast<StrutId>(w * 64 + static_cast<std::size_t>(std::countr_zero(b))));
+      }
+    }
+    return ids;
+  }
+
+  /// Struts of `rule`'s piece not in `present`, and struts still missing after it.
+  int struts_added(const std::vector<std::uint64_t>& present, int rule) const {
+    const std::size_t piece = static_cast<std::size_t>(rules_.rule(rule).piece);
+    int added = 0;
+    for (std::size_t w = 0; w < strut_words_; ++w) {
+      added += std::popcount(piece_struts_[piece * strut_words_ + w] & ~present[w]);
+    }
+    return added;
+  }
+  int missing_after(const std::vector<std::uint64_t>& present, int rule) const {
+    const std::size_t piece = static_cast<std::size_t>(rules_.rule(rule).piece);
+    int have = 0;
+    for (std::size_t w = 0; w < strut_words_; ++w) {
+      have += std::popcount(piece_struts_[piece * strut_words_ + w] | present[w]);
+    }
+    return static_cast<int>(structure_.struts().size()) - have;
+  }
+  /// w_time * install time of `added` struts.
+  double install(int added) const { return install_weight_ * added; }
+
+  double inertia(const State& s) {
+    if (!weights_.uses(CostTerm::Energy)) return 0.0;
+    const auto it = inertia_.find(s);
+    if (it != inertia_.end()) return it->second;
+    const double value = costs_.structure_inertia(ids_of(present(s)));
+    inertia_.emplace(s, value);
+    return value;
+  }
+
+  /// w_stability * deflection of `s` with the nodes of `first` fixed.
+  double stability(const State& s, PieceId first) {
+    if (!weights_.uses(CostTerm::Stability)) return 0.0;
+    auto& memo = stability_[first];
+    const auto it = memo.find(s);
+    if (it != memo.end()) return it->second;
+    ++analyses_;
+    const double value = weights_.weights[index_of(CostTerm::Stability)] *
+                         costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    memo.emplace(s, value);
+    return value;
+  }
+  std::uint64_t analyses() const { return analyses_; }
+  std::size_t memo_bytes() const {
+    std::size_t n = inertia_.size();
+    for (const auto& [k, m] : stability_)
+      n += m.size();
+    return n * (sizeof(State) + sizeof(double) + 32);
+  }
+
+  /// The piece that made `unit`'s current state (an octahedron's full state: its 12 half).
+  PieceId installed_piece(const State& s, UnitId unit) const {
+    const Unit& u = structure_.unit(unit);
+    const int offset = rules_.layout().offset(unit);
+    if (u.kind != UnitKind::Octahedron)
+      return s.test(offset) ? structure_.piece_of(unit, u.apex) : kNone;
+    const unsigned code = s.field6(offset);
+    if (code == 0) return kNone;
+    if (code == 63u) return structure_.piece_of(unit, Hour::from_index(0));
+    return structure_.piece_of(unit, Hour::from_index(kApexSlotOfHalfCode[code]));
+  }
+
+ private:
+  const RuleTables<W>& rules_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  const Structure& structure_;
+  std::size_t poses_ = 0;
+  std::vector<double> motion_;
+  std::vector<double> per_inertia_;
+  std::vector<char> reachable_;
+  std::size_t strut_words_ = 0;
+  std::vector<std::uint64_t> piece_struts_;
+  double install_weight_ = 0.0;
+  std::unordered_map<State, double, StateHash<W>> inertia_;
+  std::unordered_map<PieceId, std::unordered_map<State, double, StateHash<W>>> stability_;
+  std::uint64_t analyses_ = 0;
+};
+
+/// Every state of the backward enumeration, as one set: the states that can still be completed.
+template <int W>
+FlatStateSet<W> completable_states(const LayeredStates<W>& backward) {
+  FlatStateSet<W> set;
+  std::size_t total = 0;
+  for (const auto& layer : backward.layers)
+    total += layer.size();
+  set.reset(total);
+  for (const auto& layer : backward.layers) {
+    for (const Bits<W>& s : layer)
+      set.insert(s);
+  }
+  return set;
+}
+
+/// The first pieces a plan may start with.
+template <int W>
+std::vector<PieceId> first_pieces(const RuleTables<W>& rules, const PlanOptions& options) {
+  if (options.first_piece) return {*options.first_piece};
+  std::vector<PieceId> out;
+  for (const TaskRule<W>& r : rules.rules()) {
+    if (r.role != TaskRole::SecondHalf) out.push_back(r.piece);
+  }
+  return out;
+}
+
+template <int W>
+PlannedTask planned_task(const TaskRule<W>& r, int slot) {
+  return {r.piece, r.role, r.directions[static_cast<std::size_t>(slot)]};
+}
+
+}  // namespace trussplan::detail
