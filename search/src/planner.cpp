@@ -44,27 +44,84 @@ const char* to_string(PlanMethod method) {
   return "?";
 }
 
+const char* to_string(TaskAction action) {
+  return action == TaskAction::Install ? "install" : "remove";
+}
+
+const char* to_string(PlanKind kind) {
+  switch (kind) {
+    case PlanKind::Assembly:
+      return "assembly";
+    case PlanKind::Disassembly:
+      return "disassembly";
+    case PlanKind::Repair:
+      return "repair";
+    case PlanKind::Resume:
+      return "resume";
+  }
+  return "?";
+}
+
+PieceId PlanScenario::fixture_of(const std::vector<PlannedTask>& tasks) const {
+  if (fixture != kNone) return fixture;
+  if (tasks.empty()) return kNone;
+  if (kind == PlanKind::Assembly) return tasks.front().piece;
+  if (kind == PlanKind::Disassembly) return tasks.back().piece;
+  return kNone;
+}
+
+int PlanScenario::removals_before_install(const std::vector<PlannedTask>& tasks) {
+  int k = 0;
+  while (k < static_cast<int>(tasks.size()) &&
+         tasks[static_cast<std::size_t>(k)].action == TaskAction::Remove)
+    ++k;
+  return k;
+}
+
 std::vector<CostVector> task_cost_breakdown(const Structure& structure, const CostEvaluator& costs,
                                             const std::vector<PlannedTask>& tasks,
+                                            const PlanScenario& scenario,
                                             std::uint64_t* stability_analyses) {
   std::vector<CostVector> out(tasks.size(), CostVector{});
   if (tasks.empty()) return out;
   AssemblyReplay replay(structure);
-  const std::vector<NodeId>& fixed = structure.piece(tasks.front().piece).nodes;
+  for (PieceId p : scenario.start)
+    replay.install(p);
+  const PieceId fixture = scenario.fixture_of(tasks);
+  static const std::vector<NodeId> kNoNodes;
+  const std::vector<NodeId>& fixed = fixture == kNone ? kNoNodes : structure.piece(fixture).nodes;
+  std::optional<PlannedTask> before = scenario.previous;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const PlannedTask& t = tasks[k];
-    const int added = static_cast<int>(replay.struts_added_by(t.piece).size());
     const double inertia = costs.structure_inertia(replay.present_struts());
-    replay.install(t.piece);
-    if (k == 0) continue;
-    const double deflection = costs.stability(replay.present_struts(), fixed).cost();
-    if (stability_analyses != nullptr) ++*stability_analyses;
-    const PlannedTask& before = tasks[k - 1];
-    out[k] =
-        costs.task_costs({structure.piece(before.piece).cell, before.direction},
-                         {structure.piece(t.piece).cell, t.direction}, added, inertia, deflection);
+    int moved = 0;
+    if (t.action == TaskAction::Install) {
+      moved = static_cast<int>(replay.struts_added_by(t.piece).size());
+      replay.install(t.piece);
+    } else {
+      replay.remove(t.piece);
+      moved = static_cast<int>(replay.struts_added_by(t.piece).size());
+    }
+    if (before) {
+      // Nothing left standing cannot deflect.
+      double deflection = 0.0;
+      if (!replay.empty()) {
+        deflection = costs.stability(replay.present_struts(), fixed).cost();
+        if (stability_analyses != nullptr) ++*stability_analyses;
+      }
+      out[k] = costs.task_costs({structure.piece(before->piece).cell, before->direction},
+                                {structure.piece(t.piece).cell, t.direction}, moved, inertia,
+                                deflection);
+    }
+    before = t;
   }
   return out;
+}
+
+CostVector replacement_costs(const CostEvaluator& costs, const PlanScenario& scenario) {
+  CostVector v{};
+  if (scenario.kind == PlanKind::Repair) v[index_of(CostTerm::Time)] = costs.install_time(2);
+  return v;
 }
 
 namespace {

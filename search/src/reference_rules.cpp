@@ -145,6 +145,13 @@ void AssemblyReplay::remove(PieceId piece) {
   --tasks_done_;
 }
 
+bool AssemblyReplay::fits(PieceId piece) const {
+  const Piece& p = s_->piece(piece);
+  const char st = status_[static_cast<std::size_t>(p.unit)];
+  if (p.kind != PieceKind::HalfOctahedron || st == 0) return st == 0;
+  return st != kFull && st - 1 == p.apex.opposite().index();
+}
+
 bool AssemblyReplay::installed(PieceId piece) const {
   const Piece& p = s_->piece(piece);
   const char st = status_[static_cast<std::size_t>(p.unit)];
@@ -183,39 +190,150 @@ std::vector<StrutId> AssemblyReplay::struts_added_by(PieceId piece) const {
 
 namespace trussplan {
 
+namespace {
+
+std::string unfinished_units(const Structure& structure, const AssemblyReplay& replay) {
+  std::string missing;
+  int count = 0;
+  for (std::size_t u = 0; u < structure.units().size(); ++u) {
+    const char st = replay.key()[u];
+    const Unit& unit = structure.units()[u];
+    const bool done = unit.kind == UnitKind::Octahedron ? st == 7 : st != 0;
+    if (done) continue;
+    if (count++ < 5) missing += (missing.empty() ? "" : ", ") + unit_label(unit);
+  }
+  if (count > 5) missing += ", ...";
+  return std::to_string(count) + " units unfinished: " + missing;
+}
+
+std::string installed_units(const Structure& structure, const AssemblyReplay& replay) {
+  std::string listed;
+  int count = 0;
+  for (std::size_t u = 0; u < structure.units().size(); ++u) {
+    if (replay.key()[u] == 0) continue;
+    if (count++ < 5) listed += (listed.empty() ? "" : ", ") + unit_label(structure.units()[u]);
+  }
+  if (count > 5) listed += ", ...";
+  return std::to_string(count) + " units still installed: " + listed;
+}
+
+/// The piece of `replay`'s state that holds `strut`, or kNone.
+PieceId holder_of(const Structure& structure, const AssemblyReplay& replay, StrutId strut) {
+  for (PieceId p = 0; p < static_cast<PieceId>(structure.pieces().size()); ++p) {
+    const auto& struts = structure.piece(p).struts;
+    if (replay.installed(p) && std::find(struts.begin(), struts.end(), strut) != struts.end())
+      return p;
+  }
+  return kNone;
+}
+
+}  // namespace
+
 std::optional<PlanViolation> find_violation(const Structure& structure,
-                                            const std::vector<PlannedTask>& tasks) {
+                                            const std::vector<PlannedTask>& tasks,
+                                            const PlanScenario& scenario) {
+  const auto piece_count = static_cast<PieceId>(structure.pieces().size());
   AssemblyReplay replay(structure);
+  // The start must be a state: its pieces installable in the order given, whatever the rules.
+  for (PieceId p : scenario.start) {
+    if (p < 0 || p >= piece_count) return PlanViolation{0, "the start names no such piece"};
+    if (!replay.fits(p)) {
+      return PlanViolation{0, "the start cannot hold " + piece_label(structure.piece(p)) +
+                                  " (its unit is full, or holds the other half)"};
+    }
+    replay.install(p);
+  }
+  const PieceId fixture = scenario.fixture_of(tasks);
+  if (scenario.kind != PlanKind::Assembly && fixture != kNone &&
+      (fixture < 0 || fixture >= piece_count)) {
+    return PlanViolation{0, "the fixture names no such piece"};
+  }
+  if ((scenario.kind == PlanKind::Disassembly || scenario.kind == PlanKind::Repair) &&
+      !replay.complete()) {
+    return PlanViolation{0, std::string("a ") + to_string(scenario.kind) +
+                                " starts from the complete truss, but the start has " +
+                                unfinished_units(structure, replay)};
+  }
+  if (scenario.kind != PlanKind::Assembly && fixture != kNone && !replay.empty() &&
+      !replay.installed(fixture)) {
+    return PlanViolation{0, "the fixture " + piece_label(structure.piece(fixture)) +
+                                " is not installed in the start"};
+  }
+  const int removals = PlanScenario::removals_before_install(tasks);
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const int step = static_cast<int>(k) + 1;
     const PlannedTask& t = tasks[k];
-    if (t.piece < 0 || t.piece >= static_cast<PieceId>(structure.pieces().size())) {
-      return PlanViolation{step, "no such piece"};
-    }
+    if (t.piece < 0 || t.piece >= piece_count) return PlanViolation{step, "no such piece"};
     const Piece& p = structure.piece(t.piece);
+    const bool allowed = t.action == TaskAction::Install
+                             ? scenario.kind != PlanKind::Disassembly
+                             : scenario.kind != PlanKind::Assembly && step <= removals;
+    if (!allowed) {
+      return PlanViolation{
+          step,
+          std::string("a ") + to_string(scenario.kind) + " plan cannot " + to_string(t.action) +
+              " " + piece_label(p) + " here" +
+              (t.action == TaskAction::Remove ? " (removals come before every installation)" : "")};
+    }
+    if (t.action == TaskAction::Remove) {
+      if (!replay.installed(t.piece)) {
+        return PlanViolation{step, piece_label(p) + " is not installed, so it cannot be removed"};
+      }
+      replay.remove(t.piece);
+      if (fixture != kNone && !replay.installed(fixture) && !replay.empty()) {
+        return PlanViolation{step, "removing " + piece_label(p) + " takes off the fixture " +
+                                       piece_label(structure.piece(fixture)) +
+                                       " before the last piece"};
+      }
+    }
+    // A removal is the reverse of an installation in the state it leaves: the same test.
     const AssemblyReplay::Verdict v = replay.check(t.piece, true);
+    const char* verb = t.action == TaskAction::Install ? "installed" : "reinstalled";
     if (v.role != t.role && v.feasible()) {
-      return PlanViolation{step, piece_label(p) + " would be installed as " + to_string(v.role) +
+      return PlanViolation{step, piece_label(p) + " would be " + verb + " as " + to_string(v.role) +
                                      ", but the plan says " + to_string(t.role)};
     }
-    const std::string problem = replay.problem_with(t.piece, t.direction);
-    if (!problem.empty()) return PlanViolation{step, problem};
-    replay.install(t.piece);
+    std::string problem = replay.problem_with(t.piece, t.direction);
+    if (!problem.empty()) {
+      if (t.action == TaskAction::Remove) {
+        problem = "removing " + piece_label(p) +
+                  " is not the reverse of a feasible installation: " + problem;
+      }
+      return PlanViolation{step, problem};
+    }
+    if (t.action == TaskAction::Install) {
+      if (replay.empty() && scenario.kind != PlanKind::Assembly && fixture != kNone &&
+          t.piece != fixture) {
+        return PlanViolation{step, "the truss is rebuilt from " + piece_label(p) +
+                                       ", not from the fixture " +
+                                       piece_label(structure.piece(fixture))};
+      }
+      replay.install(t.piece);
+    }
+    if (scenario.kind == PlanKind::Repair && step == removals) {
+      const PieceId holder = holder_of(structure, replay, scenario.replaced_strut);
+      if (holder != kNone) {
+        return PlanViolation{step, "strut " + std::to_string(scenario.replaced_strut) +
+                                       " is replaced while " +
+                                       piece_label(structure.piece(holder)) + " still holds it"};
+      }
+    }
+  }
+  if (scenario.kind == PlanKind::Repair && removals == 0) {
+    return PlanViolation{1, "a repair must remove the pieces that hold strut " +
+                                std::to_string(scenario.replaced_strut) + " before replacing it"};
+  }
+  if (scenario.kind == PlanKind::Disassembly) {
+    if (!replay.empty()) {
+      return PlanViolation{static_cast<int>(tasks.size()) + 1,
+                           "the plan ends with " + installed_units(structure, replay)};
+    }
+    return std::nullopt;
   }
   if (!replay.complete()) {
-    std::string missing;
-    int count = 0;
-    for (std::size_t u = 0; u < structure.units().size(); ++u) {
-      const char st = replay.key()[u];
-      const Unit& unit = structure.units()[u];
-      const bool done = unit.kind == UnitKind::Octahedron ? st == 7 : st != 0;
-      if (done) continue;
-      if (count++ < 5) missing += (missing.empty() ? "" : ", ") + unit_label(unit);
-    }
-    if (count > 5) missing += ", ...";
-    return PlanViolation{static_cast<int>(tasks.size()) + 1,
-                         "the plan ends with the truss incomplete (" + std::to_string(count) +
-                             " units unfinished: " + missing + ")"};
+    return PlanViolation{
+        static_cast<int>(tasks.size()) + 1,
+        "the plan ends with the truss incomplete (" + unfinished_units(structure, replay) + ")"};
   }
   return std::nullopt;
 }

@@ -29,6 +29,14 @@
 //   inertia; the inertia only grows as struts are added, so evaluating with the current one is
 //   a bound. Again the farthest remaining unit's nearest pose.
 // - stability: 0 (a deflection is never negative).
+//
+// Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
+// visit. A unit with anything installed must be visited to remove it: a pentahedron P_m and a
+// half octahedron P_m only from hour m+6 (a removal is approached as the installation it
+// reverses), a tetrahedron or a full octahedron from any hour. A unit not complete in a state
+// is still incomplete after any removals, so a plan that ends complete must visit it as the
+// assembly bound says (a half octahedron P_m from hour m+6 whether it is completed or removed).
+// Removals make the structure lighter, so the energy bound then uses no structure inertia.
 #pragma once
 
 #include <algorithm>
@@ -92,10 +100,21 @@ class RemainingCostBound {
     }
   }
 
+  /// Which units the rest of a plan must visit: those not complete (an assembly), those with
+  /// anything installed (a disassembly), or both (a plan that removes and installs).
+  enum class Visits : std::uint8_t { Incomplete, Installed, Both };
+
   /// A lower bound on the cost of completing `s` after a task at `pose` (-1: nothing done yet,
   /// bound 0), with turntable inertia `inertia` of the structure in `s` and `missing_struts`
   /// struts not yet installed.
   double lower_bound(const Bits<W>& s, int pose, double inertia, int missing_struts) const {
+    return lower_bound(s, pose, inertia, missing_struts, Visits::Incomplete);
+  }
+
+  /// The same for a plan whose rest visits `visits` of `s`'s units; `struts_to_move` struts are
+  /// still to be installed or removed. With removals, pass inertia 0.
+  double lower_bound(const Bits<W>& s, int pose, double inertia, int struts_to_move,
+                     Visits visits) const {
     if (pose < 0) return 0.0;
     const Structure& st = rules_.structure();
     unsigned headings = 0;
@@ -113,10 +132,15 @@ class RemainingCostBound {
       int fixed_direction = -1;  // -1: any direction may still serve this unit
       if (unit.kind == UnitKind::Octahedron) {
         const unsigned code = s.field6(offset);
-        if (code == 63u) continue;
-        if (code != 0) fixed_direction = (kApexSlotOfHalfCode[code] + 3) % 6;
+        const bool visit =
+            visits == Visits::Both || (visits == Visits::Incomplete ? code != 63u : code != 0u);
+        if (!visit) continue;
+        if (code != 0 && code != 63u) fixed_direction = (kApexSlotOfHalfCode[code] + 3) % 6;
       } else {
-        if (s.test(offset)) continue;
+        const bool installed = s.test(offset);
+        const bool visit =
+            visits == Visits::Both || (visits == Visits::Incomplete ? !installed : installed);
+        if (!visit) continue;
         if (unit.kind == UnitKind::Pentahedron) fixed_direction = unit.apex.opposite().index();
       }
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
@@ -179,7 +203,7 @@ class RemainingCostBound {
     CostVector bound{};
     bound[index_of(CostTerm::Rotation)] = rotation_table_[pose % 6][headings];
     bound[index_of(CostTerm::Translation)] = translation;
-    bound[index_of(CostTerm::Time)] = time + install_per_strut_ * missing_struts;
+    bound[index_of(CostTerm::Time)] = time + install_per_strut_ * struts_to_move;
     bound[index_of(CostTerm::Energy)] = energy;
     bound[index_of(CostTerm::Stability)] = 0.0;
     return weights_.combine(bound);

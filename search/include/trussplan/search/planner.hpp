@@ -25,11 +25,42 @@ namespace trussplan {
 enum class PlanStatus : std::uint8_t { Optimal, Infeasible, Feasible, DeadEnd, Incomplete };
 const char* to_string(PlanStatus status);
 
-/// One task of a plan: which piece, how (its role) and from where.
+/// A task installs a piece, or takes one off: the reverse of installing it in the state the
+/// removal leaves (the same role and approach direction as that installation).
+enum class TaskAction : std::uint8_t { Install, Remove };
+const char* to_string(TaskAction action);
+
+/// One task of a plan: what it does to which piece, how (its role) and from where.
 struct PlannedTask {
   PieceId piece = kNone;
   TaskRole role = TaskRole::Tetrahedron;
   Hour direction;
+  TaskAction action = TaskAction::Install;
+};
+
+/// What a plan is for. Assembly: from the empty state to the complete truss, installs only.
+/// Disassembly: from the complete truss to the empty state, removals only. Repair: removals
+/// until no installed piece holds the faulty strut, its replacement, then installs back to the
+/// complete truss. Resume: from a partial state (removals first when it is a dead end) to the
+/// complete truss.
+enum class PlanKind : std::uint8_t { Assembly, Disassembly, Repair, Resume };
+const char* to_string(PlanKind kind);
+
+/// Where a plan starts and what holds the truss. An assembly plan's fixture is its first piece;
+/// every other plan names the piece clamped to the fixture: it is never removed (a disassembly
+/// removes it last), and its nodes are the fixed ones of the stability analysis.
+struct PlanScenario {
+  PlanKind kind = PlanKind::Assembly;
+  std::vector<PieceId> start;           // installed before the first task (in an order that
+                                        // installs them: a first half before its second)
+  std::optional<PlannedTask> previous;  // the task done just before the plan (resuming a plan
+                                        // part-way): the first task pays the motion from it
+  PieceId fixture = kNone;
+  StrutId replaced_strut = kNone;  // repair: replaced after the last removal
+  /// The fixture piece of `tasks` under this scenario (kNone when there is none).
+  PieceId fixture_of(const std::vector<PlannedTask>& tasks) const;
+  /// Number of leading removal tasks (the repair replaces its strut after them).
+  static int removals_before_install(const std::vector<PlannedTask>& tasks);
 };
 
 struct PlanStatistics {
@@ -53,6 +84,7 @@ struct PlanResult {
   double upper_bound = 0.0;
   /// For DeadEnd: the number of tasks after which the state could no longer be completed.
   int dead_end_after = -1;
+  PlanScenario scenario;
   PlanStatistics stats;
 };
 
@@ -73,24 +105,34 @@ template <int W>
 PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                          const CostEvaluator& costs, const PlanOptions& options);
 
-/// The per-term costs of every task of `tasks` (the first task's are zero), recomputed from the
-/// plan alone with AssemblyReplay: what plan output and the checker report.
+/// The per-term costs of every task of `tasks` (a task with none before it pays nothing),
+/// recomputed from the plan alone with AssemblyReplay: what plan output and the checker report.
+/// A removal pays like an installation: the motion to it with the structure present before it
+/// turning, the time of the struts it takes off, and the stability of what it leaves.
 std::vector<CostVector> task_cost_breakdown(const Structure& structure, const CostEvaluator& costs,
                                             const std::vector<PlannedTask>& tasks,
+                                            const PlanScenario& scenario = {},
                                             std::uint64_t* stability_analyses = nullptr);
+
+/// The cost of a repair's strut replacement (taking the faulty strut out and a new one in, with
+/// the robot where the last removal left it): two struts' install time; zero for other plans.
+CostVector replacement_costs(const CostEvaluator& costs, const PlanScenario& scenario);
 
 }  // namespace trussplan
 
 namespace trussplan {
 
-/// The first task of `tasks` (1-based step) that breaks a production rule, or that the plan
-/// leaves the truss incomplete (step = tasks + 1); replayed with AssemblyReplay, independently of
-/// the engines.
+/// The first task of `tasks` (1-based step) that breaks a production rule or the scenario (a
+/// removal of a piece that is not installed or whose reinstallation the rules forbid, the
+/// fixture taken off, the faulty strut still held when it is replaced), or that the plan ends
+/// short of its goal (step = tasks + 1); replayed with AssemblyReplay, independently of the
+/// engines. A bad scenario (start pieces that do not form a state) is step 0.
 struct PlanViolation {
   int step = 0;
   std::string problem;
 };
 std::optional<PlanViolation> find_violation(const Structure& structure,
-                                            const std::vector<PlannedTask>& tasks);
+                                            const std::vector<PlannedTask>& tasks,
+                                            const PlanScenario& scenario = {});
 
 }  // namespace trussplan

@@ -43,6 +43,9 @@ class AssemblyReplay {
   /// the installed half, or 7 when full.
   const std::string& key() const { return status_; }
   bool installed(PieceId piece) const;
+  /// Whether the state could hold `piece` on top of what is installed, rules aside: its unit is
+  /// empty, or (a half octahedron) holds the other half.
+  bool fits(PieceId piece) const;
   /// Struts present now (sorted).
   std::vector<StrutId> present_struts() const;
   /// Struts of `piece` not yet present.

@@ -1,0 +1,451 @@
+// Disassembly, repair and resumption: the engine against a brute force over every removal and
+// installation sequence, and the checker on the plans it produces.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/repair.hpp"
+
+namespace trussplan {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Every sequence of removals, then (after the switch the job allows) every sequence of
+/// installations, minimised by memoised recursion over (phase, state, last pose), with rules
+/// from AssemblyReplay and costs from CostEvaluator directly: none of the engine's tables, sets,
+/// bounds or search order.
+class BruteForceRestructure {
+ public:
+  enum class Job { Disassemble, Repair, Teardown, Resume };
+
+  BruteForceRestructure(const Structure& s, const CostEvaluator& costs, const CostWeights& weights)
+      : s_(s), costs_(costs), weights_(weights), replay_(s) {}
+
+  double run(Job job, const std::vector<PieceId>& start, PieceId fixture, StrutId strut = kNone,
+             std::optional<Pose> previous = std::nullopt) {
+    job_ = job;
+    fixture_ = fixture;
+    strut_ = strut;
+    memo_.clear();
+    deflection_.clear();
+    replay_ = AssemblyReplay(s_);
+    for (PieceId p : start)
+      replay_.install(p);
+    return removing(previous);
+  }
+
+ private:
+  using MemoKey = std::tuple<bool, std::string, int, int, int>;
+  MemoKey key(bool installing, const std::optional<Pose>& last) const {
+    return {installing, replay_.key(), last ? last->cell.i : 1 << 20, last ? last->cell.j : 0,
+            last ? last->direction.index() : -1};
+  }
+
+  double deflection() {
+    if (replay_.empty() || !weights_.uses(CostTerm::Stability)) return 0.0;
+    const auto it = deflection_.find(replay_.key());
+    if (it != deflection_.end()) return it->second;
+    const double d = costs_.stability(replay_.present_struts(), s_.piece(fixture_).nodes).cost();
+    deflection_.emplace(replay_.key(), d);
+    return d;
+  }
+
+  double step_cost(const std::optional<Pose>& last, Pose to, int moved, double inertia) {
+    if (!last) return 0.0;
+    return weights_.combine(costs_.task_costs(*last, to, moved, inertia, deflection()));
+  }
+
+  bool holds_strut() const {
+    const std::vector<StrutId> present = replay_.present_struts();
+    return std::binary_search(present.begin(), present.end(), strut_);
+  }
+
+  bool completable() {
+    if (replay_.complete()) return true;
+    const auto it = completable_.find(replay_.key());
+    if (it != completable_.end()) return it->second;
+    bool yes = false;
+    for (PieceId p = 0; p < static_cast<PieceId>(s_.pieces().size()) && !yes; ++p) {
+      if (!replay_.check(p).feasible()) continue;
+      replay_.install(p);
+      yes = completable();
+      replay_.remove(p);
+    }
+    completable_.emplace(replay_.key(), yes);
+    return yes;
+  }
+
+  double removing(const std::optional<Pose>& last) {
+    if (job_ == Job::Disassemble && replay_.empty()) return 0.0;
+    const MemoKey k = key(false, last);
+    if (const auto it = memo_.find(k); it != memo_.end()) return it->second;
+    double best = kInf;
+    const bool may_switch = (job_ == Job::Repair && !holds_strut()) ||
+                            (job_ == Job::Teardown && replay_.empty()) ||
+                            (job_ == Job::Resume && completable());
+    if (may_switch) {
+      const double replacement =
+          job_ == Job::Resume ? 0.0
+                              : weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(2);
+      best = replacement + installing(last);
+    }
+    const double inertia = costs_.structure_inertia(replay_.present_struts());
+    for (PieceId p = 0; p < static_cast<PieceId>(s_.pieces().size()); ++p) {
+      if (!replay_.installed(p)) continue;
+      const std::string before = replay_.key();
+      replay_.remove(p);
+      // The fixture (a half octahedron too) stays installed, unless it is the last piece.
+      const bool fixture_ok = replay_.installed(fixture_) || replay_.empty();
+      const AssemblyReplay::Verdict v = replay_.check(p);
+      if (fixture_ok && v.feasible()) {
+        const int moved = static_cast<int>(replay_.struts_added_by(p).size());
+        for (Hour d : v.directions) {
+          const Pose to{s_.piece(p).cell, d};
+          if (!costs_.reachable(to)) continue;
+          const double step = step_cost(last, to, moved, inertia);
+          best = std::min(best, step + removing(to));
+        }
+      }
+      replay_.install(p);
+      EXPECT_EQ(replay_.key(), before);
+    }
+    memo_.emplace(k, best);
+    return best;
+  }
+
+  double installing(const std::optional<Pose>& last) {
+    if (replay_.complete()) return 0.0;
+    const MemoKey k = key(true, last);
+    if (const auto it = memo_.find(k); it != memo_.end()) return it->second;
+    double best = kInf;
+    const bool empty = replay_.empty();
+    const double inertia = costs_.structure_inertia(replay_.present_struts());
+    for (PieceId p = 0; p < static_cast<PieceId>(s_.pieces().size()); ++p) {
+      if (empty && p != fixture_) continue;
+      const AssemblyReplay::Verdict v = replay_.check(p);
+      if (!v.feasible()) continue;
+      const int moved = static_cast<int>(replay_.struts_added_by(p).size());
+      replay_.install(p);
+      for (Hour d : v.directions) {
+        const Pose to{s_.piece(p).cell, d};
+        if (!costs_.reachable(to)) continue;
+        const double step = step_cost(last, to, moved, inertia);
+        best = std::min(best, step + installing(to));
+      }
+      replay_.remove(p);
+    }
+    memo_.emplace(k, best);
+    return best;
+  }
+
+  const Structure& s_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  AssemblyReplay replay_;
+  Job job_ = Job::Disassemble;
+  PieceId fixture_ = kNone;
+  StrutId strut_ = kNone;
+  std::map<MemoKey, double> memo_;
+  std::map<std::string, double> deflection_;
+  std::map<std::string, bool> completable_;
+};
+
+/// The engine on one structure, with the backward enumeration it needs.
+template <int W>
+struct Engine {
+  explicit Engine(const Structure& s, const CostEvaluator& costs, const CostWeights& weights)
+      : rules(s),
+        backward(enumerate_backward(rules, EnumerationOptions{})),
+        planner(rules, backward, costs, weights) {}
+  RuleTables<W> rules;
+  LayeredStates<W> backward;
+  RestructurePlanner<W> planner;
+};
+using SmallEngine = Engine<1>;
+
+std::vector<PieceId> complete_pieces(const Structure& s) {
+  std::vector<PieceId> out;
+  for (std::size_t u = 0; u < s.units().size(); ++u) {
+    const Unit& unit = s.units()[u];
+    if (unit.kind != UnitKind::Octahedron) {
+      out.push_back(s.piece_of(static_cast<UnitId>(u), unit.apex));
+    } else {
+      out.push_back(s.piece_of(static_cast<UnitId>(u), Hour::from_index(0)));
+      out.push_back(s.piece_of(static_cast<UnitId>(u), Hour::from_index(3)));
+    }
+  }
+  return out;
+}
+
+/// The plan is valid under its scenario and its costs, recomputed, give its objective.
+void expect_valid(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
+                  const PlanResult& r) {
+  const auto violation = find_violation(s, r.tasks, r.scenario);
+  EXPECT_FALSE(violation.has_value())
+      << (violation ? "step " + std::to_string(violation->step) + ": " + violation->problem : "");
+  if (violation) {
+    for (const PlannedTask& t : r.tasks)
+      std::cerr << to_string(t.action) << " " << piece_label(s.piece(t.piece)) << " "
+                << to_string(t.role) << " from " << to_string(t.direction) << "\n";
+  }
+  double total = w.combine(replacement_costs(costs, r.scenario));
+  for (const CostVector& v : task_cost_breakdown(s, costs, r.tasks, r.scenario))
+    total += w.combine(v);
+  EXPECT_NEAR(total, r.objective, 1e-7 * (1 + r.objective));
+}
+
+std::vector<Structure> small_structures() {
+  return {generate::hexagon(1), generate::parallelogram(3, 3), generate::triangle(3)};
+}
+
+std::vector<CostWeights> objectives() {
+  return {single_term_weights(CostTerm::Rotation),
+          single_term_weights(CostTerm::Translation),
+          single_term_weights(CostTerm::Time),
+          single_term_weights(CostTerm::Energy),
+          single_term_weights(CostTerm::Stability),
+          parse_cost_expression("1*rotation+0.5*time+2*translation")};
+}
+
+TEST(Restructure, DisassemblyEqualsBruteForceForEveryFixture) {
+  for (const Structure& s : small_structures()) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w : objectives()) {
+      SmallEngine e(s, costs, w);
+      BruteForceRestructure brute(s, costs, w);
+      int feasible = 0;
+      for (PieceId f = 0; f < static_cast<PieceId>(s.pieces().size()); ++f) {
+        if (!e.planner.can_start_assembly(f)) continue;
+        SCOPED_TRACE(s.name() + " / " + w.expression + " / fixture " + piece_label(s.piece(f)));
+        const double expected =
+            brute.run(BruteForceRestructure::Job::Disassemble, complete_pieces(s), f);
+        const PlanResult r = e.planner.disassemble(f, Budget{});
+        ASSERT_EQ(r.status, PlanStatus::Optimal);
+        EXPECT_NEAR(r.objective, expected, 1e-7 * (1 + expected));
+        EXPECT_EQ(r.tasks.back().piece, f);
+        EXPECT_EQ(static_cast<int>(r.tasks.size()), s.task_count());
+        expect_valid(s, costs, w, r);
+        ++feasible;
+      }
+      EXPECT_GT(feasible, 0);
+    }
+  }
+}
+
+TEST(Restructure, RepairOfEveryStrutEqualsBruteForce) {
+  for (const Structure& s : small_structures()) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w : {single_term_weights(CostTerm::Rotation),
+                                 parse_cost_expression("translation+0.01*time+100*stability")}) {
+      SmallEngine e(s, costs, w);
+      BruteForceRestructure brute(s, costs, w);
+      const PieceId fixture = e.planner.default_fixture();
+      ASSERT_NE(fixture, kNone);
+      for (StrutId strut = 0; strut < static_cast<StrutId>(s.struts().size()); ++strut) {
+        SCOPED_TRACE(s.name() + " / " + w.expression + " / strut " + std::to_string(strut));
+        const double expected =
+            brute.run(BruteForceRestructure::Job::Repair, complete_pieces(s), fixture, strut);
+        const PlanResult r = e.planner.repair(strut, fixture, Budget{});
+        ASSERT_EQ(r.status, PlanStatus::Optimal);
+        EXPECT_NEAR(r.objective, expected, 1e-7 * (1 + expected));
+        expect_valid(s, costs, w, r);
+        const int removed = PlanScenario::removals_before_install(r.tasks);
+        EXPECT_GE(removed, 1);
+        EXPECT_EQ(static_cast<int>(r.tasks.size()), 2 * removed);
+        // A strut of the fixture: everything comes off.
+        const auto& held = s.piece(fixture).struts;
+        if (std::find(held.begin(), held.end(), strut) != held.end())
+          EXPECT_EQ(removed, s.task_count());
+
+        const double teardown_expected =
+            brute.run(BruteForceRestructure::Job::Teardown, complete_pieces(s), fixture, strut);
+        const PlanResult teardown = e.planner.teardown_and_rebuild(strut, fixture, Budget{});
+        ASSERT_EQ(teardown.status, PlanStatus::Optimal);
+        EXPECT_NEAR(teardown.objective, teardown_expected, 1e-7 * (1 + teardown_expected));
+        EXPECT_LE(r.objective, teardown.objective + 1e-9);
+        expect_valid(s, costs, w, teardown);
+      }
+    }
+  }
+}
+
+/// Every state, reachable or not (a hand-built structure need not be): each unit empty or
+/// installed, an octahedron empty, one of six halves or full; as pieces in an installable order.
+std::vector<std::vector<PieceId>> every_state(const Structure& s) {
+  std::vector<std::vector<PieceId>> out{{}};
+  for (std::size_t u = 0; u < s.units().size(); ++u) {
+    const Unit& unit = s.units()[u];
+    std::vector<std::vector<PieceId>> options{{}};
+    if (unit.kind != UnitKind::Octahedron) {
+      options.push_back({s.piece_of(static_cast<UnitId>(u), unit.apex)});
+    } else {
+      for (int k = 0; k < 6; ++k)
+        options.push_back({s.piece_of(static_cast<UnitId>(u), Hour::from_index(k))});
+      options.push_back({s.piece_of(static_cast<UnitId>(u), Hour::from_index(0)),
+                         s.piece_of(static_cast<UnitId>(u), Hour::from_index(3))});
+    }
+    std::vector<std::vector<PieceId>> next;
+    for (const auto& state : out) {
+      for (const auto& option : options) {
+        next.push_back(state);
+        next.back().insert(next.back().end(), option.begin(), option.end());
+      }
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+TEST(Restructure, ResumptionEscapesDeadEndsAtLeastCost) {
+  int escaped = 0;
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3)}) {
+    const CostEvaluator costs(s, default_facility());
+    const CostWeights w = parse_cost_expression("rotation+20*translation+0.1*time");
+    SmallEngine e(s, costs, w);
+    BruteForceRestructure brute(s, costs, w);
+    for (const std::vector<PieceId>& installed : every_state(s)) {
+      if (installed.empty()) continue;
+      // The fixture: an installed piece an assembly can start with, else the first one.
+      PieceId fixture = installed.front();
+      for (PieceId p : installed) {
+        if (e.planner.can_start_assembly(p)) {
+          fixture = p;
+          break;
+        }
+      }
+      std::string listed;
+      for (PieceId p : installed)
+        listed += piece_label(s.piece(p)) + " ";
+      SCOPED_TRACE(s.name() + " / state " + listed + "/ fixture " + piece_label(s.piece(fixture)));
+      const bool dead = !e.planner.completable(installed);
+      const double expected = brute.run(BruteForceRestructure::Job::Resume, installed, fixture);
+      const PlanResult r = e.planner.resume(installed, std::nullopt, fixture, Budget{});
+      if (std::isinf(expected)) {
+        EXPECT_TRUE(dead);
+        EXPECT_EQ(r.status, PlanStatus::Infeasible);
+        continue;
+      }
+      ASSERT_EQ(r.status, PlanStatus::Optimal);
+      EXPECT_NEAR(r.objective, expected, 1e-7 * (1 + expected));
+      expect_valid(s, costs, w, r);
+      const int removed = PlanScenario::removals_before_install(r.tasks);
+      if (dead) {
+        ++escaped;
+        EXPECT_GE(removed, 1) << "a dead end must lose pieces";
+      } else {
+        EXPECT_EQ(removed, 0) << "a completable state needs no removal";
+      }
+    }
+  }
+  EXPECT_GT(escaped, 10);
+}
+
+TEST(Restructure, ResumptionAfterAPreviousTaskPaysTheMotionFromIt) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Rotation);
+  SmallEngine e(s, costs, w);
+  BruteForceRestructure brute(s, costs, w);
+  // Half of an optimal assembly, resumed where it stopped.
+  const PlanResult full = e.planner.resume({}, std::nullopt, kNone, Budget{});
+  ASSERT_EQ(full.status, PlanStatus::Optimal);
+  EXPECT_NEAR(full.objective, 240.0, 1e-9);  // reference-scenario section 6
+  std::vector<PieceId> done;
+  for (std::size_t k = 0; k < 3; ++k)
+    done.push_back(full.tasks[k].piece);
+  const PlannedTask last = full.tasks[2];
+  const PlanResult rest = e.planner.resume(done, last, done.front(), Budget{});
+  ASSERT_EQ(rest.status, PlanStatus::Optimal);
+  const double expected = brute.run(BruteForceRestructure::Job::Resume, done, done.front(), kNone,
+                                    Pose{s.piece(last.piece).cell, last.direction});
+  EXPECT_NEAR(rest.objective, expected, 1e-9);
+  expect_valid(s, costs, w, rest);
+}
+
+TEST(Restructure, CheckerRejectsBrokenRepairPlans) {
+  const Structure s = generate::parallelogram(3, 3);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Translation);
+  SmallEngine e(s, costs, w);
+  const PieceId fixture = e.planner.default_fixture();
+  StrutId strut = kNone;
+  PlanResult r;
+  for (StrutId k = 0; k < static_cast<StrutId>(s.struts().size()); ++k) {
+    r = e.planner.repair(k, fixture, Budget{});
+    if (r.status == PlanStatus::Optimal && PlanScenario::removals_before_install(r.tasks) >= 2) {
+      strut = k;
+      break;
+    }
+  }
+  ASSERT_NE(strut, kNone) << "no strut whose repair takes two pieces off";
+  ASSERT_FALSE(find_violation(s, r.tasks, r.scenario).has_value());
+
+  // Replace the strut after one removal only: it is still held.
+  std::vector<PlannedTask> early = r.tasks;
+  early.erase(early.begin() + 1);
+  early.erase(early.begin() + static_cast<std::ptrdiff_t>(early.size()) - 1);
+  EXPECT_TRUE(find_violation(s, early, r.scenario).has_value());
+
+  // The fixture taken off.
+  std::vector<PlannedTask> off = r.tasks;
+  PlannedTask fixture_removal{fixture, TaskRole::Tetrahedron, Hour::from_index(0),
+                              TaskAction::Remove};
+  off.insert(off.begin(), fixture_removal);
+  const auto v = find_violation(s, off, r.scenario);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->step, 1);
+
+  // A removal whose reinstallation the clearance rule forbids: remove in the wrong order.
+  std::vector<PlannedTask> swapped = r.tasks;
+  std::swap(swapped[0], swapped[1]);
+  std::vector<PlannedTask> redirected = r.tasks;
+  redirected[0].direction = redirected[0].direction.plus(6);
+  EXPECT_TRUE(find_violation(s, swapped, r.scenario).has_value() ||
+              find_violation(s, redirected, r.scenario).has_value());
+
+  // An installation before the last removal.
+  std::vector<PlannedTask> mixed = r.tasks;
+  std::rotate(mixed.begin(), mixed.begin() + 1, mixed.end());
+  EXPECT_TRUE(find_violation(s, mixed, r.scenario).has_value());
+
+  // A disassembly that stops early.
+  const PlanResult d = e.planner.disassemble(fixture, Budget{});
+  ASSERT_EQ(d.status, PlanStatus::Optimal);
+  std::vector<PlannedTask> short_of = d.tasks;
+  short_of.pop_back();
+  const auto ends = find_violation(s, short_of, d.scenario);
+  ASSERT_TRUE(ends.has_value());
+  EXPECT_EQ(ends->step, static_cast<int>(short_of.size()) + 1);
+}
+
+TEST(Restructure, NasaTrussRepairsAndDisassembles) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Rotation);
+  SmallEngine e(s, costs, w);
+  const PieceId fixture = e.planner.default_fixture();
+  ASSERT_NE(fixture, kNone);
+  const PlanResult d = e.planner.disassemble(fixture, Budget{});
+  ASSERT_EQ(d.status, PlanStatus::Optimal);
+  expect_valid(s, costs, w, d);
+  for (StrutId strut : {StrutId{0}, StrutId{50}, StrutId{101}}) {
+    const PlanResult r = e.planner.repair(strut, fixture, Budget{});
+    if (r.status == PlanStatus::Infeasible) continue;
+    ASSERT_EQ(r.status, PlanStatus::Optimal);
+    expect_valid(s, costs, w, r);
+  }
+}
+
+}  // namespace
+}  // namespace trussplan
