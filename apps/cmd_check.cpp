@@ -105,16 +105,29 @@ class PlanChecker {
     const std::vector<PlannedTask>& tasks = plan_.tasks;
     // The rules first, over the whole plan: costs can only be recomputed for the tasks before the
     // first that breaks one (task_cost_breakdown installs every task it is given).
-    const std::optional<PlanViolation> rule_broken = find_violation(s_, tasks);
+    const PlanScenario& scenario = plan_.scenario;
+    const std::optional<PlanViolation> rule_broken = find_violation(s_, tasks, scenario);
+    if (rule_broken && rule_broken->step == 0) {
+      return with(std::move(verdict), {0, "", "start", rule_broken->problem});
+    }
     const std::size_t valid_tasks =
         rule_broken ? static_cast<std::size_t>(rule_broken->step - 1) : tasks.size();
     const std::vector<PlannedTask> valid_prefix(tasks.begin(), tasks.begin() + valid_tasks);
-    const std::vector<CostVector> recomputed = task_cost_breakdown(s_, costs_, valid_prefix);
+    const std::vector<CostVector> recomputed =
+        task_cost_breakdown(s_, costs_, valid_prefix, scenario);
 
     AssemblyReplay replay(s_);
+    for (PieceId p : scenario.start)
+      replay.install(p);
     for (std::size_t k = 0; k < valid_tasks; ++k) {
-      const std::vector<StrutId> added = replay.struts_added_by(tasks[k].piece);
-      replay.install(tasks[k].piece);
+      std::vector<StrutId> added;
+      if (tasks[k].action == TaskAction::Install) {
+        added = replay.struts_added_by(tasks[k].piece);
+        replay.install(tasks[k].piece);
+      } else {
+        replay.remove(tasks[k].piece);
+        added = replay.struts_added_by(tasks[k].piece);
+      }
       if (auto v = check_details(k, added, verdict)) return with(std::move(verdict), std::move(*v));
       if (auto v = check_costs(k, recomputed[k])) return with(std::move(verdict), std::move(*v));
       for (std::size_t t = 0; t < recomputed[k].size(); ++t) {
@@ -131,10 +144,11 @@ class PlanChecker {
       return with(std::move(verdict), std::move(v));
     }
     if (plan_.status == "infeasible" || plan_.status == "dead end") {
-      return with(std::move(verdict),
-                  {0, "", "status",
-                   fmt::format("\"{}\", but the plan assembles the whole truss", plan_.status)});
+      return with(std::move(verdict), {0, "", "status",
+                                       fmt::format("\"{}\", but the plan is a complete {}",
+                                                   plan_.status, to_string(plan_.scenario.kind))});
     }
+    if (auto v = check_replacement(verdict)) return with(std::move(verdict), std::move(*v));
     for (CostTerm term : kAllCostTerms) {
       const double recorded = plan_.totals[index_of(term)];
       const double sum = verdict.totals[index_of(term)];
@@ -160,6 +174,29 @@ class PlanChecker {
   static Verdict with(Verdict verdict, Violation violation) {
     verdict.violation = std::move(violation);
     return verdict;
+  }
+
+  /// A repair's replacement: where the file puts it and what it costs; added to the totals.
+  std::optional<Violation> check_replacement(Verdict& verdict) const {
+    if (plan_.scenario.kind != PlanKind::Repair) return std::nullopt;
+    const int removals = PlanScenario::removals_before_install(plan_.tasks);
+    if (plan_.replacement_after_step && *plan_.replacement_after_step != removals) {
+      return Violation{0, "", "replacement.after_step",
+                       fmt::format("recorded after step {} but the removals end at step {}",
+                                   *plan_.replacement_after_step, removals)};
+    }
+    const CostVector expected = replacement_costs(costs_, plan_.scenario);
+    for (CostTerm term : kAllCostTerms) {
+      const double recorded = plan_.replacement_costs[index_of(term)];
+      if (!agrees(recorded, expected[index_of(term)])) {
+        return Violation{
+            0, "", std::string("replacement.costs.") + to_string(term),
+            fmt::format("recorded {} but replacing a strut costs {}", with_unit(recorded, term),
+                        with_unit(expected[index_of(term)], term))};
+      }
+      verdict.totals[index_of(term)] += expected[index_of(term)];
+    }
+    return std::nullopt;
   }
 
   Violation at_task(std::size_t k, std::string item, std::string problem) const {
@@ -277,6 +314,8 @@ nlohmann::ordered_json verdict_json(const std::string& file, const io::PlanDocum
 
 std::string summary_text(const io::PlanDocument& plan, const Verdict& verdict) {
   std::string out = fmt::format("plan OK: {} tasks, all preconditions hold", plan.tasks.size());
+  if (plan.scenario.kind != PlanKind::Assembly)
+    out += fmt::format(" for the {}", to_string(plan.scenario.kind));
   if (verdict.details_checked) out += ", recorded poses and struts match";
   out += "\ncosts recomputed:";
   const char* separator = " ";

@@ -246,7 +246,7 @@ const MalformedPlan kMalformedPlans[] = {
     {"task_not_an_object", [](ordered_json& p) { p["tasks"][1] = 7; }, "tasks[1]",
      "expected a task {\"piece\": \"T^(0,0)\", ...}, got number 7"},
     {"task_unknown_field", [](ordered_json& p) { p["tasks"][1]["colour"] = "red"; },
-     "tasks[1].colour", "unknown field (expected one of: step, piece,"},
+     "tasks[1].colour", "unknown field (expected one of: step, action, piece,"},
     {"task_missing_piece", [](ordered_json& p) { p["tasks"][1].erase("piece"); }, "tasks[1].piece",
      "required field is missing"},
     {"task_missing_role", [](ordered_json& p) { p["tasks"][1].erase("role"); }, "tasks[1].role",

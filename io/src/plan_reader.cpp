@@ -27,12 +27,16 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 const std::initializer_list<std::string_view> kTopLevelFields = {
     "format", "version", "truss",     "facility",    "cost",
     "method", "status",  "objective", "lower_bound", "upper_bound",
-    "tasks",  "totals",  "greedy",    "statistics",  "dead_end_after"};
+    "tasks",  "totals",  "greedy",    "statistics",  "dead_end_after",
+    "kind",   "fixture", "start",     "previous",    "replacement"};
 const std::initializer_list<std::string_view> kTaskFields = {
-    "step",      "piece",         "kind",       "role",   "cell",   "apex",
+    "step",      "action",        "piece",      "kind",   "role",   "cell", "apex",
     "direction", "turntable_deg", "carriage_m", "base_m", "struts", "costs"};
 const std::initializer_list<std::string_view> kStrutFields = {"id", "from", "to", "motion"};
 
+constexpr TaskAction kAllActions[] = {TaskAction::Install, TaskAction::Remove};
+constexpr PlanKind kAllKinds[] = {PlanKind::Assembly, PlanKind::Disassembly, PlanKind::Repair,
+                                  PlanKind::Resume};
 constexpr TaskRole kAllRoles[] = {TaskRole::Tetrahedron, TaskRole::PeripheralPentahedron,
                                   TaskRole::FirstHalf, TaskRole::SecondHalf};
 constexpr PlanStatus kAllStatuses[] = {PlanStatus::Optimal, PlanStatus::Infeasible,
@@ -99,6 +103,7 @@ class PlanReader : public detail::JsonReader {
     if (document.contains("dead_end_after")) {
       read_integer(document["dead_end_after"], "dead_end_after");
     }
+    read_scenario(document, plan);
     read_tasks(require(document, "tasks", ""), plan);
     plan.totals = read_costs(require(document, "totals", ""), "totals");
     for (const char* summary : {"greedy", "statistics"}) {
@@ -193,6 +198,13 @@ class PlanReader : public detail::JsonReader {
       }
       reject_unknown_fields(task, kTaskFields, path);
       PlannedTask planned;
+      if (task.contains("action")) {
+        const std::string action =
+            read_word(task["action"], field_path(path, "action"), kAllActions,
+                      [](TaskAction a) { return to_string(a); });
+        planned.action =
+            action == to_string(TaskAction::Remove) ? TaskAction::Remove : TaskAction::Install;
+      }
       planned.piece = read_piece(require(task, "piece", path), field_path(path, "piece"));
       check_piece_description(task, path, structure_->piece(planned.piece));
       const std::string role = read_word(require(task, "role", path), field_path(path, "role"),
@@ -207,6 +219,90 @@ class PlanReader : public detail::JsonReader {
       plan.task_costs.push_back(
           read_costs(require(task, "costs", path), field_path(path, "costs")));
     }
+  }
+
+  /// What the plan is for: "kind" (default assembly), its fixture, start, previous task and a
+  /// repair's replacement. Whether they make sense together is the checker's question.
+  void read_scenario(const json& document, PlanDocument& plan) const {
+    PlanScenario& scenario = plan.scenario;
+    if (document.contains("kind")) {
+      const std::string kind =
+          read_word(document["kind"], "kind", kAllKinds, [](PlanKind k) { return to_string(k); });
+      for (PlanKind k : kAllKinds) {
+        if (kind == to_string(k)) scenario.kind = k;
+      }
+    }
+    if (document.contains("fixture")) scenario.fixture = read_piece(document["fixture"], "fixture");
+    if (document.contains("start")) {
+      const json& start = document["start"];
+      if (!start.is_array()) {
+        fail("start",
+             "expected an array of piece labels [\"T^(0,0)\", ...], got " + describe(start));
+      }
+      for (std::size_t k = 0; k < start.size(); ++k)
+        scenario.start.push_back(read_piece(start[k], index_path("start", k)));
+    } else if (scenario.kind == PlanKind::Disassembly || scenario.kind == PlanKind::Repair) {
+      scenario.start = every_piece_of_the_complete_truss();
+    }
+    if (document.contains("previous")) {
+      const json& previous = document["previous"];
+      if (!previous.is_object()) {
+        fail("previous",
+             "expected {\"piece\": \"T^(0,0)\", \"direction\": 2}, got " + describe(previous));
+      }
+      reject_unknown_fields(previous, {"piece", "direction"}, "previous");
+      PlannedTask task;
+      task.piece = read_piece(require(previous, "piece", "previous"), "previous.piece");
+      task.direction = read_hour(require(previous, "direction", "previous"), "previous.direction");
+      scenario.previous = task;
+    }
+    if (document.contains("replacement")) {
+      const json& replacement = document["replacement"];
+      if (!replacement.is_object()) {
+        fail("replacement",
+             "expected {\"strut\": N, \"after_step\": K, ...}, got " + describe(replacement));
+      }
+      reject_unknown_fields(replacement, {"strut", "from", "to", "after_step", "costs"},
+                            "replacement");
+      const std::int64_t id =
+          read_integer(require(replacement, "strut", "replacement"), "replacement.strut");
+      if (id < 0 || id >= static_cast<std::int64_t>(structure_->struts().size())) {
+        fail("replacement.strut", fmt::format("no such strut: the truss has struts 0 to {}",
+                                              structure_->struts().size() - 1));
+      }
+      scenario.replaced_strut = static_cast<StrutId>(id);
+      plan.replacement_after_step = static_cast<int>(read_integer(
+          require(replacement, "after_step", "replacement"), "replacement.after_step"));
+      plan.replacement_costs =
+          read_costs(require(replacement, "costs", "replacement"), "replacement.costs");
+      const Strut& st = structure_->strut(scenario.replaced_strut);
+      for (const char* end : {"from", "to"}) {
+        if (!replacement.contains(end)) continue;
+        const std::string item = std::string("replacement.") + end;
+        const Cell cell = read_cell(replacement[end], item);
+        if (cell != structure_->node(st.a).cell && cell != structure_->node(st.b).cell) {
+          fail(item, fmt::format("{} is not an end of strut {}", replacement[end].dump(), id));
+        }
+      }
+    } else if (scenario.kind == PlanKind::Repair) {
+      fail("replacement", "a repair plan must say which strut it replaces");
+    }
+  }
+
+  std::vector<PieceId> every_piece_of_the_complete_truss() const {
+    std::vector<PieceId> out;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t u = 0; u < structure_->units().size(); ++u) {
+        const Unit& unit = structure_->units()[u];
+        if (unit.kind != UnitKind::Octahedron) {
+          if (pass == 0) out.push_back(structure_->piece_of(static_cast<UnitId>(u), unit.apex));
+          continue;
+        }
+        out.push_back(
+            structure_->piece_of(static_cast<UnitId>(u), Hour::from_index(pass == 0 ? 0 : 3)));
+      }
+    }
+    return out;
   }
 
   PieceId read_piece(const json& value, const std::string& item) const {

@@ -61,25 +61,40 @@ double clean(double x) {
 struct Replayed {
   std::vector<std::vector<StrutId>> added;
   std::vector<CostVector> costs;
+  CostVector replacement{};
   CostVector totals{};
 };
 
 Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
   Replayed out;
   AssemblyReplay replay(s);
+  for (PieceId p : r.scenario.start)
+    replay.install(p);
   // Engines only emit feasible tasks; a plan from elsewhere is replayed up to its first
   // infeasible task, and what follows gets no struts and no costs.
   std::vector<PlannedTask> feasible;
   for (const PlannedTask& t : r.tasks) {
-    if (feasible.size() == out.added.size() && replay.check(t.piece).feasible()) {
+    if (feasible.size() != out.added.size()) continue;
+    if (t.action == TaskAction::Install) {
+      if (!replay.check(t.piece).feasible()) continue;
       out.added.push_back(replay.struts_added_by(t.piece));
       replay.install(t.piece);
-      feasible.push_back(t);
+    } else {
+      if (!replay.installed(t.piece)) continue;
+      replay.remove(t.piece);
+      if (!replay.check(t.piece).feasible()) {
+        replay.install(t.piece);
+        continue;
+      }
+      out.added.push_back(replay.struts_added_by(t.piece));
     }
+    feasible.push_back(t);
   }
   out.added.resize(r.tasks.size());
-  out.costs = task_cost_breakdown(s, costs, feasible);
+  out.costs = task_cost_breakdown(s, costs, feasible, r.scenario);
   out.costs.resize(r.tasks.size(), CostVector{});
+  out.replacement = replacement_costs(costs, r.scenario);
+  out.totals = out.replacement;
   for (const CostVector& v : out.costs) {
     for (std::size_t k = 0; k < v.size(); ++k)
       out.totals[k] += v[k];
@@ -111,10 +126,12 @@ std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& ta
             [&](StrutId x, StrutId y) { return local_ends(s, p, x) < local_ends(s, p, y); });
   std::vector<StrutMotion> out;
   const std::string config = configuration(p, task.role);
+  const bool removal = task.action == TaskAction::Remove;
   for (std::size_t k = 0; k < order.size(); ++k) {
     if (std::find(added.begin(), added.end(), order[k]) == added.end()) continue;
-    out.push_back({order[k], config + "/" + std::to_string(k + 1)});
+    out.push_back({order[k], config + "/" + std::to_string(k + 1) + (removal ? "r" : "")});
   }
+  if (removal) std::reverse(out.begin(), out.end());
   return out;
 }
 
@@ -133,6 +150,27 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
   j["lower_bound"] = number_or_null(r.lower_bound);
   j["upper_bound"] = number_or_null(r.upper_bound);
   if (r.dead_end_after >= 0) j["dead_end_after"] = r.dead_end_after;
+  const PlanScenario& scenario = r.scenario;
+  j["kind"] = to_string(scenario.kind);
+  if (scenario.kind != PlanKind::Assembly && scenario.fixture != kNone)
+    j["fixture"] = piece_label(s.piece(scenario.fixture));
+  if (scenario.kind == PlanKind::Resume) {
+    auto& start = j["start"] = ordered_json::array();
+    for (PieceId p : scenario.start)
+      start.push_back(piece_label(s.piece(p)));
+  }
+  if (scenario.previous) {
+    j["previous"] = {{"piece", piece_label(s.piece(scenario.previous->piece))},
+                     {"direction", scenario.previous->direction.clock()}};
+  }
+  if (scenario.kind == PlanKind::Repair && scenario.replaced_strut != kNone) {
+    const Strut& st = s.strut(scenario.replaced_strut);
+    j["replacement"] = {{"strut", scenario.replaced_strut},
+                        {"from", {s.node(st.a).cell.i, s.node(st.a).cell.j}},
+                        {"to", {s.node(st.b).cell.i, s.node(st.b).cell.j}},
+                        {"after_step", PlanScenario::removals_before_install(r.tasks)},
+                        {"costs", costs_json(rep.replacement)}};
+  }
   auto& tasks = j["tasks"] = ordered_json::array();
   for (std::size_t k = 0; k < r.tasks.size(); ++k) {
     const PlannedTask& t = r.tasks[k];
@@ -140,6 +178,7 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     const LabPose lab = costs.lab_pose({p.cell, t.direction});
     ordered_json task;
     task["step"] = k + 1;
+    task["action"] = to_string(t.action);
     task["piece"] = piece_label(p);
     task["kind"] = plan_kind_word(p.kind);
     task["role"] = to_string(t.role);
@@ -185,14 +224,27 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
   const Replayed rep = replay(s, costs, r);
-  std::string out = fmt::format("{}: {} plan, cost {}, {} ({} tasks)\n",
+  const PlanScenario& scenario = r.scenario;
+  std::string out = fmt::format("{}: {} {} plan, cost {}, {} ({} tasks)\n",
                                 s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
-                                weights.expression, to_string(r.status), r.tasks.size());
-  out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n",
-                     "step", "piece", "role", "dir", "table", "carriage", "base", "struts (motion)",
-                     "rotation", "transl.", "time");
+                                to_string(scenario.kind), weights.expression, to_string(r.status),
+                                r.tasks.size());
+  if (scenario.kind != PlanKind::Assembly && scenario.fixture != kNone)
+    out += fmt::format("fixture: {}\n", piece_label(s.piece(scenario.fixture)));
+  const int removals = PlanScenario::removals_before_install(r.tasks);
+  out +=
+      fmt::format("{:>4}  {:<7} {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n",
+                  "step", "action", "piece", "role", "dir", "table", "carriage", "base",
+                  "struts (motion)", "rotation", "transl.", "time");
   for (std::size_t k = 0; k < r.tasks.size(); ++k) {
     const PlannedTask& t = r.tasks[k];
+    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
+        scenario.replaced_strut != kNone) {
+      const Strut& st = s.strut(scenario.replaced_strut);
+      out += fmt::format("      replace strut {} ({} - {}): {:.1f} s\n", scenario.replaced_strut,
+                         to_string(s.node(st.a).cell), to_string(s.node(st.b).cell),
+                         rep.replacement[index_of(CostTerm::Time)]);
+    }
     const Piece& p = s.piece(t.piece);
     const LabPose lab = costs.lab_pose({p.cell, t.direction});
     std::string motions;
@@ -201,11 +253,12 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
     }
     const CostVector& c = rep.costs[k];
     out += fmt::format(
-        "{:>4}  {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° {:>7.3f}m "
-        "{:>7.1f}s\n",
-        k + 1, piece_label(p), to_string(t.role), t.direction.clock(), clean(lab.theta_degrees),
-        clean(lab.x), clean(lab.y), motions, c[index_of(CostTerm::Rotation)],
-        c[index_of(CostTerm::Translation)], c[index_of(CostTerm::Time)]);
+        "{:>4}  {:<7} {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° "
+        "{:>7.3f}m {:>7.1f}s\n",
+        k + 1, to_string(t.action), piece_label(p), to_string(t.role), t.direction.clock(),
+        clean(lab.theta_degrees), clean(lab.x), clean(lab.y), motions,
+        c[index_of(CostTerm::Rotation)], c[index_of(CostTerm::Translation)],
+        c[index_of(CostTerm::Time)]);
   }
   out += "totals:";
   for (CostTerm t : kAllCostTerms) {
@@ -215,9 +268,10 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   if (std::isfinite(r.objective)) {
     out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
   } else {
-    out +=
-        fmt::format("objective ({}): none: {}", weights.expression,
-                    r.status == PlanStatus::Infeasible ? "no complete assembly exists" : "no plan");
+    out += fmt::format("objective ({}): none: {}", weights.expression,
+                       r.status != PlanStatus::Infeasible      ? "no plan"
+                       : r.scenario.kind == PlanKind::Assembly ? "no complete assembly exists"
+                                                               : "no plan exists");
   }
   if (r.status == PlanStatus::Incomplete) {
     out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound,

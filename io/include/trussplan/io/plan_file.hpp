@@ -55,14 +55,22 @@ struct PlanDocument {
   std::vector<PlannedTask> tasks;
   std::vector<CostVector> task_costs;             // as recorded
   std::vector<RecordedTaskDetails> task_details;  // as recorded, one per task
-  CostVector totals{};                            // as recorded
-  double objective = 0.0;                         // as recorded
+  /// What the plan is for, where it starts, its fixture and replaced strut (an assembly's when
+  /// the file says nothing).
+  PlanScenario scenario;
+  /// A repair's strut replacement as recorded: after which step, and its costs.
+  std::optional<int> replacement_after_step;
+  CostVector replacement_costs{};
+  CostVector totals{};     // as recorded
+  double objective = 0.0;  // as recorded
 };
 
 /// The struts `task` installs, in the order of the piece's motion library, with each strut's
 /// arm-motion identifier ("P8a/3": configuration P8 first half, motion 3). The motion of a strut
 /// depends only on the piece's configuration and the strut's place in it, never on the cell
-/// (the paper's section 4.4), so the identifier is the same wherever the piece is installed.
+/// (the paper's section 4.4), so the identifier is the same wherever the piece is installed. A
+/// removal takes the struts off in the reverse order, each by its motion played backwards
+/// ("P8a/3r").
 struct StrutMotion {
   StrutId strut;
   std::string motion;
