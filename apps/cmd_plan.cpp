@@ -4,12 +4,10 @@
 #include <memory>
 
 #include "piece_spec.hpp"
+#include "plan_common.hpp"
 #include "run_control.hpp"
 #include "structure_source.hpp"
 #include "subcommands.hpp"
-#include "trussplan/io/atomic_write.hpp"
-#include "trussplan/io/facility_file.hpp"
-#include "trussplan/io/plan_file.hpp"
 #include "trussplan/search/planner.hpp"
 
 namespace trussplan::apps {
@@ -18,10 +16,9 @@ namespace {
 struct PlanCommandOptions {
   StructureSource source;
   RunControl control;
-  std::string cost = "rotation";
+  CostOptions cost;
   std::string method = "auto";
   std::string first;
-  std::string facility_file;
   std::string output;
   bool json = false;
 };
@@ -37,34 +34,10 @@ PlanMethod choose_method(const std::string& name, const CostWeights& weights) {
   return motion_only ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
 }
 
-ExitCode exit_code_of(const PlanResult& r) {
-  switch (r.status) {
-    case PlanStatus::Optimal:
-    case PlanStatus::Feasible:
-      return ExitCode::kSuccess;
-    case PlanStatus::Infeasible:
-      return ExitCode::kInfeasible;
-    case PlanStatus::DeadEnd:
-      return ExitCode::kDeadEnd;
-    case PlanStatus::Incomplete:
-      return RunControl::exit_code(r.run_status);
-  }
-  return ExitCode::kInternal;
-}
-
 ExitCode run_plan(const PlanCommandOptions& options) {
   const Structure s = options.source.load();
-  CostWeights weights;
-  try {
-    weights = parse_cost_expression(options.cost);
-  } catch (const CostExpressionError& e) {
-    throw UsageError(std::string("--cost: ") + e.what());
-  }
-  Facility facility = default_facility();
-  if (!options.facility_file.empty()) {
-    facility = io::read_facility_file(options.facility_file);  // FacilityError is an InputError
-  }
-  const CostEvaluator costs(s, facility);
+  const CostWeights weights = options.cost.weights();
+  const CostEvaluator costs(s, options.cost.facility());
   PlanOptions plan_options;
   plan_options.method = choose_method(options.method, weights);
   plan_options.weights = weights;
@@ -94,15 +67,7 @@ ExitCode run_plan(const PlanCommandOptions& options) {
       greedy_options.method = PlanMethod::Greedy;
       greedy = plan_assembly(rules, backward, costs, greedy_options);
     }
-    const PlanResult* compare = greedy ? &*greedy : nullptr;
-    if (!options.output.empty() || options.json) {
-      const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
-      if (!options.output.empty()) io::write_file_atomically(options.output, text);
-      if (options.json) std::cout << text;
-    }
-    if (!options.json) {
-      std::cout << io::plan_table(s, costs, weights, result, compare);
-    }
+    emit_plan(s, costs, weights, result, greedy ? &*greedy : nullptr, options.output, options.json);
     return exit_code_of(result);
   });
 }
@@ -115,19 +80,13 @@ Subcommand add_plan_command(CLI::App& app) {
   auto options = std::make_shared<PlanCommandOptions>();
   options->source.add_options(*command);
   options->control.add_options(*command);
-  command
-      ->add_option("--cost", options->cost,
-                   "Cost term or weighted sum: rotation, translation, time, energy, stability, "
-                   "e.g. \"1*rotation+0.5*time\"")
-      ->capture_default_str();
+  options->cost.add_options(*command);
   command
       ->add_option("--method", options->method,
                    "auto (A* for rotation/translation, DP otherwise), dp, astar or greedy")
       ->check(CLI::IsMember({"auto", "dp", "astar", "greedy"}))
       ->capture_default_str();
   command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");
-  command->add_option("--facility", options->facility_file,
-                      "Facility file (default: data/facility/nasa-langley.json's values)");
   command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
   command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
   return {command, [options] { return run_plan(*options); }};

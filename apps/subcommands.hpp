@@ -46,5 +46,8 @@ Subcommand add_generate_command(CLI::App& app);
 Subcommand add_enumerate_command(CLI::App& app);
 Subcommand add_plan_command(CLI::App& app);
 Subcommand add_check_command(CLI::App& app);
+Subcommand add_disassemble_command(CLI::App& app);
+Subcommand add_repair_command(CLI::App& app);
+Subcommand add_resume_command(CLI::App& app);
 
 }  // namespace trussplan::apps

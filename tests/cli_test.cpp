@@ -468,3 +468,129 @@ TEST_F(CliTest, ExitCodeTwelveIsDocumented) {
 }
 
 }  // namespace
+
+namespace trussplan {
+namespace {
+
+/// Disassembly, repair and resumption through the command, each plan replayed by `check`.
+class RestructureCliTest : public CliTest {
+ protected:
+  std::string data(const std::string& name) const { return quoted((kDataDir / name).string()); }
+  std::string scratch(const std::string& name) const { return quoted((scratch_ / name).string()); }
+  void expect_checked(const std::string& file, const std::string& kind) const {
+    const Result checked = run("check " + scratch(file));
+    EXPECT_EQ(checked.exit_code, 0) << checked.err;
+    EXPECT_NE(checked.out.find("for the " + kind), std::string::npos) << checked.out;
+  }
+};
+
+TEST_F(RestructureCliTest, DisassemblyRemovesEveryPieceTheFixtureLast) {
+  const Result r = run("disassemble " + data("rhombus-3x3.json") +
+                       " --fixture 4,4:P2 --cost translation -o " + scratch("d.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "d.json"));
+  EXPECT_EQ(plan["kind"], "disassembly");
+  EXPECT_EQ(plan["fixture"], "P2(4,4)");
+  ASSERT_EQ(plan["tasks"].size(), 9u);
+  EXPECT_EQ(plan["tasks"][8]["piece"], "P2(4,4)");
+  for (const auto& task : plan["tasks"])
+    EXPECT_EQ(task["action"], "remove");
+  expect_checked("d.json", "disassembly");
+  // A tetrahedron cannot hold the truss.
+  expect_one_line_error(run("disassemble " + data("rhombus-3x3.json") + " --fixture 3,3:T"), 2,
+                        "tetrahedron fixture");
+}
+
+TEST_F(RestructureCliTest, RepairNamesTheStrutByIdOrNodesAndReportsItsPhases) {
+  const Result by_nodes =
+      run("repair " + data("rhombus-3x3.json") + " --strut 3,3-5,3 --json -o " + scratch("r.json"));
+  ASSERT_EQ(by_nodes.exit_code, 0) << by_nodes.err;
+  const auto plan = nlohmann::ordered_json::parse(by_nodes.out);
+  EXPECT_EQ(plan["kind"], "repair");
+  const int strut = plan["replacement"]["strut"];
+  const int removed = plan["phases"]["pieces_removed"];
+  EXPECT_GE(removed, 1);
+  EXPECT_EQ(plan["replacement"]["after_step"], removed);
+  EXPECT_GE(plan["teardown"]["saving"].get<double>(), 0.0);
+  expect_checked("r.json", "repair");
+  const Result by_id =
+      run("repair " + data("rhombus-3x3.json") + " --strut " + std::to_string(strut) + " --json");
+  ASSERT_EQ(by_id.exit_code, 0) << by_id.err;
+  EXPECT_EQ(nlohmann::ordered_json::parse(by_id.out)["objective"], plan["objective"]);
+
+  expect_one_line_error(run("repair " + data("hexagon-1.json") + " --strut 24"), 2, "id");
+  expect_one_line_error(run("repair " + data("hexagon-1.json") + " --strut 0,0-6,6"), 2, "nodes");
+  expect_one_line_error(run("repair " + data("hexagon-1.json")), 2, "no strut");
+}
+
+TEST_F(RestructureCliTest, SurveyListsEveryStrutWorstFirst) {
+  const Result r = run("repair " + data("rhombus-3x3.json") +
+                       " --all-struts --cost translation -o " + scratch("survey.csv") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto survey = nlohmann::ordered_json::parse(r.out);
+  ASSERT_EQ(survey["repairs"].size(), 31u);
+  for (std::size_t k = 1; k < survey["repairs"].size(); ++k) {
+    EXPECT_GE(survey["repairs"][k - 1]["cost"].get<double>(),
+              survey["repairs"][k]["cost"].get<double>());
+  }
+  const std::string csv = read_text(scratch_ / "survey.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 32);
+  // The worst repair, planned alone, costs what the survey says.
+  const int worst = survey["repairs"][0]["strut"];
+  const Result alone = run("repair " + data("rhombus-3x3.json") + " --cost translation --strut " +
+                           std::to_string(worst) + " --json");
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_NEAR(nlohmann::ordered_json::parse(alone.out)["objective"].get<double>(),
+              survey["repairs"][0]["cost"].get<double>(), 1e-9);
+}
+
+TEST_F(RestructureCliTest, ResumptionRecognisesADeadEndAndEscapesIt) {
+  // Both pentahedra beside the lone tetrahedron-up leave no way to attach the rest.
+  {
+    std::ofstream out(scratch_ / "state.json");
+    out << "{\"format\": \"trussplan-state\", \"version\": 1, \"installed\": [\"P12(-2,0)\", "
+           "\"Tv(-1,-1)\", \"Tv(-1,1)\", \"T^(0,0)\", \"P4(1,-1)\"]}";
+  }
+  const Result completable = run("resume " + data("hexagon-1.json") + " --state " +
+                                 scratch("state.json") + " -o " + scratch("c.json"));
+  ASSERT_EQ(completable.exit_code, 0) << completable.err;
+  expect_checked("c.json", "resume");
+
+  // A dead end of the rhombus: the half octahedron P6 leaves Tv(5,5)'s only face-holder unable
+  // to take it; the cheapest escape takes one piece off.
+  const Result dead =
+      run("resume " + data("rhombus-3x3.json") +
+          " --installed 1,3:P12 2,2:T 2,4:T 3,3:T 4,2:P4 4,4:P6 5,3:T -o " + scratch("e.json"));
+  ASSERT_EQ(dead.exit_code, 0) << dead.err;
+  EXPECT_NE(dead.out.find("is a dead end: the cheapest escape takes 1 off first"),
+            std::string::npos)
+      << dead.out;
+  expect_checked("e.json", "resume");
+  const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "e.json"));
+  EXPECT_EQ(plan["tasks"][0]["action"], "remove");
+  EXPECT_EQ(plan["fixture"], "P12(1,3)");
+
+  // A plan resumed part-way: the rest of the optimal plan costs what it did.
+  ASSERT_EQ(run("plan " + data("hexagon-1.json") + " -o " + scratch("p.json")).exit_code, 0);
+  const Result rest = run("resume --plan " + scratch("p.json") + " --steps 3 --json");
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  const auto full = nlohmann::ordered_json::parse(read_text(scratch_ / "p.json"));
+  double tail = 0.0;
+  for (std::size_t k = 3; k < full["tasks"].size(); ++k)
+    tail += full["tasks"][k]["costs"]["rotation"].get<double>();
+  EXPECT_NEAR(nlohmann::ordered_json::parse(rest.out)["objective"].get<double>(), tail, 1e-9);
+
+  // Bad states are input errors naming the file and the item.
+  {
+    std::ofstream out(scratch_ / "bad.json");
+    out << "{\"format\": \"trussplan-state\", \"version\": 1, \"installed\": [\"T^(0,0)\", "
+           "\"X(9,9)\"]}";
+  }
+  const Result bad = run("resume " + data("hexagon-1.json") + " --state " + scratch("bad.json"));
+  expect_one_line_error(bad, 3, "bad state");
+  EXPECT_NE(bad.err.find("installed[1]"), std::string::npos) << bad.err;
+  expect_one_line_error(run("resume " + data("hexagon-1.json")), 2, "no state");
+}
+
+}  // namespace
+}  // namespace trussplan

@@ -28,7 +28,8 @@ const std::initializer_list<std::string_view> kTopLevelFields = {
     "format", "version", "truss",     "facility",    "cost",
     "method", "status",  "objective", "lower_bound", "upper_bound",
     "tasks",  "totals",  "greedy",    "statistics",  "dead_end_after",
-    "kind",   "fixture", "start",     "previous",    "replacement"};
+    "kind",   "fixture", "start",     "previous",    "replacement",
+    "phases", "teardown"};
 const std::initializer_list<std::string_view> kTaskFields = {
     "step",      "action",        "piece",      "kind",   "role",   "cell", "apex",
     "direction", "turntable_deg", "carriage_m", "base_m", "struts", "costs"};
@@ -106,7 +107,7 @@ class PlanReader : public detail::JsonReader {
     read_scenario(document, plan);
     read_tasks(require(document, "tasks", ""), plan);
     plan.totals = read_costs(require(document, "totals", ""), "totals");
-    for (const char* summary : {"greedy", "statistics"}) {
+    for (const char* summary : {"greedy", "statistics", "phases", "teardown"}) {
       if (document.contains(summary) && !document[summary].is_object()) {
         fail(summary, "expected an object, got " + describe(document[summary]));
       }

@@ -1,0 +1,210 @@
+// `trussplan resume`: the minimum-cost completion of a partial structure (a state file, pieces
+// on the command line, or the first steps of a plan), escaping a dead end first when it is one.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "restructure_session.hpp"
+#include "trussplan/io/errors.hpp"
+#include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/state_file.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+struct ResumeOptions : RestructureOptions {
+  std::string state_file;
+  std::vector<std::string> installed;
+  std::string plan_file;
+  int steps = -1;
+};
+
+/// The pieces installed in `replay`'s state, in an order that installs them.
+std::vector<PieceId> installed_pieces(const Structure& s, const AssemblyReplay& replay) {
+  std::vector<PieceId> out;
+  std::vector<PieceId> second_halves;
+  for (std::size_t u = 0; u < s.units().size(); ++u) {
+    const Unit& unit = s.units()[u];
+    if (unit.kind != UnitKind::Octahedron) {
+      const PieceId p = s.piece_of(static_cast<UnitId>(u), unit.apex);
+      if (replay.installed(p)) out.push_back(p);
+      continue;
+    }
+    const PieceId a = s.piece_of(static_cast<UnitId>(u), Hour::from_index(0));
+    const PieceId b = s.piece_of(static_cast<UnitId>(u), Hour::from_index(3));
+    if (replay.installed(a) && replay.installed(b)) {
+      out.push_back(a);
+      second_halves.push_back(b);
+      continue;
+    }
+    for (int k = 0; k < 6; ++k) {
+      const PieceId p = s.piece_of(static_cast<UnitId>(u), Hour::from_index(k));
+      if (replay.installed(p)) out.push_back(p);
+    }
+  }
+  out.insert(out.end(), second_halves.begin(), second_halves.end());
+  return out;
+}
+
+struct StartingPoint {
+  std::shared_ptr<const Structure> structure;
+  std::optional<Facility> facility;  // a plan's
+  std::optional<std::string> cost;   // a plan's
+  std::vector<PieceId> installed;
+  std::optional<PlannedTask> previous;
+  PieceId fixture = kNone;  // a plan's
+  std::string described;
+};
+
+StartingPoint from_plan(const ResumeOptions& options) {
+  const io::PlanDocument plan = io::read_plan_file(options.plan_file);
+  StartingPoint start;
+  start.structure = plan.structure;
+  start.facility = plan.facility;
+  start.cost = plan.weights.expression;
+  const int total = static_cast<int>(plan.tasks.size());
+  const int steps = options.steps < 0 ? total : options.steps;
+  if (steps > total) {
+    throw UsageError(fmt::format("--steps {}: {} has {} tasks", steps, options.plan_file, total));
+  }
+  const std::vector<PlannedTask> done(plan.tasks.begin(), plan.tasks.begin() + steps);
+  if (const auto v = find_violation(*plan.structure, done, plan.scenario); v && v->step <= steps) {
+    throw io::InputError(
+        options.plan_file, fmt::format("tasks[{}]", v->step - 1),
+        "the plan breaks a rule before step " + std::to_string(steps) + ": " + v->problem);
+  }
+  AssemblyReplay replay(*plan.structure);
+  for (PieceId p : plan.scenario.start)
+    replay.install(p);
+  for (const PlannedTask& t : done) {
+    if (t.action == TaskAction::Install) {
+      replay.install(t.piece);
+    } else {
+      replay.remove(t.piece);
+    }
+  }
+  start.installed = installed_pieces(*plan.structure, replay);
+  if (steps > 0) start.previous = done.back();
+  start.fixture = plan.scenario.fixture_of(plan.tasks);
+  start.described = fmt::format("the first {} of {} tasks of {}", steps, total, options.plan_file);
+  return start;
+}
+
+StartingPoint starting_point(const ResumeOptions& options) {
+  const int sources = (options.plan_file.empty() ? 0 : 1) + (options.state_file.empty() ? 0 : 1) +
+                      (options.installed.empty() ? 0 : 1);
+  if (sources != 1)
+    throw UsageError("give one of --state FILE, --installed PIECE... or --plan FILE");
+  if (options.steps >= 0 && options.plan_file.empty())
+    throw UsageError("--steps counts the tasks of --plan FILE");
+  if (!options.plan_file.empty()) return from_plan(options);
+  StartingPoint start;
+  start.structure = std::make_shared<const Structure>(options.source.load());
+  const Structure& s = *start.structure;
+  if (!options.state_file.empty()) {
+    start.installed = io::read_state_file(options.state_file, s);
+    start.described = options.state_file;
+  } else {
+    for (const std::string& spec : options.installed) {
+      const PieceId p = parse_piece_spec(s, "--installed", spec);
+      if (std::find(start.installed.begin(), start.installed.end(), p) != start.installed.end())
+        throw UsageError("--installed " + spec + ": given twice");
+      start.installed.push_back(p);
+    }
+    start.described = "the pieces given";
+  }
+  PlanScenario check;
+  check.kind = PlanKind::Resume;
+  check.start = start.installed;
+  if (const auto v = find_violation(s, {}, check); v && v->step == 0) {
+    if (!options.state_file.empty())
+      throw io::InputError(options.state_file, "installed", v->problem);
+    throw UsageError("--installed: " + v->problem);
+  }
+  return start;
+}
+
+ExitCode run_resume(const ResumeOptions& options) {
+  const StartingPoint start = starting_point(options);
+  const Structure& s = *start.structure;
+  CostOptions cost = options.cost;
+  if (start.cost && !options.cost.cost_given()) cost.cost = *start.cost;
+  const CostWeights weights = cost.weights();
+  const Facility facility =
+      start.facility && options.cost.facility_file.empty() ? *start.facility : cost.facility();
+  const CostEvaluator costs(s, facility);
+  // The fixture: the plan's, else the first listed piece an assembly can start with.
+  return with_restructure_session(options, s, costs, weights, start.fixture, [&](auto& session) {
+    PieceId fixture = session.fixture;
+    if (options.fixture.empty() && start.fixture == kNone && !start.installed.empty()) {
+      fixture = start.installed.front();
+      for (PieceId p : start.installed) {
+        if (session.planner.can_start_assembly(p)) {
+          fixture = p;
+          break;
+        }
+      }
+    }
+    if (!start.installed.empty() && std::find(start.installed.begin(), start.installed.end(),
+                                              fixture) == start.installed.end()) {
+      bool held = false;  // a half octahedron is held by its full octahedron too
+      AssemblyReplay replay(s);
+      for (PieceId p : start.installed)
+        replay.install(p);
+      held = replay.installed(fixture);
+      if (!held) {
+        throw UsageError("--fixture " + options.fixture + ": " + piece_label(s.piece(fixture)) +
+                         " is not installed in " + start.described);
+      }
+    }
+    const PlanResult result =
+        session.planner.resume(start.installed, start.previous, fixture, session.budget);
+    emit_plan(s, costs, weights, result, nullptr, options.output, options.json);
+    if (!options.json && result.status == PlanStatus::Optimal) {
+      const int removed = PlanScenario::removals_before_install(result.tasks);
+      if (removed == 0) {
+        std::cout << fmt::format("{} ({} pieces installed) can be completed: nothing comes off\n",
+                                 start.described, start.installed.size());
+      } else {
+        std::string pieces;
+        for (int k = 0; k < removed; ++k)
+          pieces += (k ? ", " : "") + piece_label(s.piece(result.tasks[k].piece));
+        std::cout << fmt::format(
+            "{} ({} pieces installed) is a dead end: the cheapest escape takes {} off first: {}\n",
+            start.described, start.installed.size(), removed, pieces);
+      }
+    }
+    if (!options.json && result.status == PlanStatus::Infeasible) {
+      std::cout << "no removals (the fixture " << piece_label(s.piece(fixture))
+                << " kept) lead to a state from which the truss can be completed\n";
+    }
+    return exit_code_of(result);
+  });
+}
+
+}  // namespace
+
+Subcommand add_resume_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "resume",
+      "The minimum-cost completion of a partial structure; a dead end loses the cheapest pieces "
+      "first");
+  auto options = std::make_shared<ResumeOptions>();
+  options->add_options(*command);
+  command->add_option("--state", options->state_file,
+                      "State file: the installed pieces (docs/state-format.md)");
+  command->add_option("--installed", options->installed,
+                      "The installed pieces, CELL:PIECE each (e.g. 1,1:P8 0,0:T), in an order "
+                      "that installs them");
+  command->add_option("--plan", options->plan_file,
+                      "Resume a plan file (its truss, facility and cost) after --steps tasks");
+  command->add_option("--steps", options->steps,
+                      "With --plan: how many of its tasks were done (default: all)");
+  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
+  command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
+  return {command, [options] { return run_resume(*options); }};
+}
+
+}  // namespace trussplan::apps

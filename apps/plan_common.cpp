@@ -1,0 +1,64 @@
+#include "plan_common.hpp"
+
+#include <iostream>
+
+#include "run_control.hpp"
+#include "subcommands.hpp"
+#include "trussplan/io/atomic_write.hpp"
+#include "trussplan/io/facility_file.hpp"
+#include "trussplan/io/plan_file.hpp"
+
+namespace trussplan::apps {
+
+void CostOptions::add_options(CLI::App& command) {
+  cost_option =
+      command
+          .add_option("--cost", cost,
+                      "Cost term or weighted sum: rotation, translation, time, energy, stability, "
+                      "e.g. \"1*rotation+0.5*time\"")
+          ->capture_default_str();
+  facility_option =
+      command.add_option("--facility", facility_file,
+                         "Facility file (default: data/facility/nasa-langley.json's values)");
+}
+
+CostWeights CostOptions::weights() const {
+  try {
+    return parse_cost_expression(cost);
+  } catch (const CostExpressionError& e) {
+    throw UsageError(std::string("--cost: ") + e.what());
+  }
+}
+
+Facility CostOptions::facility() const {
+  if (facility_file.empty()) return default_facility();
+  return io::read_facility_file(facility_file);  // FacilityError is an InputError
+}
+
+void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+               const PlanResult& result, const PlanResult* compare, const std::string& output,
+               bool json) {
+  if (!output.empty() || json) {
+    const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
+    if (!output.empty()) io::write_file_atomically(output, text);
+    if (json) std::cout << text;
+  }
+  if (!json) std::cout << io::plan_table(s, costs, weights, result, compare);
+}
+
+ExitCode exit_code_of(const PlanResult& r) {
+  switch (r.status) {
+    case PlanStatus::Optimal:
+    case PlanStatus::Feasible:
+      return ExitCode::kSuccess;
+    case PlanStatus::Infeasible:
+      return ExitCode::kInfeasible;
+    case PlanStatus::DeadEnd:
+      return ExitCode::kDeadEnd;
+    case PlanStatus::Incomplete:
+      return RunControl::exit_code(r.run_status);
+  }
+  return ExitCode::kInternal;
+}
+
+}  // namespace trussplan::apps
