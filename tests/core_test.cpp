@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <set>
 #include <vector>
 
 #include "trussplan/core/structure.hpp"
@@ -93,6 +94,79 @@ TEST(Generators, InvariantsHoldOnEveryShape) {
     for (int side = 2; side <= 7; ++side)
       generate::triangle(side, face).check_invariants();
   }
+}
+
+TEST(Generators, TrimmedHexagonsDropTheirCornerNodes) {
+  for (LargeFace face : {LargeFace::Top, LargeFace::Bottom}) {
+    for (int rings = 1; rings <= 3; ++rings) {
+      const Structure whole = generate::hexagon(rings, face);
+      std::size_t nodes = whole.nodes().size();
+      std::size_t units = whole.units().size();
+      for (int corners = 0; corners <= 6; ++corners) {
+        SCOPED_TRACE(std::to_string(rings) + " rings, " + std::to_string(corners) + " corners");
+        if (rings == 1 && corners >= 3) {
+          // Little or nothing is left of a 1-ring hexagon: a structure or a ModelError.
+          try {
+            generate::trimmed_hexagon(rings, corners, face).check_invariants();
+          } catch (const ModelError&) {
+          }
+          continue;
+        }
+        const Structure s = generate::trimmed_hexagon(rings, corners, face);
+        s.check_invariants();
+        if (corners == 0) {
+          EXPECT_EQ(s.struts().size(), whole.struts().size());
+        } else {
+          EXPECT_LT(s.struts().size(), whole.struts().size());
+        }
+        EXPECT_LE(s.nodes().size(), nodes);
+        EXPECT_LE(s.units().size(), units);
+        nodes = s.nodes().size();
+        units = s.units().size();
+      }
+    }
+  }
+  // Trimming only takes units away: every unit left is one of the hexagon's, of the same kind.
+  const Structure whole = generate::hexagon(2);
+  const Structure trimmed = generate::trimmed_hexagon(2, 6);
+  for (const Unit& u : trimmed.units()) {
+    const UnitId w = whole.unit_at(u.cell);
+    ASSERT_NE(w, kNone) << unit_label(u);
+    EXPECT_EQ(whole.unit(w).kind, u.kind) << unit_label(u);
+  }
+  EXPECT_THROW(generate::trimmed_hexagon(2, 7), ModelError);
+  EXPECT_THROW(generate::trimmed_hexagon(0, 1), ModelError);
+}
+
+TEST(Generators, RandomHexagonSubsetsAreConnectedSeededAndValid) {
+  for (LargeFace face : {LargeFace::Top, LargeFace::Bottom}) {
+    for (int rings = 1; rings <= 3; ++rings) {
+      const int available = static_cast<int>(generate::hexagon(rings, face).units().size());
+      for (int units : {1, 2, available / 2, available}) {
+        for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+          const Structure s = generate::random_hexagon_subset(rings, units, seed, face);
+          s.check_invariants();
+          // Every chosen unit survives; the builder may find a few more among them.
+          EXPECT_GE(static_cast<int>(s.units().size()), units);
+          EXPECT_LE(static_cast<int>(s.units().size()), available);
+          const Structure again = generate::random_hexagon_subset(rings, units, seed, face);
+          ASSERT_EQ(again.nodes().size(), s.nodes().size());
+          EXPECT_TRUE(std::equal(s.nodes().begin(), s.nodes().end(), again.nodes().begin()));
+          EXPECT_TRUE(std::equal(s.struts().begin(), s.struts().end(), again.struts().begin()));
+        }
+      }
+      // The whole hexagon is the only subset of all its units.
+      const Structure all = generate::random_hexagon_subset(rings, available, 9, face);
+      EXPECT_EQ(all.struts().size(), generate::hexagon(rings, face).struts().size());
+    }
+  }
+  // Different seeds give different shapes (not always, but among eight some differ).
+  std::set<std::size_t> strut_counts;
+  for (std::uint64_t seed = 0; seed < 8; ++seed)
+    strut_counts.insert(generate::random_hexagon_subset(2, 12, seed).struts().size());
+  EXPECT_GT(strut_counts.size(), 1u);
+  EXPECT_THROW(generate::random_hexagon_subset(2, 0, 1), ModelError);
+  EXPECT_THROW(generate::random_hexagon_subset(1, 100, 1), ModelError);
 }
 
 TEST(Generators, ThreeByThreeRhombusIsTheReferenceRhombus) {

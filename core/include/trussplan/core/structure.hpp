@@ -205,6 +205,23 @@ Structure hexagon(int rings, LargeFace large = LargeFace::Top);
 Structure parallelogram(int width, int length, LargeFace large = LargeFace::Top);
 /// An equilateral triangle with `side` large-face nodes along each edge.
 Structure triangle(int side, LargeFace large = LargeFace::Top);
+/// hexagon(rings) without the large-face nodes at `trimmed_corners` (0 to 6) of its six corners,
+/// taken in the order (rings,0), (0,rings), (-rings,rings), (-rings,0), (0,-rings), (rings,-rings)
+/// of the lattice coordinates along (3,1) and (0,2): the first `trimmed_corners` corners of that
+/// cyclic order, so that trimmed corners are adjacent. The units that needed a trimmed node go
+/// with it (so does a small-face node left without its three neighbours); origin at the centre
+/// node as for hexagon().
+Structure trimmed_hexagon(int rings, int trimmed_corners, LargeFace large = LargeFace::Top);
+/// A random connected subset of `units` of hexagon(rings)'s units, drawn with std::mt19937_64
+/// seeded with `seed` (the same arguments give the same structure on every platform). Two units
+/// are connected when they share a lateral face (a tetrahedron and an octahedron or pentahedron
+/// across it). The subset grows from a uniformly drawn unit by adding, `units` - 1 times, a
+/// uniformly drawn unit among those that share a face with the subset and are not in it. The
+/// structure is the nodes and struts of the chosen units; Structure::build derives its units
+/// again, which gives the chosen ones and any unit whose nodes and struts all lie in them (an
+/// octahedron whose six tetrahedra were chosen, for example). Origin at the hexagon's centre.
+Structure random_hexagon_subset(int rings, int units, std::uint64_t seed,
+                                LargeFace large = LargeFace::Top);
 }  // namespace generate
 
 }  // namespace trussplan
