@@ -1,0 +1,136 @@
+#include "trussplan/search/score.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/planner.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan {
+namespace {
+
+/// The probability that a walk from the source, choosing each task uniformly among the feasible
+/// ones (a task is a piece: its approach direction does not change the state), ends in the
+/// complete truss. On the alive graph: P(goal) = 1, P(s) = sum over alive successors t of P(t)
+/// divided by the number of feasible tasks at s (those into dead ends contribute 0).
+template <int W>
+double completion_probability(const RuleTables<W>& rules, const AliveGraph<W>& g,
+                              bool first_restricted) {
+  using Id = typename AliveGraph<W>::Id;
+  if (!g.feasible()) return 0.0;
+  std::vector<double> p(g.size(), 0.0);
+  for (Id id = static_cast<Id>(g.size()); id-- > 0;) {
+    if (id == g.goal()) {
+      p[id] = 1.0;
+      continue;
+    }
+    double alive_sum = 0.0;
+    for (const auto& e : g.out_edges(id))
+      alive_sum += p[e.target];
+    std::uint64_t feasible = 0;
+    if (id == g.source() && first_restricted) {
+      feasible = 1;  // the walk starts with the given piece
+    } else {
+      rules.for_each_successor(g.state(id), [&](int, const Bits<W>&, unsigned) { ++feasible; });
+    }
+    p[id] = alive_sum / static_cast<double>(feasible);
+  }
+  return p[g.source()];
+}
+
+template <int W>
+void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptions& options,
+                CandidateScore& out) {
+  const RuleTables<W> rules(s);
+  EnumerationOptions enumeration;
+  enumeration.threads = 1;
+  enumeration.budget = options.budget;
+  enumeration.first_piece = options.first_piece;
+  const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
+  out.peak_bytes = backward.summary.peak_bytes;
+  if (backward.summary.status != RunStatus::Complete) {
+    out.status = backward.summary.status;
+    out.stopped_in = "backward pass";
+    return;
+  }
+  std::size_t held = 0;
+  for (const auto& layer : backward.layers)
+    held += layer.capacity() * sizeof(Bits<W>);
+  {
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, options.first_piece);
+    out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
+    out.assemblable = g.feasible();
+    out.alive_states = g.size();
+    out.complete_sequences = g.count_sequences().str();
+    std::uint64_t first = 0;
+    if (options.first_piece) {
+      first = 1;
+    } else {
+      rules.for_each_successor(Bits<W>{}, [&](int, const Bits<W>&, unsigned) { ++first; });
+    }
+    out.first_pieces = first;
+    out.assemblable_first_pieces =
+        g.feasible() && g.layer_count() > 1 ? g.layer_begin(2) - g.layer_begin(1) : 0;
+    out.score = completion_probability(rules, g, options.first_piece.has_value());
+  }
+  if (options.dead_ends) {
+    EnumerationOptions forward = enumeration;
+    forward.budget.max_memory_bytes = options.budget.max_memory_bytes == 0 ? 0
+                                      : options.budget.max_memory_bytes > held
+                                          ? options.budget.max_memory_bytes - held
+                                          : 1;
+    const EnumerationSummary summary = enumerate_forward(rules, forward);
+    out.peak_bytes = std::max(out.peak_bytes, held + summary.peak_bytes);
+    if (summary.status != RunStatus::Complete) {
+      out.status = summary.status;
+      out.stopped_in = "forward pass";
+      return;
+    }
+    const std::uint64_t reachable = summary.total_states();
+    out.reachable_states = reachable;
+    out.dead_ends = reachable - *out.alive_states;
+    out.dead_end_fraction =
+        reachable == 0 ? 0.0 : static_cast<double>(*out.dead_ends) / static_cast<double>(reachable);
+  }
+  for (CostTerm term : options.terms) {
+    PlanOptions plan;
+    plan.weights = single_term_weights(term);
+    // A* where its bounds are informative (rotation, translation), DP otherwise, as `plan` does.
+    plan.method = term == CostTerm::Rotation || term == CostTerm::Translation
+                      ? PlanMethod::AStar
+                      : PlanMethod::DynamicProgramming;
+    plan.first_piece = options.first_piece;
+    plan.budget = options.budget;
+    if (plan.budget.max_memory_bytes != 0) {
+      plan.budget.max_memory_bytes =
+          plan.budget.max_memory_bytes > held ? plan.budget.max_memory_bytes - held : 1;
+    }
+    const PlanResult result = plan_assembly(rules, backward, costs, plan);
+    out.peak_bytes = std::max(out.peak_bytes, held + result.stats.memory_bytes);
+    if (result.status == PlanStatus::Incomplete) {
+      out.status = result.run_status;
+      out.stopped_in = std::string("optimum of ") + to_string(term);
+      return;
+    }
+    out.optimum[index_of(term)] = result.objective;  // +infinity when infeasible
+  }
+}
+
+}  // namespace
+
+CandidateScore score_candidate(const CostEvaluator& costs, const ScoreOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Structure& s = costs.structure();
+  CandidateScore out;
+  out.tasks = s.task_count();
+  out.units = static_cast<int>(s.units().size());
+  out.struts = static_cast<int>(s.struts().size());
+  dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+    score_with<decltype(words)::value>(s, costs, options, out);
+  });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace trussplan
