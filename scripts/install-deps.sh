@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libboost-graph-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev googletest libbenchmark-dev
+  libcairo2-dev fonts-dejavu-core libexpat1-dev
 )
 
 if ! command -v dpkg >/dev/null 2>&1; then

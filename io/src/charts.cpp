@@ -1,0 +1,334 @@
+#include "trussplan/io/charts.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace trussplan::io {
+namespace {
+
+constexpr double kWidth = 800.0;
+constexpr double kHeight = 560.0;
+constexpr double kLeft = 90.0;
+constexpr double kRight = 30.0;
+constexpr double kTop = 80.0;
+constexpr double kBottom = 70.0;
+
+struct Rgb {
+  double r, g, b;
+};
+constexpr Rgb rgb(int r, int g, int b) {
+  return {r / 255.0, g / 255.0, b / 255.0};
+}
+constexpr Rgb kMarker = rgb(kParetoMarkerRgb[0], kParetoMarkerRgb[1], kParetoMarkerRgb[2]);
+constexpr Rgb kText = rgb(30, 30, 30);
+constexpr Rgb kGrid = rgb(225, 225, 225);
+constexpr Rgb kAxis = rgb(60, 60, 60);
+constexpr Rgb kStaircase = rgb(120, 120, 200);
+// Bar colours (the Tableau 10 palette without its red, which the Pareto markers use).
+constexpr Rgb kSeries[] = {rgb(31, 119, 180),  rgb(255, 127, 14), rgb(44, 160, 44),
+                           rgb(148, 103, 189), rgb(140, 86, 75),  rgb(227, 119, 194),
+                           rgb(127, 127, 127), rgb(188, 189, 34), rgb(23, 190, 207)};
+
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+/// A cairo surface of the chart's size for `format`, its context, and the bytes once finished.
+class Canvas {
+ public:
+  explicit Canvas(ChartFormat format) : format_(format) {
+    surface_ = format == ChartFormat::Svg
+                   ? cairo_svg_surface_create_for_stream(append_bytes, &bytes_, kWidth, kHeight)
+                   : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(kWidth),
+                                                static_cast<int>(kHeight));
+    cr_ = cairo_create(surface_);
+    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    set(rgb(255, 255, 255));
+    cairo_paint(cr_);
+  }
+  ~Canvas() {
+    if (cr_ != nullptr) cairo_destroy(cr_);
+    if (surface_ != nullptr) cairo_surface_destroy(surface_);
+  }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+
+  cairo_t* cr() const { return cr_; }
+  void set(Rgb c) const { cairo_set_source_rgb(cr_, c.r, c.g, c.b); }
+
+  /// Text with its anchor: `ax` 0 left, 0.5 centre, 1 right; `ay` likewise from the baseline up.
+  void text(const std::string& s, double x, double y, double size, double ax = 0.0, double ay = 0.0,
+            double angle = 0.0, bool bold = false) const {
+    cairo_save(cr_);
+    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr_, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_translate(cr_, x, y);
+    cairo_rotate(cr_, angle);
+    cairo_move_to(cr_, -ax * e.x_advance, ay * size * 0.7);
+    set(kText);
+    cairo_show_text(cr_, s.c_str());
+    cairo_restore(cr_);
+  }
+  double text_width(const std::string& s, double size) const {
+    cairo_save(cr_);
+    cairo_set_font_size(cr_, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    cairo_restore(cr_);
+    return e.x_advance;
+  }
+
+  std::string finish() {
+    if (format_ == ChartFormat::Png) {
+      cairo_surface_flush(surface_);
+      if (cairo_surface_write_to_png_stream(surface_, append_bytes, &bytes_) !=
+          CAIRO_STATUS_SUCCESS) {
+        throw std::runtime_error("cairo could not encode the PNG");
+      }
+    }
+    cairo_destroy(cr_);
+    cr_ = nullptr;
+    cairo_surface_finish(surface_);
+    const cairo_status_t status = cairo_surface_status(surface_);
+    cairo_surface_destroy(surface_);
+    surface_ = nullptr;
+    if (status != CAIRO_STATUS_SUCCESS) {
+      throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status));
+    }
+    return std::move(bytes_);
+  }
+
+ private:
+  ChartFormat format_;
+  std::string bytes_;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+};
+
+/// Tick positions at 1, 2 or 5 times a power of ten covering [lo, hi] with about `target` ticks.
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  const double span = hi - lo;
+  const double raw = span / target;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = power;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * power;
+    if (span / step <= target) break;
+  }
+  std::vector<double> ticks;
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step)
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  return ticks;
+}
+
+std::string tick_label(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+/// An axis range around [lo, hi] with a margin, never empty.
+std::pair<double, double> padded(double lo, double hi, bool from_zero) {
+  if (from_zero) lo = std::min(lo, 0.0);
+  if (!(hi > lo)) {
+    const double half = std::max(1.0, std::abs(lo) * 0.1);
+    return {lo - half, hi + half};
+  }
+  const double margin = (hi - lo) * 0.08;
+  return {from_zero && lo >= 0.0 ? lo : lo - margin, hi + margin};
+}
+
+/// The plot area, its data ranges and the mapping between them.
+struct Frame {
+  double x0 = kLeft, y0 = kTop, x1 = kWidth - kRight, y1 = kHeight - kBottom;
+  double xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  double px(double x) const { return x0 + (x - xmin) / (xmax - xmin) * (x1 - x0); }
+  double py(double y) const { return y1 - (y - ymin) / (ymax - ymin) * (y1 - y0); }
+};
+
+void draw_titles(const Canvas& c, const std::string& title, const std::string& subtitle) {
+  c.text(title, kWidth / 2, 30, 18, 0.5, 0.0, 0.0, true);
+  if (!subtitle.empty()) c.text(subtitle, kWidth / 2, 52, 12, 0.5);
+}
+
+/// Grid, axes, ticks and labels; `x_ticks` false leaves the x axis to the caller (bar groups).
+void draw_axes(const Canvas& c, const Frame& f, const std::string& x_label,
+               const std::string& y_label, bool x_ticks) {
+  cairo_t* cr = c.cr();
+  cairo_set_line_width(cr, 1.0);
+  for (double t : nice_ticks(f.ymin, f.ymax, 8)) {
+    c.set(kGrid);
+    cairo_move_to(cr, f.x0, f.py(t));
+    cairo_line_to(cr, f.x1, f.py(t));
+    cairo_stroke(cr);
+    c.set(kAxis);
+    cairo_move_to(cr, f.x0 - 5, f.py(t));
+    cairo_line_to(cr, f.x0, f.py(t));
+    cairo_stroke(cr);
+    c.text(tick_label(t), f.x0 - 8, f.py(t), 11, 1.0, 0.5);
+  }
+  if (x_ticks) {
+    for (double t : nice_ticks(f.xmin, f.xmax, 8)) {
+      c.set(kGrid);
+      cairo_move_to(cr, f.px(t), f.y0);
+      cairo_line_to(cr, f.px(t), f.y1);
+      cairo_stroke(cr);
+      c.set(kAxis);
+      cairo_move_to(cr, f.px(t), f.y1);
+      cairo_line_to(cr, f.px(t), f.y1 + 5);
+      cairo_stroke(cr);
+      c.text(tick_label(t), f.px(t), f.y1 + 18, 11, 0.5);
+    }
+  }
+  c.set(kAxis);
+  cairo_set_line_width(cr, 1.5);
+  cairo_move_to(cr, f.x0, f.y0);
+  cairo_line_to(cr, f.x0, f.y1);
+  cairo_line_to(cr, f.x1, f.y1);
+  cairo_stroke(cr);
+  c.text(x_label, (f.x0 + f.x1) / 2, kHeight - 22, 13, 0.5);
+  c.text(y_label, 24, (f.y0 + f.y1) / 2, 13, 0.5, 0.0, -M_PI / 2);
+}
+
+void marker(const Canvas& c, double x, double y) {
+  c.set(kMarker);
+  cairo_new_path(c.cr());
+  cairo_arc(c.cr(), x, y, 5.0, 0.0, 2 * M_PI);
+  cairo_fill(c.cr());
+}
+
+}  // namespace
+
+std::string render_pareto_chart(const ParetoChart& chart, ChartFormat format) {
+  Canvas c(format);
+  draw_titles(c, chart.title, chart.subtitle);
+  Frame f;
+  if (chart.points.empty()) {
+    f.xmin = f.ymin = 0.0;
+    f.xmax = f.ymax = 1.0;
+  } else {
+    double xlo = chart.points.front().first, xhi = xlo;
+    double ylo = chart.points.front().second, yhi = ylo;
+    for (const auto& [x, y] : chart.points) {
+      xlo = std::min(xlo, x);
+      xhi = std::max(xhi, x);
+      ylo = std::min(ylo, y);
+      yhi = std::max(yhi, y);
+    }
+    std::tie(f.xmin, f.xmax) = padded(xlo, xhi, false);
+    std::tie(f.ymin, f.ymax) = padded(ylo, yhi, false);
+  }
+  draw_axes(c, f, chart.x_label, chart.y_label, true);
+  cairo_t* cr = c.cr();
+  if (chart.points.empty()) {
+    c.text("no complete assembly: the front is empty", (f.x0 + f.x1) / 2, (f.y0 + f.y1) / 2, 14,
+           0.5);
+    return c.finish();
+  }
+  // The staircase: from each point across to the next one's first term, then down to it; the
+  // region above and to the right of it is what the front dominates.
+  c.set(kStaircase);
+  cairo_set_line_width(cr, 2.0);
+  cairo_move_to(cr, f.px(chart.points.front().first), f.y0);
+  cairo_line_to(cr, f.px(chart.points.front().first), f.py(chart.points.front().second));
+  for (std::size_t k = 1; k < chart.points.size(); ++k) {
+    cairo_line_to(cr, f.px(chart.points[k].first), f.py(chart.points[k - 1].second));
+    cairo_line_to(cr, f.px(chart.points[k].first), f.py(chart.points[k].second));
+  }
+  cairo_line_to(cr, f.x1, f.py(chart.points.back().second));
+  cairo_stroke(cr);
+  for (const auto& [x, y] : chart.points)
+    marker(c, f.px(x), f.py(y));
+  // Legend, top right inside the plot.
+  const double lx = f.x1 - 285;
+  const double ly = f.y0 + 16;
+  c.set(rgb(255, 255, 255));
+  cairo_rectangle(cr, lx - 10, ly - 14, 290, 46);
+  cairo_fill_preserve(cr);
+  c.set(kGrid);
+  cairo_stroke(cr);
+  marker(c, lx + 10, ly);
+  c.text("Pareto-optimal plan (" + std::to_string(chart.points.size()) + ")", lx + 26, ly, 12, 0.0,
+         0.5);
+  c.set(kStaircase);
+  cairo_set_line_width(cr, 2.0);
+  cairo_move_to(cr, lx, ly + 20);
+  cairo_line_to(cr, lx + 20, ly + 20);
+  cairo_stroke(cr);
+  c.text("staircase: boundary of what it dominates", lx + 26, ly + 20, 12, 0.0, 0.5);
+  return c.finish();
+}
+
+std::string render_bar_chart(const BarChart& chart, ChartFormat format) {
+  Canvas c(format);
+  draw_titles(c, chart.title, chart.subtitle);
+  Frame f;
+  f.y1 = kHeight - kBottom - 20;  // room for the group labels and the legend
+  double top = std::max(chart.reference, 0.0);
+  for (const auto& row : chart.values) {
+    for (double v : row) {
+      if (std::isfinite(v)) top = std::max(top, v);
+    }
+  }
+  if (!(top > 0.0)) top = 1.0;
+  f.xmin = 0.0;
+  f.xmax = static_cast<double>(std::max<std::size_t>(1, chart.groups.size()));
+  f.ymin = 0.0;
+  f.ymax = top * 1.1;
+  draw_axes(c, f, "", chart.y_label, false);
+  cairo_t* cr = c.cr();
+  const std::size_t series = std::max<std::size_t>(1, chart.series.size());
+  const double group_width = (f.x1 - f.x0) / f.xmax;
+  const double bar = group_width * 0.8 / static_cast<double>(series);
+  for (std::size_t g = 0; g < chart.groups.size(); ++g) {
+    const double gx = f.x0 + group_width * static_cast<double>(g) + group_width * 0.1;
+    for (std::size_t s = 0; s < chart.series.size() && s < chart.values[g].size(); ++s) {
+      const double v = chart.values[g][s];
+      if (std::isnan(v)) continue;
+      const double height = std::isfinite(v) ? v : f.ymax;
+      const double x = gx + bar * static_cast<double>(s);
+      c.set(kSeries[s % std::size(kSeries)]);
+      cairo_rectangle(cr, x + 1, f.py(height), bar - 2, f.py(0.0) - f.py(height));
+      cairo_fill(cr);
+      c.text(std::isfinite(v) ? tick_label(std::round(v * 100.0) / 100.0) : "inf", x + bar / 2,
+             f.py(height) - 4, 9, 0.5);
+    }
+    c.text(chart.groups[g], f.x0 + group_width * (static_cast<double>(g) + 0.5), f.y1 + 18, 12,
+           0.5);
+  }
+  if (chart.reference > 0.0) {
+    c.set(kAxis);
+    const double dash[] = {6.0, 4.0};
+    cairo_set_dash(cr, dash, 2, 0.0);
+    cairo_set_line_width(cr, 1.2);
+    cairo_move_to(cr, f.x0, f.py(chart.reference));
+    cairo_line_to(cr, f.x1, f.py(chart.reference));
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    c.text(chart.reference_label, f.x1 - 4, f.py(chart.reference) - 6, 11, 1.0);
+  }
+  // Legend: one swatch per series, in a row under the group labels.
+  double lx = f.x0;
+  const double ly = kHeight - 26;
+  for (std::size_t s = 0; s < chart.series.size(); ++s) {
+    c.set(kSeries[s % std::size(kSeries)]);
+    cairo_rectangle(cr, lx, ly - 10, 14, 14);
+    cairo_fill(cr);
+    c.text(chart.series[s], lx + 20, ly - 3, 12, 0.0, 0.5);
+    lx += 20 + c.text_width(chart.series[s], 12) + 24;
+  }
+  return c.finish();
+}
+
+}  // namespace trussplan::io
