@@ -46,5 +46,7 @@ Subcommand add_generate_command(CLI::App& app);
 Subcommand add_enumerate_command(CLI::App& app);
 Subcommand add_plan_command(CLI::App& app);
 Subcommand add_check_command(CLI::App& app);
+Subcommand add_score_command(CLI::App& app);
+Subcommand add_compare_command(CLI::App& app);
 
 }  // namespace trussplan::apps
