@@ -320,9 +320,11 @@ ExitCode run_compare(const CompareOptions& options) {
           point["tasks"] = tasks_json(s, p.tasks);
           points.push_back(std::move(point));
           if (!options.plans_dir.empty()) {
+            // The plan file's words: the engine is dynamic programming (bi-objective), and the
+            // plan is Pareto-optimal, which the file's single objective cannot say: "feasible".
             PlanResult r;
             r.status = PlanStatus::Feasible;
-            r.method = "pareto";
+            r.method = "dp";
             r.tasks = p.tasks;
             r.objective = r.upper_bound = p.first;
             r.lower_bound = p.first;

@@ -22,3 +22,10 @@ trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
+trussplan_add_test(score_test score_test.cpp LIBS trussplan::io)
+# score and compare end to end; expat parses the SVG charts.
+pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
+trussplan_add_test(score_cli_test score_cli_test.cpp LIBS nlohmann_json::nlohmann_json
+                   PkgConfig::EXPAT)
+target_compile_definitions(score_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
+add_dependencies(score_cli_test trussplan)
