@@ -165,7 +165,7 @@ ExitCode run_compare(const CompareOptions& options) {
   std::optional<PieceId> first;
   if (!options.first.empty()) first = parse_piece_spec(s, "--first", options.first);
   const Budget budget = options.control.budget();
-  const std::unique_ptr<ProgressObserver> progress = options.control.progress();
+  std::unique_ptr<ProgressObserver> progress = options.control.progress();
   if (!options.plans_dir.empty()) {
     std::error_code error;
     fs::create_directories(options.plans_dir, error);
@@ -183,6 +183,7 @@ ExitCode run_compare(const CompareOptions& options) {
     enumeration.progress = progress.get();
     const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
     if (backward.summary.status != RunStatus::Complete) {
+      progress.reset();
       std::cout << "stopped while finding the states that can still be completed: "
                 << to_string(backward.summary.status) << "\n";
       return RunControl::exit_code(backward.summary.status);
@@ -209,6 +210,7 @@ ExitCode run_compare(const CompareOptions& options) {
       plan.progress = progress.get();
       OptimalPlan p{term, plan_assembly(rules, backward, costs, plan), {}};
       if (p.result.status == PlanStatus::Infeasible) {
+        progress.reset();
         std::cout << text.str() << "no complete assembly exists\n";
         return ExitCode::kInfeasible;
       }
@@ -342,6 +344,7 @@ ExitCode run_compare(const CompareOptions& options) {
       write_charts(options, s, terms, plans, pair, complete ? &*front : nullptr);
       text << "charts written to " << options.charts_dir << "\n";
     }
+    progress.reset();  // clears the bar before the tables are printed
     j["status"] = to_string(stopped);
     const std::string json_text = j.dump(2) + "\n";
     if (!options.output.empty()) io::write_file_atomically(options.output, json_text);

@@ -390,8 +390,9 @@ ExitCode run_score(const ScoreCommandOptions& options) {
   std::vector<Row> rows(candidates.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> internal_error{false};
-  const std::unique_ptr<ProgressObserver> observer = options.control.progress();
   {
+    // The bar is cleared (observer destroyed) before the table is printed.
+    const std::unique_ptr<ProgressObserver> observer = options.control.progress();
     SharedProgress progress(observer.get(), candidates.size());
     auto work = [&] {
       for (std::size_t k; (k = next.fetch_add(1)) < candidates.size();) {
