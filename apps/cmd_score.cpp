@@ -454,13 +454,16 @@ ExitCode run_score(const ScoreCommandOptions& options) {
   }
   print_table(rows, terms);
   std::size_t ok = 0;
-  for (const Row& r : rows)
+  std::size_t not_started = 0;
+  for (const Row& r : rows) {
     ok += r.status == "ok" ? 1 : 0;
+    not_started += r.status == "not-started" ? 1 : 0;
+  }
+  const std::size_t ran = rows.size() - not_started;
   std::cout << fmt::format(
       "{} candidates in {:.2f} s on {} threads ({:.2f} candidates/s); {} complete, {} over a "
-      "budget or not started\n",
-      rows.size(), seconds, threads, static_cast<double>(rows.size()) / seconds, ok,
-      rows.size() - ok);
+      "budget or failed, {} not started\n",
+      ran, seconds, threads, static_cast<double>(ran) / seconds, ok, ran - ok, not_started);
   if (internal_error) throw std::runtime_error("a candidate failed with an internal error");
   return RunControl::exit_code(overall.check_time());
 }

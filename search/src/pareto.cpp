@@ -126,25 +126,73 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
     }
   };
   std::vector<L> merged;
-  // Every label reached from entry pose `from` (-1: the first task, which pays no motion).
+  // The candidates' label lists, each sorted by first term (so its second term decreases), are
+  // merged in that order through a heap of their heads and swept as keep_non_dominated does; a
+  // list whose cheapest second term can no longer beat the last kept label is dropped whole
+  // (every label left in it is dominated). The result is keep_non_dominated's on the union.
+  struct Head {
+    double first;
+    double second;
+    std::uint32_t list;
+    std::uint32_t at;
+  };
+  struct List {
+    double step_a;
+    double step_b;
+    std::uint32_t end;
+    double min_second;  // the list's last (cheapest) second term, step included
+  };
+  std::vector<Head> heads;
+  std::vector<List> lists;
+  const auto later = [](const Head& x, const Head& y) {
+    return x.first != y.first ? x.first > y.first : x.second > y.second;
+  };
+  // Every non-dominated label reached from entry pose `from` (-1: the first task, which pays no
+  // motion), into `merged`.
   auto merge = [&](int from, double inertia_a, double inertia_b) {
     merged.clear();
+    heads.clear();
+    lists.clear();
     for (const Candidate& c : candidates) {
       const double step_a = from < 0 ? 0.0 : model_a.motion(from, c.pose, inertia_a) + c.paid_a;
       const double step_b = from < 0 ? 0.0 : model_b.motion(from, c.pose, inertia_b) + c.paid_b;
+      const auto list = static_cast<std::uint32_t>(lists.size());
+      lists.push_back({step_a, step_b, 0, 0.0});
       if (!std::isfinite(step_a) || !std::isfinite(step_b)) continue;
       const auto& target_begin = begin[c.target];
       const std::uint32_t lo = target_begin[c.target_pose];
       const std::uint32_t hi = target_begin[static_cast<std::size_t>(c.target_pose) + 1];
+      if (lo == hi) continue;
       const std::vector<L>& target_labels = labels[c.target];
-      for (std::uint32_t k = lo; k < hi; ++k) {
-        merged.push_back({step_a + target_labels[k].first, step_b + target_labels[k].second,
-                          c.target, k, c.rule, c.target_pose, c.slot});
+      lists.back().end = hi;
+      lists.back().min_second = step_b + target_labels[hi - 1].second;
+      heads.push_back(
+          {step_a + target_labels[lo].first, step_b + target_labels[lo].second, list, lo});
+    }
+    std::make_heap(heads.begin(), heads.end(), later);
+    while (!heads.empty()) {
+      std::pop_heap(heads.begin(), heads.end(), later);
+      Head& h = heads.back();
+      const Candidate& c = candidates[h.list];
+      const List& list = lists[h.list];
+      if (merged.empty() || h.second < merged.back().second - tolerance(merged.back().second)) {
+        while (!merged.empty() && h.first <= merged.back().first + tolerance(merged.back().first))
+          merged.pop_back();
+        merged.push_back({h.first, h.second, c.target, h.at, c.rule, c.target_pose, c.slot});
+      }
+      const double bar = merged.back().second - tolerance(merged.back().second);
+      if (++h.at < list.end && list.min_second < bar) {
+        const L& next = labels[c.target][h.at];
+        h.first = list.step_a + next.first;
+        h.second = list.step_b + next.second;
+        std::push_heap(heads.begin(), heads.end(), later);
+      } else {
+        heads.pop_back();
       }
     }
-    keep_non_dominated(merged);
   };
 
+  std::vector<L> node_labels;
   if (options.progress != nullptr) options.progress->begin("pareto", n);
   for (Id id = static_cast<Id>(n); id-- > 0;) {
     if ((id & 255) == 0) {
@@ -169,15 +217,17 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
       gather(id, false);
       const double inertia_a = model_a.inertia(g.state(id));
       const double inertia_b = model_b.inertia(g.state(id));
+      node_labels.clear();
+      begin[id].reserve(entry[id].size() + 1);
       for (std::size_t k = 0; k < entry[id].size(); ++k) {
         merge(entry[id][k], inertia_a, inertia_b);
-        labels[id].insert(labels[id].end(), merged.begin(), merged.end());
-        begin[id].push_back(static_cast<std::uint32_t>(labels[id].size()));
+        node_labels.insert(node_labels.end(), merged.begin(), merged.end());
+        begin[id].push_back(static_cast<std::uint32_t>(node_labels.size()));
         stats.max_labels = std::max<std::uint64_t>(stats.max_labels, merged.size());
         ++stats.nodes;
       }
+      labels[id].assign(node_labels.begin(), node_labels.end());
     }
-    labels[id].shrink_to_fit();
     stats.labels += labels[id].size();
     label_bytes += labels[id].capacity() * sizeof(L) + begin[id].capacity() * sizeof(std::uint32_t);
   }
