@@ -157,9 +157,17 @@ struct Frame {
   double py(double y) const { return y1 - (y - ymin) / (ymax - ymin) * (y1 - y0); }
 };
 
+/// The font size at most `size` at which `s` fits in `width` (long truss names shrink).
+double fitting_size(const Canvas& c, const std::string& s, double size, double width) {
+  const double w = c.text_width(s, size) * 1.1;  // bold is wider than the regular measure
+  return w > width ? size * width / w : size;
+}
+
 void draw_titles(const Canvas& c, const std::string& title, const std::string& subtitle) {
-  c.text(title, kWidth / 2, 30, 18, 0.5, 0.0, 0.0, true);
-  if (!subtitle.empty()) c.text(subtitle, kWidth / 2, 52, 12, 0.5);
+  c.text(title, kWidth / 2, 30, fitting_size(c, title, 18, kWidth - 30), 0.5, 0.0, 0.0, true);
+  if (!subtitle.empty()) {
+    c.text(subtitle, kWidth / 2, 52, fitting_size(c, subtitle, 12, kWidth - 30), 0.5);
+  }
 }
 
 /// Grid, axes, ticks and labels; `x_ticks` false leaves the x axis to the caller (bar groups).
