@@ -284,7 +284,7 @@ ExitCode run_compare(const CompareOptions& options) {
            << term_heading(pair.second) << ": ";
       if (front->run_status != RunStatus::Complete) {
         stopped = front->run_status;
-        text << "incomplete, stopped by " << to_string(stopped) << " after " << front->stats.labels
+        text << "incomplete (" << to_string(stopped) << ") after " << front->stats.labels
              << " labels (" << fmt::format("{:.2f}", front->stats.seconds) << " s)\n";
       } else {
         text << front->points.size() << " plans, exact ("

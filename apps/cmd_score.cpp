@@ -447,12 +447,19 @@ ExitCode run_score(const ScoreCommandOptions& options) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!options.csv_file.empty()) io::write_file_atomically(options.csv_file, csv_text(rows, terms));
-  if (!options.json_file.empty()) {
-    io::write_file_atomically(options.json_file,
-                              json_report(rows, terms, threads, seconds).dump(2) + "\n");
+  // "-" prints that format to stdout instead of the table.
+  const std::string csv = csv_text(rows, terms);
+  const std::string json = json_report(rows, terms, threads, seconds).dump(2) + "\n";
+  if (!options.csv_file.empty() && options.csv_file != "-") {
+    io::write_file_atomically(options.csv_file, csv);
   }
-  print_table(rows, terms);
+  if (!options.json_file.empty() && options.json_file != "-") {
+    io::write_file_atomically(options.json_file, json);
+  }
+  const bool to_stdout = options.csv_file == "-" || options.json_file == "-";
+  if (options.csv_file == "-") std::cout << csv;
+  if (options.json_file == "-") std::cout << json;
+  if (!to_stdout) print_table(rows, terms);
   std::size_t ok = 0;
   std::size_t not_started = 0;
   for (const Row& r : rows) {
@@ -460,10 +467,16 @@ ExitCode run_score(const ScoreCommandOptions& options) {
     not_started += r.status == "not-started" ? 1 : 0;
   }
   const std::size_t ran = rows.size() - not_started;
-  std::cout << fmt::format(
+  const std::string summary = fmt::format(
       "{} candidates in {:.2f} s on {} threads ({:.2f} candidates/s); {} complete, {} over a "
       "budget or failed, {} not started\n",
       ran, seconds, threads, static_cast<double>(ran) / seconds, ok, ran - ok, not_started);
+  // With CSV or JSON on stdout the summary goes to stderr, unless --quiet.
+  if (!to_stdout) {
+    std::cout << summary;
+  } else if (options.control.progress() != nullptr) {
+    std::cerr << summary;
+  }
   if (internal_error) throw std::runtime_error("a candidate failed with an internal error");
   return RunControl::exit_code(overall.check_time());
 }
@@ -494,8 +507,10 @@ Subcommand add_score_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--facility", options->facility_file,
                       "Facility file (default: data/facility/nasa-langley.json's values)");
-  command->add_option("--csv", options->csv_file, "Write the scores as CSV here");
-  command->add_option("--json", options->json_file, "Write the scores as JSON here");
+  command->add_option("--csv", options->csv_file,
+                      "Write the scores as CSV here (-: to stdout, instead of the table)");
+  command->add_option("--json", options->json_file,
+                      "Write the scores as JSON here (-: to stdout, instead of the table)");
   command
       ->add_option("--candidate-time-limit", options->candidate_time_limit,
                    "Seconds one candidate may take before it is reported over budget (0: none)")

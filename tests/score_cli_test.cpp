@@ -146,6 +146,18 @@ TEST_F(ScoreCliTest, CsvAndJsonAgreeFieldByField) {
   EXPECT_TRUE(j["candidates"][2]["optimum"]["rotation_deg"].is_null());
 }
 
+TEST_F(ScoreCliTest, ADashPrintsCsvOrJsonToStdout) {
+  const Result j = run("score -q hexagon:1 --json -");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out)["candidates"][0]["complete_sequences"], "120");
+  const Result c = run("score -q hexagon:1 strip:2x3 --csv -");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto rows = parse_csv(c.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0][0], "candidate");
+  EXPECT_EQ(rows[2][0], "strip:2x3");
+}
+
 TEST_F(ScoreCliTest, ACandidateOverItsTimeBudgetIsReportedWhileTheOthersFinish) {
   const Result r = run("score -q --threads 2 --candidate-time-limit 0.05 " + data("nasa-102.json") +
                        " hexagon:1 strip:2x3 --json " + path("s.json"));
