@@ -3,6 +3,7 @@
 // point; as a table, JSON, plan files and charts.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -221,16 +222,60 @@ ExitCode run_compare(const CompareOptions& options) {
         break;
       }
       p.totals = totals_of(s, costs, p.result.tasks);
-      if (!options.plans_dir.empty()) {
-        write_plan_file(
-            fs::path(options.plans_dir) / (std::string("min-") + to_string(term) + ".json"), s,
-            costs, plan.weights, p.result);
-      }
       plans.push_back(std::move(p));
+    }
+    // A term has many optimal plans in general; each row is the one that costs least in the
+    // other terms, their totals summed relative to their optima: the lexicographic minimum of
+    // (the row's term, that sum), by the Pareto engine keeping one label per node.
+    for (OptimalPlan& p : plans) {
+      if (stopped != RunStatus::Complete) break;
+      CostWeights others;
+      for (const OptimalPlan& o : plans) {
+        const double optimum = o.totals[index_of(o.term)];
+        if (o.term != p.term && std::isfinite(optimum) && optimum > 0.0) {
+          others.weights[index_of(o.term)] = 1.0 / optimum;
+        }
+      }
+      if (std::none_of(others.weights.begin(), others.weights.end(),
+                       [](double w) { return w > 0.0; })) {
+        continue;
+      }
+      ParetoOptions lex;
+      lex.first_weights = single_term_weights(p.term);
+      lex.second_weights = others;
+      lex.lexicographic = true;
+      lex.first_piece = first;
+      lex.budget = budget;
+      const ParetoResult best = pareto_front(rules, backward, costs, lex);
+      if (best.run_status != RunStatus::Complete) {
+        stopped = best.run_status;
+        text << "stopped while choosing among the plans optimal under " << to_string(p.term) << ": "
+             << to_string(stopped) << "\n";
+        break;
+      }
+      if (best.points.empty())
+        throw std::logic_error("no lexicographic optimum of a feasible truss");
+      const CostVector totals = totals_of(s, costs, best.points.front().tasks);
+      const double optimum = p.totals[index_of(p.term)];
+      if (std::abs(totals[index_of(p.term)] - optimum) > 1e-6 * std::max(1.0, std::abs(optimum))) {
+        throw std::logic_error(std::string("the lexicographic plan is not optimal under ") +
+                               to_string(p.term));
+      }
+      p.result.tasks = best.points.front().tasks;
+      p.totals = totals;
+    }
+    if (!options.plans_dir.empty()) {
+      for (const OptimalPlan& p : plans) {
+        write_plan_file(
+            fs::path(options.plans_dir) / (std::string("min-") + to_string(p.term) + ".json"), s,
+            costs, single_term_weights(p.term), p.result);
+      }
     }
     auto& plans_json = j["plans"] = ordered_json::array();
     text << "\nThe optimal plan under each term (rows) and its total under every term (columns);\n"
-            "in brackets: the total divided by the column term's optimum.\n";
+            "of a term's optimal plans, the row is the one whose other --terms totals, each\n"
+            "divided by its optimum, sum least. In brackets: the total divided by the column\n"
+            "term's optimum.\n";
     text << fmt::format("{:<18}", "plan");
     for (CostTerm t : kAllCostTerms)
       text << fmt::format("{:>24}", term_heading(t));

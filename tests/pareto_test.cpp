@@ -115,7 +115,7 @@ class BruteForceFront {
 };
 
 ParetoResult engine_front(const Structure& s, const CostEvaluator& costs, CostTerm a, CostTerm b,
-                          std::optional<PieceId> first = std::nullopt) {
+                          std::optional<PieceId> first = std::nullopt, bool lexicographic = false) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
     constexpr int W = decltype(words)::value;
     const RuleTables<W> rules(s);
@@ -125,6 +125,7 @@ ParetoResult engine_front(const Structure& s, const CostEvaluator& costs, CostTe
     options.first_term = a;
     options.second_term = b;
     options.first_piece = first;
+    options.lexicographic = lexicographic;
     return pareto_front(rules, backward, costs, options);
   });
 }
@@ -159,6 +160,13 @@ void expect_front_matches(const Structure& s, CostTerm a, CostTerm b, PieceId fi
     EXPECT_TRUE(close(totals[index_of(a)], p.first));
     EXPECT_TRUE(close(totals[index_of(b)], p.second));
   }
+  // The lexicographic mode finds the front's first point, and a plan that replays.
+  const ParetoResult lexicographic = engine_front(
+      s, costs, a, b, first == kNone ? std::nullopt : std::optional<PieceId>(first), true);
+  ASSERT_EQ(lexicographic.points.size(), 1u);
+  EXPECT_TRUE(close(lexicographic.points[0].first, expected.front().first));
+  EXPECT_TRUE(close(lexicographic.points[0].second, expected.front().second));
+  EXPECT_EQ(find_violation(s, lexicographic.points[0].tasks), std::nullopt);
   // The ends of the front are the single-term optima.
   if (!engine.points.empty()) {
     const PlanResult best_a = dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {

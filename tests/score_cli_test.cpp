@@ -262,6 +262,25 @@ TEST_F(ScoreCliTest, CompareWritesChartsJsonAndPlansThatCheck) {
   EXPECT_EQ(checked, 12 + 4);
 }
 
+TEST_F(ScoreCliTest, CompareRowsAreTheBestOfTheirTermsOptimalPlans) {
+  // With two terms, each row is the lexicographic optimum: least in its term, then least in the
+  // other; so exactly the Pareto front's two ends (rotation's optimal plans differ by several
+  // metres of translation on the NASA truss, 50.5 to 71.5).
+  for (const char* file : {"hexagon-1.json", "rhombus-3x3.json"}) {
+    const Result r = run("compare -q " + data(file) + " --terms rotation,translation --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const nlohmann::json& front = j["pareto"]["points"];
+    ASSERT_FALSE(front.empty());
+    EXPECT_NEAR(j["plans"][0]["totals"]["translation"].get<double>(),
+                front.front()["translation"].get<double>(), 1e-9)
+        << file;
+    EXPECT_NEAR(j["plans"][1]["totals"]["rotation"].get<double>(),
+                front.back()["rotation"].get<double>(), 1e-9)
+        << file;
+  }
+}
+
 TEST_F(ScoreCliTest, ComparePngChartsArePng) {
   const Result r = run("compare -q " + data("hexagon-1.json") + " --terms rotation,time --pareto " +
                        "time,energy --charts " + path("c") + " --chart-format png");

@@ -221,6 +221,7 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
       begin[id].reserve(entry[id].size() + 1);
       for (std::size_t k = 0; k < entry[id].size(); ++k) {
         merge(entry[id][k], inertia_a, inertia_b);
+        if (options.lexicographic && merged.size() > 1) merged.resize(1);
         node_labels.insert(node_labels.end(), merged.begin(), merged.end());
         begin[id].push_back(static_cast<std::uint32_t>(node_labels.size()));
         stats.max_labels = std::max<std::uint64_t>(stats.max_labels, merged.size());
@@ -238,6 +239,7 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
   // The source: the first task pays nothing. Each front point's plan, read off forward.
   gather(g.source(), true);
   merge(-1, 0.0, 0.0);
+  if (options.lexicographic && merged.size() > 1) merged.resize(1);
   for (const L& front : merged) {
     ParetoPoint point{front.first, front.second, {}};
     L at = front;
@@ -277,17 +279,20 @@ std::vector<std::size_t> non_dominated(const std::vector<std::pair<double, doubl
 template <int W>
 ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                           const CostEvaluator& costs, const ParetoOptions& options) {
-  if (options.first_term == options.second_term) {
+  const bool weighted = options.first_weights && options.second_weights;
+  if (!weighted && options.first_term == options.second_term) {
     throw std::invalid_argument("pareto_front: the two terms must differ");
   }
   const auto start = std::chrono::steady_clock::now();
   ParetoResult result;
-  const CostWeights weights_a = single_term_weights(options.first_term);
-  const CostWeights weights_b = single_term_weights(options.second_term);
+  const CostWeights weights_a =
+      weighted ? *options.first_weights : single_term_weights(options.first_term);
+  const CostWeights weights_b =
+      weighted ? *options.second_weights : single_term_weights(options.second_term);
   TaskCostModel<W> model_a(rules, costs, weights_a);
   TaskCostModel<W> model_b(rules, costs, weights_b);
   const bool fixture_matters =
-      options.first_term == CostTerm::Stability || options.second_term == CostTerm::Stability;
+      weights_a.uses(CostTerm::Stability) || weights_b.uses(CostTerm::Stability);
   std::vector<std::optional<PieceId>> runs;
   if (fixture_matters && !options.first_piece) {
     PlanOptions plan_options;
@@ -322,7 +327,9 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
     std::vector<std::pair<double, double>> pairs;
     for (const ParetoPoint& p : all)
       pairs.emplace_back(p.first, p.second);
-    for (std::size_t k : non_dominated(pairs))
+    std::vector<std::size_t> kept = non_dominated(pairs);
+    if (options.lexicographic && kept.size() > 1) kept.resize(1);
+    for (std::size_t k : kept)
       result.points.push_back(std::move(all[k]));
   }
   result.stats.stability_analyses = model_a.analyses() + model_b.analyses();

@@ -34,6 +34,13 @@ struct ParetoPoint {
 struct ParetoOptions {
   CostTerm first_term = CostTerm::Rotation;
   CostTerm second_term = CostTerm::Translation;
+  /// Weighted sums as the two objectives instead of the terms alone, when set (both).
+  std::optional<CostWeights> first_weights;
+  std::optional<CostWeights> second_weights;
+  /// Keep only the lexicographic minimum (least first objective, then least second among those):
+  /// the front's first point, at the cost of a single-objective DP (one label per node).
+  /// Lexicographic order is compatible with sums, so the DP is exact for it as for the front.
+  bool lexicographic = false;
   std::optional<PieceId> first_piece;
   Budget budget;
   ProgressObserver* progress = nullptr;
@@ -59,7 +66,8 @@ struct ParetoResult {
   ParetoStatistics stats;
 };
 
-/// The front of `options.first_term` against `options.second_term` (two different terms).
+/// The front of `options.first_term` against `options.second_term` (two different terms; or of
+/// the two weighted sums).
 /// `backward` is the complete backward enumeration of `rules`.
 template <int W>
 ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& backward,
