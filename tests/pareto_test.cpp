@@ -72,8 +72,16 @@ class BruteForceFront {
       return;
     }
     const bool empty = replay_.empty();
-    const std::vector<StrutId> present = replay_.present_struts();
-    const double inertia = costs_.structure_inertia(present);
+    // The turntable inertia only enters energy; memoised by state (the DFS revisits states).
+    double inertia = 0.0;
+    if (a_ == CostTerm::Energy || b_ == CostTerm::Energy) {
+      auto it = inertia_.find(replay_.key());
+      if (it == inertia_.end()) {
+        it = inertia_.emplace(replay_.key(), costs_.structure_inertia(replay_.present_struts()))
+                 .first;
+      }
+      inertia = it->second;
+    }
     for (PieceId p = 0; p < static_cast<PieceId>(s_.pieces().size()); ++p) {
       if (empty && first_ != kNone && p != first_) continue;
       const AssemblyReplay::Verdict v = replay_.check(p);
@@ -109,6 +117,7 @@ class BruteForceFront {
   CostTerm b_;
   AssemblyReplay replay_;
   std::map<std::pair<PieceId, std::string>, double> deflection_;
+  std::map<std::string, double> inertia_;
   std::vector<Pair> totals_;
   std::size_t sequences_ = 0;
   PieceId first_ = kNone;
@@ -200,6 +209,7 @@ TEST(ParetoFront, HexagonOneMatchesBruteForceForEveryMotionPair) {
 
 TEST(ParetoFront, RhombusMatchesBruteForce) {
   // Twelve points (4040 sequences of pieces, more with their directions).
+  // (Energy, whose inertia grows with the state, is checked on hexagon-1 and generated shapes.)
   expect_front_matches(data_file("rhombus-3x3.json"), CostTerm::Rotation, CostTerm::Translation);
 }
 
