@@ -49,5 +49,7 @@ Subcommand add_check_command(CLI::App& app);
 Subcommand add_disassemble_command(CLI::App& app);
 Subcommand add_repair_command(CLI::App& app);
 Subcommand add_resume_command(CLI::App& app);
+Subcommand add_score_command(CLI::App& app);
+Subcommand add_compare_command(CLI::App& app);
 
 }  // namespace trussplan::apps
