@@ -174,20 +174,6 @@ struct Engine {
 };
 using SmallEngine = Engine<1>;
 
-std::vector<PieceId> complete_pieces(const Structure& s) {
-  std::vector<PieceId> out;
-  for (std::size_t u = 0; u < s.units().size(); ++u) {
-    const Unit& unit = s.units()[u];
-    if (unit.kind != UnitKind::Octahedron) {
-      out.push_back(s.piece_of(static_cast<UnitId>(u), unit.apex));
-    } else {
-      out.push_back(s.piece_of(static_cast<UnitId>(u), Hour::from_index(0)));
-      out.push_back(s.piece_of(static_cast<UnitId>(u), Hour::from_index(3)));
-    }
-  }
-  return out;
-}
-
 /// The plan is valid under its scenario and its costs, recomputed, give its objective.
 void expect_valid(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
                   const PlanResult& r) {
@@ -229,7 +215,7 @@ TEST(Restructure, DisassemblyEqualsBruteForceForEveryFixture) {
         if (!e.planner.can_start_assembly(f)) continue;
         SCOPED_TRACE(s.name() + " / " + w.expression + " / fixture " + piece_label(s.piece(f)));
         const double expected =
-            brute.run(BruteForceRestructure::Job::Disassemble, complete_pieces(s), f);
+            brute.run(BruteForceRestructure::Job::Disassemble, s.complete_piece_list(), f);
         const PlanResult r = e.planner.disassemble(f, Budget{});
         ASSERT_EQ(r.status, PlanStatus::Optimal);
         EXPECT_NEAR(r.objective, expected, 1e-7 * (1 + expected));
@@ -255,7 +241,7 @@ TEST(Restructure, RepairOfEveryStrutEqualsBruteForce) {
       for (StrutId strut = 0; strut < static_cast<StrutId>(s.struts().size()); ++strut) {
         SCOPED_TRACE(s.name() + " / " + w.expression + " / strut " + std::to_string(strut));
         const double expected =
-            brute.run(BruteForceRestructure::Job::Repair, complete_pieces(s), fixture, strut);
+            brute.run(BruteForceRestructure::Job::Repair, s.complete_piece_list(), fixture, strut);
         const PlanResult r = e.planner.repair(strut, fixture, Budget{});
         ASSERT_EQ(r.status, PlanStatus::Optimal);
         EXPECT_NEAR(r.objective, expected, 1e-7 * (1 + expected));
@@ -268,8 +254,8 @@ TEST(Restructure, RepairOfEveryStrutEqualsBruteForce) {
         if (std::find(held.begin(), held.end(), strut) != held.end())
           EXPECT_EQ(removed, s.task_count());
 
-        const double teardown_expected =
-            brute.run(BruteForceRestructure::Job::Teardown, complete_pieces(s), fixture, strut);
+        const double teardown_expected = brute.run(BruteForceRestructure::Job::Teardown,
+                                                   s.complete_piece_list(), fixture, strut);
         const PlanResult teardown = e.planner.teardown_and_rebuild(strut, fixture, Budget{});
         ASSERT_EQ(teardown.status, PlanStatus::Optimal);
         EXPECT_NEAR(teardown.objective, teardown_expected, 1e-7 * (1 + teardown_expected));

@@ -114,6 +114,22 @@ StrutId Structure::strut_between(NodeId a, NodeId b) const {
   return it == strut_by_nodes_.end() ? kNone : it->second;
 }
 
+std::vector<PieceId> Structure::complete_piece_list() const {
+  std::vector<PieceId> out;
+  std::vector<PieceId> second_halves;
+  for (std::size_t u = 0; u < units_.size(); ++u) {
+    const Unit& unit = units_[u];
+    if (unit.kind != UnitKind::Octahedron) {
+      out.push_back(piece_of(static_cast<UnitId>(u), unit.apex));
+      continue;
+    }
+    out.push_back(piece_of(static_cast<UnitId>(u), Hour::from_index(0)));
+    second_halves.push_back(piece_of(static_cast<UnitId>(u), Hour::from_index(3)));
+  }
+  out.insert(out.end(), second_halves.begin(), second_halves.end());
+  return out;
+}
+
 PieceId Structure::piece_of(UnitId unit, Hour apex) const {
   const auto& row = pieces_by_unit_[static_cast<std::size_t>(unit)];
   const Unit& u = units_[static_cast<std::size_t>(unit)];

@@ -25,11 +25,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Not constexpr: a constant initializer_list cannot point at its backing array.
 const std::initializer_list<std::string_view> kTopLevelFields = {
-    "format", "version", "truss",     "facility",    "cost",
-    "method", "status",  "objective", "lower_bound", "upper_bound",
-    "tasks",  "totals",  "greedy",    "statistics",  "dead_end_after",
-    "kind",   "fixture", "start",     "previous",    "replacement",
-    "phases", "teardown"};
+    "format",   "version",     "truss",          "facility",    "cost",    "method",
+    "status",   "objective",   "lower_bound",    "upper_bound", "tasks",   "totals",
+    "greedy",   "statistics",  "dead_end_after", "kind",        "fixture", "start",
+    "previous", "replacement", "phases",         "teardown"};
 const std::initializer_list<std::string_view> kTaskFields = {
     "step",      "action",        "piece",      "kind",   "role",   "cell", "apex",
     "direction", "turntable_deg", "carriage_m", "base_m", "struts", "costs"};
@@ -243,7 +242,7 @@ class PlanReader : public detail::JsonReader {
       for (std::size_t k = 0; k < start.size(); ++k)
         scenario.start.push_back(read_piece(start[k], index_path("start", k)));
     } else if (scenario.kind == PlanKind::Disassembly || scenario.kind == PlanKind::Repair) {
-      scenario.start = every_piece_of_the_complete_truss();
+      scenario.start = structure_->complete_piece_list();
     }
     if (document.contains("previous")) {
       const json& previous = document["previous"];
@@ -288,22 +287,6 @@ class PlanReader : public detail::JsonReader {
     } else if (scenario.kind == PlanKind::Repair) {
       fail("replacement", "a repair plan must say which strut it replaces");
     }
-  }
-
-  std::vector<PieceId> every_piece_of_the_complete_truss() const {
-    std::vector<PieceId> out;
-    for (int pass = 0; pass < 2; ++pass) {
-      for (std::size_t u = 0; u < structure_->units().size(); ++u) {
-        const Unit& unit = structure_->units()[u];
-        if (unit.kind != UnitKind::Octahedron) {
-          if (pass == 0) out.push_back(structure_->piece_of(static_cast<UnitId>(u), unit.apex));
-          continue;
-        }
-        out.push_back(
-            structure_->piece_of(static_cast<UnitId>(u), Hour::from_index(pass == 0 ? 0 : 3)));
-      }
-    }
-    return out;
   }
 
   PieceId read_piece(const json& value, const std::string& item) const {

@@ -91,6 +91,17 @@ struct RestructurePlanner<W>::Impl {
 
   const Structure& structure() const { return rules.structure(); }
 
+  /// A job that starts from the complete truss.
+  Job from_complete(PlanKind kind, PieceId fixture, Switch when) const {
+    Job job;
+    job.kind = kind;
+    job.start_pieces = structure().complete_piece_list();
+    job.start = rules.complete_state();
+    job.fixture = fixture;
+    job.when = when;
+    return job;
+  }
+
   /// The rule that installs `piece` into a state where its unit holds `code` (0: empty).
   int install_rule(PieceId piece, bool unit_empty) const {
     for (int k = 0; k < static_cast<int>(rules.rules().size()); ++k) {
@@ -378,34 +389,9 @@ bool RestructurePlanner<W>::completable(const std::vector<PieceId>& installed) c
   return impl_->can_finish.contains(impl_->state_of(installed));
 }
 
-namespace {
-
-std::vector<PieceId> all_pieces_in_install_order(const Structure& s) {
-  // First halves before second halves; the order only has to build the complete state.
-  std::vector<PieceId> out;
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t u = 0; u < s.units().size(); ++u) {
-      const Unit& unit = s.units()[u];
-      if (unit.kind != UnitKind::Octahedron) {
-        if (pass == 0) out.push_back(s.piece_of(static_cast<UnitId>(u), unit.apex));
-        continue;
-      }
-      out.push_back(s.piece_of(static_cast<UnitId>(u), Hour::from_index(pass == 0 ? 0 : 3)));
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 template <int W>
 PlanResult RestructurePlanner<W>::disassemble(PieceId fixture, const Budget& budget) {
-  typename Impl::Job job;
-  job.kind = PlanKind::Disassembly;
-  job.start_pieces = all_pieces_in_install_order(impl_->structure());
-  job.start = impl_->rules.complete_state();
-  job.fixture = fixture;
-  job.when = Impl::Switch::Never;
+  auto job = impl_->from_complete(PlanKind::Disassembly, fixture, Impl::Switch::Never);
   job.stay_alive = true;
   return impl_->run(job, budget);
 }
@@ -417,12 +403,7 @@ PlanResult RestructurePlanner<W>::repair(StrutId strut, PieceId fixture, const B
   const auto& held = impl_->structure().piece(fixture).struts;
   if (std::find(held.begin(), held.end(), strut) != held.end())
     return teardown_and_rebuild(strut, fixture, budget);
-  typename Impl::Job job;
-  job.kind = PlanKind::Repair;
-  job.start_pieces = all_pieces_in_install_order(impl_->structure());
-  job.start = impl_->rules.complete_state();
-  job.fixture = fixture;
-  job.when = Impl::Switch::StrutFree;
+  auto job = impl_->from_complete(PlanKind::Repair, fixture, Impl::Switch::StrutFree);
   job.strut = strut;
   return impl_->run(job, budget);
 }
@@ -433,12 +414,7 @@ PlanResult RestructurePlanner<W>::teardown_and_rebuild(StrutId strut, PieceId fi
   // The plan is the same for every strut (at the empty state none is held): found once.
   auto& cached = impl_->teardowns[fixture];
   if (!cached || cached->status == PlanStatus::Incomplete) {
-    typename Impl::Job job;
-    job.kind = PlanKind::Repair;
-    job.start_pieces = all_pieces_in_install_order(impl_->structure());
-    job.start = impl_->rules.complete_state();
-    job.fixture = fixture;
-    job.when = Impl::Switch::Empty;
+    auto job = impl_->from_complete(PlanKind::Repair, fixture, Impl::Switch::Empty);
     job.strut = strut;
     job.stay_alive = true;
     cached = impl_->run(job, budget);

@@ -145,6 +145,9 @@ class Structure {
   StrutId strut_between(NodeId a, NodeId b) const;  // kNone when absent
   /// The piece of `unit` with apex `apex` (tetrahedra: apex ignored); kNone when absent.
   PieceId piece_of(UnitId unit, Hour apex = {}) const;
+  /// The pieces of the complete truss in an order that installs them as a state (every
+  /// tetrahedron, pentahedron and first half P12 of an octahedron, then the second halves P6).
+  std::vector<PieceId> complete_piece_list() const;
 
   /// For an octahedral unit: the tetrahedron across its lateral face at `hour`, if present
   /// (the one centred at cell + CLOCK[hour]). kNone for tetrahedra or when absent.
