@@ -1,6 +1,7 @@
 #include "trussplan/search/repair.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -85,6 +86,15 @@ struct RestructurePlanner<W>::Impl {
   RemainingCostBound<W> heuristic;
   FlatStateSet<W> can_finish;
   int total_struts = static_cast<int>(rules.structure().struts().size());
+  /// For each strut, the units whose struts include it.
+  std::vector<std::vector<UnitId>> units_with_strut = [this] {
+    std::vector<std::vector<UnitId>> out(rules.structure().struts().size());
+    for (std::size_t u = 0; u < rules.structure().units().size(); ++u) {
+      for (StrutId id : rules.structure().units()[u].struts)
+        out[static_cast<std::size_t>(id)].push_back(static_cast<UnitId>(u));
+    }
+    return out;
+  }();
   std::unordered_map<PieceId, std::optional<PlanResult>> teardowns;
   /// Alive states of the assemblies that start with a given piece, built when first needed.
   std::unordered_map<PieceId, FlatStateSet<W>> alive_from;
@@ -183,7 +193,23 @@ struct RestructurePlanner<W>::Impl {
         return heuristic.lower_bound(s, pose, 0.0, present, Visits::Installed);
       case Switch::Empty:
         return heuristic.lower_bound(s, pose, 0.0, present + total_struts, Visits::Both);
-      case Switch::StrutFree:
+      case Switch::StrutFree: {
+        // The pieces that still hold the strut must come off.
+        std::array<UnitId, 8> holders{};
+        std::size_t count = 0;
+        for (UnitId u : units_with_strut[static_cast<std::size_t>(job.strut)]) {
+          const PieceId p = model.installed_piece(s, u);
+          if (p == kNone || count == holders.size()) continue;
+          const Unit& unit = structure().unit(u);
+          const bool full =
+              unit.kind == UnitKind::Octahedron && s.field6(rules.layout().offset(u)) == 63u;
+          const auto& struts = full ? unit.struts : structure().piece(p).struts;
+          if (std::find(struts.begin(), struts.end(), job.strut) != struts.end())
+            holders[count++] = u;
+        }
+        return heuristic.lower_bound(s, pose, 0.0, total_struts - present, Visits::Incomplete,
+                                     std::span<const UnitId>(holders.data(), count));
+      }
       case Switch::Completable:
         return heuristic.lower_bound(s, pose, 0.0, total_struts - present, Visits::Incomplete);
     }

@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "trussplan/costs/cost_model.hpp"
@@ -111,10 +112,11 @@ class RemainingCostBound {
     return lower_bound(s, pose, inertia, missing_struts, Visits::Incomplete);
   }
 
-  /// The same for a plan whose rest visits `visits` of `s`'s units; `struts_to_move` struts are
-  /// still to be installed or removed. With removals, pass inertia 0.
-  double lower_bound(const Bits<W>& s, int pose, double inertia, int struts_to_move,
-                     Visits visits) const {
+  /// The same for a plan whose rest visits `visits` of `s`'s units and the installed units
+  /// `also_removed` (pieces it must still take off); `struts_to_move` struts are still to be
+  /// installed or removed. With removals, pass inertia 0.
+  double lower_bound(const Bits<W>& s, int pose, double inertia, int struts_to_move, Visits visits,
+                     std::span<const UnitId> also_removed = {}) const {
     if (pose < 0) return 0.0;
     const Structure& st = rules_.structure();
     unsigned headings = 0;
@@ -212,6 +214,10 @@ class RemainingCostBound {
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr std::size_t kPairUnits = 8;
+
+  static bool listed(std::span<const UnitId> units, std::size_t u) {
+    return std::find(units.begin(), units.end(), static_cast<UnitId>(u)) != units.end();
+  }
 
   Pose pose(std::size_t index) const {
     const Unit& u = rules_.structure().unit(static_cast<UnitId>(index / 6));
