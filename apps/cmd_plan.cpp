@@ -1,5 +1,7 @@
 // `trussplan plan`: the minimum-cost assembly plan under a cost term or weighted sum, proven
 // optimal (DP or A*), or the paper's greedy preference; a table on stdout, the plan file with -o.
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
 
@@ -83,8 +85,12 @@ ExitCode run_plan(const PlanCommandOptions& options) {
     enumeration.progress = plan_options.progress;
     const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
     if (backward.summary.status != RunStatus::Complete) {
-      std::cout << "stopped while finding the states that can still be completed: "
-                << to_string(backward.summary.status) << "\n";
+      // Before any engine ran: no plan and no bound beyond 0; no plan file is written.
+      std::cout << "stopped (" << to_string(backward.summary.status)
+                << ") while finding the states that can still be completed, in "
+                << format_bytes(backward.summary.peak_bytes) << " and "
+                << fmt::format("{:.3f}", backward.summary.seconds)
+                << " s: no plan; the optimum is between 0 and +infinity\n";
       return RunControl::exit_code(backward.summary.status);
     }
     const PlanResult result = plan_assembly(rules, backward, costs, plan_options);
@@ -93,15 +99,24 @@ ExitCode run_plan(const PlanCommandOptions& options) {
       PlanOptions greedy_options = plan_options;
       greedy_options.method = PlanMethod::Greedy;
       greedy = plan_assembly(rules, backward, costs, greedy_options);
+      // The optimum is complete; a comparison the budget cut short is left out, not reported
+      // half done.
+      if (greedy->run_status != RunStatus::Complete) greedy.reset();
     }
     const PlanResult* compare = greedy ? &*greedy : nullptr;
-    if (!options.output.empty() || options.json) {
+    // A stopped run with no plan yet has nothing to write: an existing file is left as it was.
+    const bool has_plan = result.status != PlanStatus::Incomplete || !result.tasks.empty();
+    if ((!options.output.empty() && has_plan) || options.json) {
       const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
-      if (!options.output.empty()) io::write_file_atomically(options.output, text);
+      // Atomic: an interruption or a full disk never leaves a half-written plan file.
+      if (!options.output.empty() && has_plan) io::write_file_atomically(options.output, text);
       if (options.json) std::cout << text;
     }
     if (!options.json) {
       std::cout << io::plan_table(s, costs, weights, result, compare);
+      if (!has_plan && !options.output.empty()) {
+        std::cout << "no plan yet: " << options.output << " not written\n";
+      }
     }
     return exit_code_of(result);
   });

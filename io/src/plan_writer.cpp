@@ -171,13 +171,13 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     }
     j["greedy"] = g;
   }
+  // Only the counts, which the input and options determine: the same run gives the same bytes
+  // whatever the machine, its load or the thread count. Wall time and memory go to the table.
   ordered_json stats;
   stats["states_expanded"] = r.stats.states_expanded;
   stats["states_generated"] = r.stats.states_generated;
   stats["alive_states"] = r.stats.alive_states;
   stats["stability_analyses"] = r.stats.stability_analyses;
-  stats["seconds"] = r.stats.seconds;
-  stats["memory_bytes"] = r.stats.memory_bytes;
   j["statistics"] = stats;
   return j;
 }
@@ -185,9 +185,11 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
   const Replayed rep = replay(s, costs, r);
+  std::string status = to_string(r.status);
+  if (r.status == PlanStatus::Incomplete) status += fmt::format(": {}", to_string(r.run_status));
   std::string out = fmt::format("{}: {} plan, cost {}, {} ({} tasks)\n",
                                 s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
-                                weights.expression, to_string(r.status), r.tasks.size());
+                                weights.expression, status, r.tasks.size());
   out += fmt::format("{:>4}  {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n",
                      "step", "piece", "role", "dir", "table", "carriage", "base", "struts (motion)",
                      "rotation", "transl.", "time");
@@ -220,8 +222,10 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
                     r.status == PlanStatus::Infeasible ? "no complete assembly exists" : "no plan");
   }
   if (r.status == PlanStatus::Incomplete) {
-    out += fmt::format(" (incomplete: optimum between {:.6f} and {:.6f})", r.lower_bound,
-                       r.upper_bound);
+    out += fmt::format(" (incomplete, {}: the optimum is between {:.6f} and {})",
+                       to_string(r.run_status), r.lower_bound,
+                       std::isfinite(r.upper_bound) ? fmt::format("{:.6f}", r.upper_bound)
+                                                    : std::string("+infinity"));
   }
   out += "\n";
   if (greedy != nullptr) {
@@ -242,8 +246,9 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
                      r.stats.states_generated);
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
-  out += fmt::format(", {} stability analyses, {:.3f} s\n", r.stats.stability_analyses,
-                     r.stats.seconds);
+  out +=
+      fmt::format(", {} stability analyses, {:.3f} s, {:.1f} MiB\n", r.stats.stability_analyses,
+                  r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / (1024.0 * 1024.0));
   return out;
 }
 

@@ -76,6 +76,155 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Budgets. Every engine polls the budget every kPollInterval units of work (states valued, nodes
+// expanded, greedy steps): often enough that a stop lands within milliseconds even when each unit
+// pays a few stability analyses (10-30 us each), rarely enough to cost nothing. After a stop the
+// engines still complete a plan greedily (below) for the upper bound; that extra work is capped
+// by kCompletionSeconds so that a stopped run reports within a fraction of a second.
+
+constexpr std::uint64_t kPollInterval = 64;
+constexpr double kCompletionSeconds = 0.25;
+// A* completes a plan from at most this many of its best open nodes.
+constexpr std::size_t kCompletionNodes = 32;
+
+/// Complete while time remains, no interruption was asked for and `bytes` fit the budget.
+RunStatus budget_status(const Budget& budget, std::size_t bytes) {
+  const RunStatus status = budget.check_time();
+  if (status != RunStatus::Complete) return status;
+  return budget.memory_exceeded(bytes) ? RunStatus::OutOfMemory : RunStatus::Complete;
+}
+
+/// What the backward enumeration holds while an engine runs (it is kept to the end).
+template <int W>
+std::size_t backward_bytes(const LayeredStates<W>& backward) {
+  std::size_t bytes = 0;
+  for (const auto& layer : backward.layers)
+    bytes += layer.capacity() * sizeof(Bits<W>);
+  return bytes;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Greedy completion: the cheapest next task, but only into states `completable` accepts (states
+// from which the truss can still be completed), so it never walks into a dead end; it can fail
+// only where the facility's travel limits leave no reachable pose. This is how a stopped engine
+// turns what it has into a feasible plan: its cost is an upper bound on the optimum.
+
+struct Completion {
+  std::vector<PlannedTask> tasks;
+  double cost = kInfinity;
+};
+
+/// Appends to `tasks` the greedy completion from state `s` after a task at `pose` (not the empty
+/// state), with `fixture` the first piece (it matters only to the stability term); returns its
+/// cost, +infinity when it found no way on.
+template <int W, typename Completable>
+double complete_greedily(const RuleTables<W>& rules, TaskCostModel<W>& model,
+                         const Completable& completable, Bits<W> s, int pose, PieceId fixture,
+                         std::vector<PlannedTask>& tasks) {
+  using State = Bits<W>;
+  double total = 0.0;
+  while (s != rules.complete_state()) {
+    const double inertia = model.inertia(s);
+    const std::vector<std::uint64_t> present = model.present(s);
+    double pick_cost = kInfinity;
+    int pick_rule = -1;
+    int pick_slot = -1;
+    State pick_next{};
+    rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+      if (!completable(next)) return;
+      const TaskRule<W>& r = rules.rule(rule_index);
+      const double paid =
+          model.install(model.struts_added(present, rule_index)) + model.stability(next, fixture);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (!(dirs & (1u << d))) continue;
+        const int q = model.pose_of(rule_index, d);
+        if (!model.reachable(q)) continue;
+        const double c = paid + model.motion(pose, q, inertia);
+        if (c < pick_cost) {
+          pick_cost = c;
+          pick_rule = rule_index;
+          pick_slot = d;
+          pick_next = next;
+        }
+      }
+    });
+    if (pick_rule < 0) return kInfinity;
+    tasks.push_back(planned_task(rules.rule(pick_rule), pick_slot));
+    total += pick_cost;
+    pose = model.pose_of(pick_rule, pick_slot);
+    s = pick_next;
+  }
+  return total;
+}
+
+/// The best greedy completion from the empty state over the first pieces `firsts` and each of
+/// their reachable first directions (the first task pays nothing). Gives up trying further first
+/// tasks once `until` has passed (the first one is always completed).
+template <int W, typename Completable>
+Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& model,
+                               const Completable& completable, const std::vector<PieceId>& firsts,
+                               std::chrono::steady_clock::time_point until) {
+  Completion best;
+  bool tried = false;
+  for (PieceId first : firsts) {
+    for (int r = 0; r < static_cast<int>(rules.rules().size()); ++r) {
+      const TaskRule<W>& rule = rules.rule(r);
+      if (rule.piece != first || !rule.required.none() || rule.role == TaskRole::SecondHalf) {
+        continue;
+      }
+      if (!completable(rule.adds)) continue;
+      for (int d = 0; d < rule.direction_count; ++d) {
+        const int q = model.pose_of(r, d);
+        if (!model.reachable(q)) continue;
+        if (tried && std::chrono::steady_clock::now() > until) return best;
+        tried = true;
+        std::vector<PlannedTask> tasks = {planned_task(rule, d)};
+        const double cost =
+            complete_greedily(rules, model, completable, rule.adds, q, first, tasks);
+        if (cost < best.cost) best = {std::move(tasks), cost};
+      }
+    }
+  }
+  return best;
+}
+
+/// A lower bound on the optimum from the empty state: the first task pays nothing, so the optimum
+/// is at least the least admissible bound on the rest after any allowed first task.
+template <int W>
+double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& costs,
+                              TaskCostModel<W>& model, const PlanOptions& options) {
+  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
+  const std::vector<std::uint64_t> none = model.present(Bits<W>{});
+  double bound = kInfinity;
+  for (PieceId first : first_pieces(rules, options)) {
+    for (int r = 0; r < static_cast<int>(rules.rules().size()); ++r) {
+      const TaskRule<W>& rule = rules.rule(r);
+      if (rule.piece != first || !rule.required.none() || rule.role == TaskRole::SecondHalf) {
+        continue;
+      }
+      const double inertia = model.inertia(rule.adds);
+      const int missing = model.missing_after(none, r);
+      for (int d = 0; d < rule.direction_count; ++d) {
+        const int q = model.pose_of(r, d);
+        if (!model.reachable(q)) continue;
+        bound = std::min(bound, heuristic.lower_bound(rule.adds, q, inertia, missing));
+      }
+    }
+  }
+  return bound == kInfinity ? 0.0 : bound;
+}
+
+/// Fills in an Incomplete result from the best plan found (`plan`, possibly none) and the proven
+/// lower bound.
+void finish_incomplete(PlanResult& result, Completion plan, double lower_bound) {
+  result.status = PlanStatus::Incomplete;
+  result.tasks = std::move(plan.tasks);
+  result.objective = result.upper_bound = plan.cost;
+  if (result.objective == kInfinity) result.tasks.clear();
+  result.lower_bound = std::min(lower_bound, result.upper_bound);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Dynamic programming over the alive graph: V(S, p) = min over tasks (S -> T, pose q) of
 // motion(p, q, I(S)) + install + stability(T) + V(T, q); the first task pays nothing.
 
@@ -84,16 +233,23 @@ struct DpOutcome {
   double value = kInfinity;
   std::vector<PlannedTask> tasks;
   std::uint64_t values = 0;
+  std::size_t bytes = 0;  // the peak counted against the budget
 };
 
+/// `held_bytes`: what the caller holds besides the graph (the backward enumeration); the budget
+/// covers it, the graph, the entry poses, the value tables and the model's memo tables.
 template <int W>
 DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
                          TaskCostModel<W>& model, PieceId first, const Budget& budget,
-                         RunStatus& run_status) {
+                         std::size_t held_bytes, RunStatus& run_status) {
   using Id = typename AliveGraph<W>::Id;
   DpOutcome<W> out;
   if (!g.feasible()) return out;
   const std::size_t n = g.size();
+  out.bytes = held_bytes + g.memory_bytes() + 2 * n * sizeof(std::vector<int>);
+  if ((run_status = budget_status(budget, out.bytes + model.memo_bytes())) != RunStatus::Complete) {
+    return out;
+  }
   // Entry poses of each state (poses of the tasks that lead into it), deduplicated.
   std::vector<std::vector<int>> entry(n);
   for (Id id = 0; id < n; ++id) {
@@ -107,6 +263,8 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
   for (auto& poses : entry) {
     std::sort(poses.begin(), poses.end());
     poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
+    poses.shrink_to_fit();
+    out.bytes += poses.capacity() * sizeof(int);
   }
   std::vector<std::vector<double>> value(n);
   struct Candidate {
@@ -138,11 +296,13 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
     }
   };
   for (Id id = static_cast<Id>(n); id-- > 0;) {
-    if ((id & 1023) == 0 && budget.check_time() != RunStatus::Complete) {
-      run_status = budget.check_time();
+    if (id % kPollInterval == 0 &&
+        (run_status = budget_status(budget, out.bytes + model.memo_bytes())) !=
+            RunStatus::Complete) {
       return out;
     }
     value[id].assign(entry[id].size(), kInfinity);
+    out.bytes += value[id].capacity() * sizeof(double);
     if (id == g.goal()) {
       std::fill(value[id].begin(), value[id].end(), 0.0);
       continue;
@@ -201,19 +361,31 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
   } else {
     runs.push_back(options.first_piece);
   }
+  const std::size_t held = backward_bytes(backward);
   double best = kInfinity;
+  Completion partial;  // on a budget stop: the best plan found
   for (const auto& first : runs) {
     const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, first);
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
-    result.stats.memory_bytes = std::max(result.stats.memory_bytes, g.memory_bytes());
     RunStatus status = RunStatus::Complete;
     // Without stability the fixture never matters; with it, `first` is set.
     const PieceId fixture = first.value_or(kNone);
     const DpOutcome<W> o =
-        dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, status);
+        dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, held, status);
     result.stats.states_expanded += o.values;
+    result.stats.memory_bytes = std::max(result.stats.memory_bytes, o.bytes);
     if (status != RunStatus::Complete) {
       result.run_status = status;
+      // The plans of the first pieces done so far, or the greedy completion over this graph.
+      partial = {result.tasks, best};
+      const auto until = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(kCompletionSeconds));
+      const auto alive = [&g](const Bits<W>& s) { return g.find(s) != AliveGraph<W>::kAbsent; };
+      Completion c = complete_from_empty(
+          rules, model, alive, first ? std::vector<PieceId>{*first} : first_pieces(rules, options),
+          until);
+      if (c.cost < partial.cost) partial = std::move(c);
       break;
     }
     if (o.value < best) {
@@ -222,12 +394,10 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
     }
   }
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes += model.memo_bytes();
+  result.stats.memory_bytes += model.memo_bytes();  // the memo outlives each run
   if (result.run_status != RunStatus::Complete) {
-    result.status = PlanStatus::Incomplete;
-    result.lower_bound = 0.0;
-    result.upper_bound = best;
-    result.objective = best;
+    finish_incomplete(result, std::move(partial),
+                      lower_bound_from_empty(rules, costs, model, options));
     return result;
   }
   result.status = best < kInfinity ? PlanStatus::Optimal : PlanStatus::Infeasible;
@@ -249,6 +419,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
   const FlatStateSet<W> can_finish = completable_states(backward);
   const bool fixture_matters = options.weights.uses(CostTerm::Stability);
+  const std::size_t held = backward_bytes(backward) + can_finish.memory_bytes();
 
   struct Node {
     State state;
@@ -321,12 +492,15 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
       found = id;
       break;
     }
-    if ((++expansions & 1023) == 0) {
-      const RunStatus status = options.budget.check_time();
-      const std::size_t bytes = nodes.capacity() * sizeof(Node) +
-                                slots.size() * sizeof(std::int32_t) + model.memo_bytes();
-      if (status != RunStatus::Complete || options.budget.memory_exceeded(bytes)) {
-        result.run_status = status != RunStatus::Complete ? status : RunStatus::OutOfMemory;
+    if (++expansions % kPollInterval == 0) {
+      const std::size_t bytes = held + nodes.capacity() * sizeof(Node) +
+                                slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
+                                model.memo_bytes();
+      if ((result.run_status = budget_status(options.budget, bytes)) != RunStatus::Complete) {
+        // The node is not expanded: it stays open. f is the least f of the open list, a proven
+        // lower bound on the optimum (every optimal path has an open node with f <= optimum).
+        node.closed = false;
+        open.push({f, id});
         result.lower_bound = f;
         break;
       }
@@ -374,25 +548,54 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   }
   result.stats.states_expanded = expansions;
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes =
-      nodes.capacity() * sizeof(Node) + slots.size() * sizeof(std::int32_t) + model.memo_bytes();
-  if (found < 0) {
-    result.objective = result.upper_bound = kInfinity;
-    if (result.run_status == RunStatus::Complete) {
-      result.status = PlanStatus::Infeasible;
-      result.lower_bound = kInfinity;
-    } else {
-      result.status = PlanStatus::Incomplete;
-      result.upper_bound = kInfinity;
+  result.stats.memory_bytes = held + nodes.capacity() * sizeof(Node) +
+                              slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
+                              model.memo_bytes();
+  // The tasks on the search path to a node.
+  auto path_to = [&](std::int32_t at) {
+    std::vector<PlannedTask> tasks;
+    for (; nodes[static_cast<std::size_t>(at)].parent >= 0;
+         at = nodes[static_cast<std::size_t>(at)].parent) {
+      const Node& n = nodes[static_cast<std::size_t>(at)];
+      tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
     }
+    std::reverse(tasks.begin(), tasks.end());
+    return tasks;
+  };
+  if (found < 0 && result.run_status != RunStatus::Complete) {
+    // The best plan so far: each of the best open nodes' paths, completed greedily.
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(kCompletionSeconds));
+    const auto completable = [&can_finish](const State& s) { return can_finish.contains(s); };
+    Completion best;
+    for (std::size_t tried = 0; tried < kCompletionNodes && !open.empty(); open.pop()) {
+      const std::int32_t id = open.top().second;
+      const Node node = nodes[static_cast<std::size_t>(id)];
+      if (node.closed) continue;
+      nodes[static_cast<std::size_t>(id)].closed = true;  // each node once
+      if (tried++ > 0 && std::chrono::steady_clock::now() > until) break;
+      Completion c;
+      if (node.pose < 0) {
+        c = complete_from_empty(rules, model, completable, first_pieces(rules, options), until);
+      } else {
+        c.tasks = path_to(id);
+        const PieceId fixture = node.first >= 0 ? node.first : c.tasks.front().piece;
+        c.cost = node.g + complete_greedily(rules, model, completable, node.state, node.pose,
+                                            fixture, c.tasks);
+      }
+      if (c.cost < best.cost) best = std::move(c);
+    }
+    result.stats.stability_analyses = model.analyses();
+    finish_incomplete(result, std::move(best), result.lower_bound);
     return result;
   }
-  for (std::int32_t at = found; nodes[static_cast<std::size_t>(at)].parent >= 0;
-       at = nodes[static_cast<std::size_t>(at)].parent) {
-    const Node& n = nodes[static_cast<std::size_t>(at)];
-    result.tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
+  if (found < 0) {
+    result.status = PlanStatus::Infeasible;
+    result.objective = result.lower_bound = result.upper_bound = kInfinity;
+    return result;
   }
-  std::reverse(result.tasks.begin(), result.tasks.end());
+  result.tasks = path_to(found);
   result.status = PlanStatus::Optimal;
   result.objective = result.lower_bound = result.upper_bound =
       nodes[static_cast<std::size_t>(found)].g;
@@ -415,6 +618,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
   double best = kInfinity;
   int longest = -1;
   for (PieceId first : first_pieces(rules, options)) {
+    if (result.run_status != RunStatus::Complete) break;
     std::vector<PlannedTask> tasks;
     State s{};
     int pose = -1;
@@ -431,6 +635,11 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     }
     if (!can_finish.contains(s)) dead_after = 1;
     while (s != rules.complete_state()) {
+      // A step can pay one stability analysis per successor: poll every step.
+      if ((result.run_status = budget_status(options.budget, model.memo_bytes())) !=
+          RunStatus::Complete) {
+        break;
+      }
       const double inertia = model.inertia(s);
       const std::vector<std::uint64_t> present = model.present(s);
       double pick_cost = kInfinity;
@@ -461,6 +670,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
       s = pick_next;
       if (dead_after < 0 && !can_finish.contains(s)) dead_after = static_cast<int>(tasks.size());
     }
+    if (result.run_status != RunStatus::Complete) break;
     const bool complete = s == rules.complete_state();
     if (complete && total < best) {
       best = total;
@@ -474,6 +684,13 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     }
   }
   result.stats.stability_analyses = model.analyses();
+  if (result.run_status != RunStatus::Complete) {
+    // The best complete run so far, if any; greedy proves no lower bound.
+    finish_incomplete(result, best < kInfinity ? Completion{result.tasks, best} : Completion{},
+                      0.0);
+    result.dead_end_after = -1;
+    return result;
+  }
   result.objective = result.upper_bound = best;
   result.lower_bound = 0.0;
   return result;
