@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -77,7 +79,8 @@ class BruteForceOptimum {
 };
 
 PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
-                PlanMethod method, std::optional<PieceId> first = std::nullopt) {
+                PlanMethod method, std::optional<PieceId> first = std::nullopt,
+                const Budget& budget = {}) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
     constexpr int W = decltype(w)::value;
     const RuleTables<W> rules(s);
@@ -86,6 +89,7 @@ PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeight
     options.method = method;
     options.weights = weights;
     options.first_piece = first;
+    options.budget = budget;
     return plan_assembly(rules, backward, costs, options);
   });
 }
@@ -226,6 +230,63 @@ TEST(Planner, AStarEqualsDynamicProgrammingOnTheNasaTruss) {
     expect_valid(s, costs, w, dp);
     expect_valid(s, costs, w, astar);
   }
+}
+
+/// A stopped engine reports what it has: A* and DP a feasible plan (the upper bound) and a proven
+/// lower bound around the optimum, greedy the best complete run so far (none when it stopped at
+/// once).
+void expect_stopped_cleanly(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
+                            const Budget& budget, RunStatus expected) {
+  const PlanResult optimum = plan(s, costs, w, PlanMethod::DynamicProgramming);
+  ASSERT_EQ(optimum.status, PlanStatus::Optimal);
+  for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar, PlanMethod::Greedy}) {
+    SCOPED_TRACE(std::string(to_string(m)) + " / " + w.expression);
+    const PlanResult r = plan(s, costs, w, m, std::nullopt, budget);
+    EXPECT_EQ(r.status, PlanStatus::Incomplete);
+    EXPECT_EQ(r.run_status, expected);
+    if (m == PlanMethod::Greedy) {
+      EXPECT_TRUE(r.tasks.empty());
+      EXPECT_TRUE(std::isinf(r.objective));
+      continue;
+    }
+    ASSERT_FALSE(r.tasks.empty());
+    expect_valid(s, costs, w, r);
+    EXPECT_EQ(r.upper_bound, r.objective);
+    EXPECT_GE(r.objective, optimum.objective - 1e-9);
+    EXPECT_LE(r.lower_bound, optimum.objective + 1e-9);
+    EXPECT_GE(r.lower_bound, 0.0);
+  }
+}
+
+TEST(PlannerBudget, AnInterruptStopsEveryEngineWithWhatItHas) {
+  // Large enough that A* is stopped at its first poll of the budget, after 64 expansions.
+  const Structure s = generate::parallelogram(4, 4);
+  const CostEvaluator costs(s, default_facility());
+  const std::atomic<bool> interrupted{true};
+  Budget budget;
+  budget.interrupt = &interrupted;
+  for (const char* cost : {"rotation", "translation", "energy", "1*rotation+0.5*time"}) {
+    expect_stopped_cleanly(s, costs, parse_cost_expression(cost), budget, RunStatus::Interrupted);
+  }
+}
+
+TEST(PlannerBudget, TheMemoryBudgetStopsEveryEngine) {
+  const Structure s = generate::parallelogram(4, 4);
+  const CostEvaluator costs(s, default_facility());
+  Budget budget;
+  budget.max_memory_bytes = 1;
+  expect_stopped_cleanly(s, costs, parse_cost_expression("translation"), budget,
+                         RunStatus::OutOfMemory);
+}
+
+TEST(PlannerBudget, APassedDeadlineStopsEveryEngineWithStability) {
+  // The stability term: one DP per first piece, each analysis a linear solve.
+  const Structure s = generate::parallelogram(3, 3);
+  const CostEvaluator costs(s, default_facility());
+  Budget budget;
+  budget.deadline = std::chrono::steady_clock::now();
+  expect_stopped_cleanly(s, costs, parse_cost_expression("stability+rotation"), budget,
+                         RunStatus::OutOfTime);
 }
 
 TEST(PlanChecker, RejectsCorruptedPlans) {

@@ -483,7 +483,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   std::uint64_t expansions = 0;
 
   while (!open.empty()) {
-    const auto [f, id] = open.top();
+    // Not a structured binding: clang 14 cannot capture one in the successor lambda below.
+    const double f = open.top().first;
+    const std::int32_t id = open.top().second;
     open.pop();
     Node& node = nodes[static_cast<std::size_t>(id)];
     if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
@@ -615,6 +617,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
   result.status = PlanStatus::DeadEnd;
   TaskCostModel<W> model(rules, costs, options.weights);
   const FlatStateSet<W> can_finish = completable_states(backward);
+  const std::size_t held = backward_bytes(backward) + can_finish.memory_bytes();
   double best = kInfinity;
   int longest = -1;
   for (PieceId first : first_pieces(rules, options)) {
@@ -636,7 +639,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     if (!can_finish.contains(s)) dead_after = 1;
     while (s != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
-      if ((result.run_status = budget_status(options.budget, model.memo_bytes())) !=
+      if ((result.run_status = budget_status(options.budget, held + model.memo_bytes())) !=
           RunStatus::Complete) {
         break;
       }
@@ -684,6 +687,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     }
   }
   result.stats.stability_analyses = model.analyses();
+  result.stats.memory_bytes = held + model.memo_bytes();
   if (result.run_status != RunStatus::Complete) {
     // The best complete run so far, if any; greedy proves no lower bound.
     finish_incomplete(result, best < kInfinity ? Completion{result.tasks, best} : Completion{},
