@@ -84,9 +84,11 @@ Structure StructureSource::load() const {
                      [&] { return generate::hexagon(hexagon_rings_, large_face); });
   }
   if (parallelogram_option_->count() > 0) {
-    const auto [width, length] = parse_width_by_length(parallelogram_size_);
-    return generated("--parallelogram " + parallelogram_size_,
-                     [&] { return generate::parallelogram(width, length, large_face); });
+    // Captured as a whole: clang 14 cannot capture a structured binding in a lambda.
+    const auto size = parse_width_by_length(parallelogram_size_);
+    return generated("--parallelogram " + parallelogram_size_, [&] {
+      return generate::parallelogram(std::get<0>(size), std::get<1>(size), large_face);
+    });
   }
   if (triangle_option_->count() > 0) {
     return generated("--triangle " + std::to_string(triangle_side_),

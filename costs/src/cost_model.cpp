@@ -68,7 +68,10 @@ struct CostEvaluator::Impl {
 
   Impl(const Structure& s, Facility f)
       : structure(s), facility(std::move(f)), solver(structure, facility) {
-    const auto [ox, oy] = structure.turntable_origin();
+    // Not a structured binding: clang 14 cannot capture one in a lambda.
+    const auto origin = structure.turntable_origin();
+    const double ox = std::get<0>(origin);
+    const double oy = std::get<1>(origin);
     const auto offset = [&](NodeId id) {
       const auto p = structure.position(id);
       return std::array<double, 2>{p[0] - ox, p[1] - oy};
