@@ -1,9 +1,12 @@
 // End-to-end runs of the built `trussplan` binary: exit codes, one-line errors, JSON output.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -465,6 +469,192 @@ TEST_F(CliTest, ExitCodeTwelveIsDocumented) {
   const Result help = run("--help");
   EXPECT_NE(help.out.find("12  the plan is invalid"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("check"), std::string::npos) << help.out;
+}
+
+// --- budgets, interruption, determinism ----------------------------------------------------------
+
+/// A plan run that a budget stopped: what it printed, and its plan file, which `check` accepts.
+class StoppedPlanTest : public CliTest {
+ protected:
+  /// Plans the NASA truss with `args` (-o added), expecting `exit_code` and a partial result with
+  /// a plan whose bounds enclose its objective.
+  nlohmann::json expect_partial_plan(const std::string& args, int exit_code,
+                                     const std::string& why) {
+    const std::string file = quoted((scratch_ / "plan.json").string());
+    const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) + " " + args +
+                         " --quiet -o " + file);
+    EXPECT_EQ(r.exit_code, exit_code) << args << "\n" << r.out << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    EXPECT_NE(r.out.find("(incomplete, " + why + ": the optimum is between "), std::string::npos)
+        << r.out;
+    const nlohmann::json plan = nlohmann::json::parse(read_text(scratch_ / "plan.json"));
+    EXPECT_EQ(plan["status"], "incomplete");
+    EXPECT_EQ(plan["tasks"].size(), 37u);
+    EXPECT_EQ(plan["upper_bound"], plan["objective"]);
+    EXPECT_GE(plan["lower_bound"].get<double>(), 0.0);
+    EXPECT_LE(plan["lower_bound"].get<double>(), plan["objective"].get<double>());
+    const Result checked = run("check " + file);
+    EXPECT_EQ(checked.exit_code, 0) << checked.err;
+    EXPECT_EQ(checked.out.rfind("plan OK: 37 tasks", 0), 0u) << checked.out;
+    return plan;
+  }
+};
+
+TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
+  // A* on time alone needs about 7 s here: its bound is weak.
+  const nlohmann::json plan =
+      expect_partial_plan("--cost time --method astar --time-limit 1.5", 21, "out of time");
+  EXPECT_EQ(plan["method"], "astar");
+  EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);  // the least f of the open list
+}
+
+TEST_F(StoppedPlanTest, AStarAtTheMemoryBudget) {
+  // Its node table, sized from the completable states, passes 30M at once; the backward pass
+  // does not (one thread: the budget then does not depend on the core count).
+  const nlohmann::json plan = expect_partial_plan(
+      "--cost translation --method astar --threads 1 --max-memory 30M", 20, "out of memory budget");
+  EXPECT_EQ(plan["method"], "astar");
+  EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);
+}
+
+TEST_F(StoppedPlanTest, DynamicProgrammingAtTheMemoryBudget) {
+  // The alive graph fits 50M, the value tables do not: DP stops part way.
+  const nlohmann::json plan =
+      expect_partial_plan("--cost energy --threads 1 --max-memory 50M", 20, "out of memory budget");
+  EXPECT_EQ(plan["method"], "dp");
+  EXPECT_GT(plan["statistics"]["states_expanded"].get<std::uint64_t>(), 0u);
+}
+
+TEST_F(StoppedPlanTest, DynamicProgrammingAtTheTimeLimit) {
+  // Stability: one DP per first piece, minutes in all.
+  expect_partial_plan("--cost stability --time-limit 1.5", 21, "out of time");
+}
+
+TEST_F(CliTest, PlanStoppedBeforeAnyPlanWritesNoFile) {
+  const fs::path file = scratch_ / "plan.json";
+  {
+    std::ofstream out(file);
+    out << "left as it was\n";
+  }
+  const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +
+                       " --threads 1 --max-memory 1M -o " + quoted(file.string()));
+  EXPECT_EQ(r.exit_code, 20) << r.err;
+  EXPECT_NE(r.out.find("stopped (out of memory budget) while finding the states"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(read_text(file), "left as it was\n");
+}
+
+/// Starts `trussplan ARGS` in `directory` (stdout and stderr to files there), sends `signal` after
+/// `delay`, and returns the exit status and the seconds from the signal to the exit.
+struct Signalled {
+  int status = -1;
+  double seconds_after_signal = 0.0;
+};
+Signalled run_and_signal(const fs::path& directory, const std::string& args, int signal,
+                         std::chrono::milliseconds delay) {
+  const std::string command = "exec " + quoted(TRUSSPLAN_EXE) + " " + args + " >" +
+                              quoted((directory / "stdout").string()) + " 2>" +
+                              quoted((directory / "stderr").string());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(directory.c_str()) != 0) ::_exit(127);
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  Signalled out;
+  if (pid < 0) return out;
+  std::this_thread::sleep_for(delay);
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  out.seconds_after_signal =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  out.status = status;
+  return out;
+}
+
+class InterruptTest : public CliTest, public testing::WithParamInterface<int> {};
+
+TEST_P(InterruptTest, ALongPlanStopsWithinASecondAndLeavesNoPartialFile) {
+  // The stability optimum of the NASA truss takes minutes (one DP per first piece).
+  const Signalled r = run_and_signal(
+      scratch_,
+      "plan " + quoted((kDataDir / "nasa-102.json").string()) + " --cost stability -o out.json",
+      GetParam(), std::chrono::milliseconds(1000));
+  const std::string out = read_text(scratch_ / "stdout");
+  ASSERT_TRUE(WIFEXITED(r.status)) << "killed by signal " << WTERMSIG(r.status);
+  EXPECT_EQ(WEXITSTATUS(r.status), 22) << out << read_text(scratch_ / "stderr");
+  EXPECT_LT(r.seconds_after_signal, 1.0);
+  EXPECT_NE(out.find("interrupted"), std::string::npos) << out;
+  // Nothing but the finished plan file (if the run got as far as a plan) and the two logs.
+  for (const auto& entry : fs::directory_iterator(scratch_)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "out.json" || name == "stdout" || name == "stderr") << name;
+  }
+  if (fs::exists(scratch_ / "out.json")) {
+    EXPECT_NE(out.find("(incomplete, interrupted: the optimum is between "), std::string::npos)
+        << out;
+    const nlohmann::json plan = nlohmann::json::parse(read_text(scratch_ / "out.json"));
+    EXPECT_EQ(plan["status"], "incomplete");
+    const Result checked = run("check " + quoted((scratch_ / "out.json").string()));
+    EXPECT_EQ(checked.exit_code, 0) << checked.err;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, InterruptTest, testing::Values(SIGINT, SIGTERM),
+                         [](const testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         });
+
+TEST_F(CliTest, PlanFilesAreByteIdenticalAcrossRunsAndThreadCounts) {
+  struct Case {
+    std::string file;
+    std::string args;
+  };
+  const std::vector<Case> cases = {
+      {"nasa-102.json", "--cost rotation"},                    // A*, with the greedy comparison
+      {"nasa-102.json", "--cost '1*rotation+0.5*time'"},       // DP on a weighted sum
+      {"nasa-102.json", "--cost energy --method greedy"},      // greedy
+      {"hexagon-1.json", "--cost stability"},                  // one DP per first piece
+      {"rhombus-3x3.json", "--cost translation --method dp"},  // DP, the reference rhombus
+  };
+  for (const Case& c : cases) {
+    const std::string base = "plan " + quoted((kDataDir / c.file).string()) + " " + c.args + " -q";
+    std::vector<std::string> texts;
+    for (const std::string threads : {"1", "1", "2", "0"}) {
+      const fs::path file = scratch_ / ("plan-" + std::to_string(texts.size()) + ".json");
+      const Result r = run(base + " --threads " + threads + " -o " + quoted(file.string()));
+      ASSERT_EQ(r.exit_code, 0) << base << "\n" << r.err;
+      texts.push_back(read_text(file));
+      ASSERT_FALSE(texts.back().empty());
+    }
+    for (std::size_t k = 1; k < texts.size(); ++k) {
+      EXPECT_EQ(texts[k], texts[0]) << base << ": run " << k << " differs";
+    }
+    // --json prints the same document.
+    const Result printed = run(base + " --json");
+    EXPECT_EQ(printed.out, texts[0]) << base;
+  }
+}
+
+TEST_F(CliTest, EnumerateJsonCountsAreIdenticalAcrossThreadCounts) {
+  // The counts are determined by the input; "seconds" and the memory fields are measurements of
+  // the run (docs/reliability.md) and are left out of the comparison.
+  std::vector<nlohmann::json> reports;
+  for (const std::string threads : {"1", "2"}) {
+    // 60545 reachable states: enough for the layers to be split among threads.
+    const Result r = run("enumerate --json --quiet --parallelogram 4x4 --threads " + threads);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const char* measured : {"seconds", "peak_resident_bytes", "engine_peak_bytes"}) {
+      EXPECT_TRUE(j.contains(measured)) << measured;
+      j.erase(measured);
+    }
+    reports.push_back(j);
+  }
+  EXPECT_EQ(reports[0].dump(2), reports[1].dump(2));
 }
 
 }  // namespace
