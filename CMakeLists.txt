@@ -13,6 +13,12 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 option(TRUSSPLAN_BUILD_TESTS "Build the test suite" ON)
 option(TRUSSPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native): the rule kernel uses its vector units" ON)
+# Sanitizers for every target, e.g. "address,undefined" (scripts/sanitize.sh). Undefined behaviour
+# then stops the program (no recovery), so a test that meets it fails.
+set(TRUSSPLAN_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), e.g. address,undefined")
+# libFuzzer targets from tests/fuzz/fuzz_*.cpp (scripts/fuzz.sh); needs clang. Every target is then
+# built with coverage instrumentation (-fsanitize=fuzzer-no-link).
+option(TRUSSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -23,6 +29,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 if(TRUSSPLAN_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(TRUSSPLAN_SANITIZE)
+  add_compile_options(-fsanitize=${TRUSSPLAN_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TRUSSPLAN_SANITIZE})
+endif()
+if(TRUSSPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TRUSSPLAN_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -43,6 +60,11 @@ if(TRUSSPLAN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# The fuzz targets (TRUSSPLAN_FUZZ) and, with the tests, their replays over the seed corpora and
+# the regression inputs.
+if(TRUSSPLAN_FUZZ OR TRUSSPLAN_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(TRUSSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
