@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libboost-graph-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev googletest libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 
 if ! command -v dpkg >/dev/null 2>&1; then
