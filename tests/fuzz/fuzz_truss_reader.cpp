@@ -5,8 +5,8 @@
 // exception, a crash, a sanitizer report, a hang) is a bug.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string_view>
 
 #include "trussplan/io/errors.hpp"
