@@ -253,7 +253,7 @@ TEST(DataFiles, NasaTrussIsTheTwoRingHexagon) {
   EXPECT_EQ(s.nodes().size(), 31u);
   EXPECT_EQ(s.struts().size(), 102u);
   EXPECT_EQ(s.task_count(), 37);
-  EXPECT_EQ(s.turntable_origin_cell(), Cell(0, 0));
+  EXPECT_EQ(s.turntable_origin_cell(), (Cell{0, 0}));
   const Structure generated = generate::hexagon(2);
   EXPECT_TRUE(std::equal(s.nodes().begin(), s.nodes().end(), generated.nodes().begin(),
                          generated.nodes().end()));
@@ -264,7 +264,7 @@ TEST(DataFiles, OneRingHexagon) {
   EXPECT_EQ(s.nodes().size(), 10u);
   EXPECT_EQ(s.struts().size(), 24u);
   EXPECT_EQ(s.task_count(), 7);
-  EXPECT_EQ(s.turntable_origin_cell(), Cell(0, 0));
+  EXPECT_EQ(s.turntable_origin_cell(), (Cell{0, 0}));
 }
 
 TEST(DataFiles, RhombusIsTheReferenceScenarioExample) {
