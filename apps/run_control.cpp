@@ -16,15 +16,11 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-/// The first SIGINT or SIGTERM asks the engine to stop (it polls the flag, reports what it has and
-/// exits 22); a second one, for a user who will not wait, ends the program at once as the signal
-/// would by default (output files are written atomically, so even that leaves none half written).
-/// Only async-signal-safe calls here.
-extern "C" void on_stop_signal(int signal_number) {
-  if (g_interrupted.exchange(true)) {
-    std::signal(signal_number, SIG_DFL);
-    std::raise(signal_number);
-  }
+/// SIGINT and SIGTERM ask the engine to stop (it polls the flag, reports what it has and exits 22).
+/// Every later signal does the same, nothing more: `timeout` sends its signal both to the program
+/// and to its process group, so one stop request can arrive twice.
+extern "C" void on_stop_signal(int) {
+  g_interrupted.store(true);
 }
 
 /// Redraws one line on stderr at most ten times a second, and only once the work has run for a
