@@ -1,5 +1,7 @@
 // `trussplan plan`: the minimum-cost assembly plan under a cost term or weighted sum, proven
 // optimal (DP or A*), or the paper's greedy preference; a table on stdout, the plan file with -o.
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
 
@@ -56,8 +58,12 @@ ExitCode run_plan(const PlanCommandOptions& options) {
     enumeration.progress = plan_options.progress;
     const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
     if (backward.summary.status != RunStatus::Complete) {
-      std::cout << "stopped while finding the states that can still be completed: "
-                << to_string(backward.summary.status) << "\n";
+      // Before any engine ran: no plan and no bound beyond 0; no plan file is written.
+      std::cout << "stopped (" << to_string(backward.summary.status)
+                << ") while finding the states that can still be completed, in "
+                << format_bytes(backward.summary.peak_bytes) << " and "
+                << fmt::format("{:.3f}", backward.summary.seconds)
+                << " s: no plan; the optimum is between 0 and +infinity\n";
       return RunControl::exit_code(backward.summary.status);
     }
     const PlanResult result = plan_assembly(rules, backward, costs, plan_options);
@@ -66,6 +72,9 @@ ExitCode run_plan(const PlanCommandOptions& options) {
       PlanOptions greedy_options = plan_options;
       greedy_options.method = PlanMethod::Greedy;
       greedy = plan_assembly(rules, backward, costs, greedy_options);
+      // The optimum is complete; a comparison the budget cut short is left out, not reported
+      // half done.
+      if (greedy->run_status != RunStatus::Complete) greedy.reset();
     }
     emit_plan(s, costs, weights, result, greedy ? &*greedy : nullptr, options.output, options.json);
     return exit_code_of(result);

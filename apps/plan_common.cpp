@@ -38,12 +38,18 @@ Facility CostOptions::facility() const {
 void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                const PlanResult& result, const PlanResult* compare, const std::string& output,
                bool json) {
-  if (!output.empty() || json) {
+  // A stopped run with no plan yet has nothing to write: an existing file is left as it was.
+  const bool has_plan = result.status != PlanStatus::Incomplete || !result.tasks.empty();
+  if ((!output.empty() && has_plan) || json) {
     const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
-    if (!output.empty()) io::write_file_atomically(output, text);
+    // Atomic: an interruption or a full disk never leaves a half-written plan file.
+    if (!output.empty() && has_plan) io::write_file_atomically(output, text);
     if (json) std::cout << text;
   }
-  if (!json) std::cout << io::plan_table(s, costs, weights, result, compare);
+  if (!json) {
+    std::cout << io::plan_table(s, costs, weights, result, compare);
+    if (!has_plan && !output.empty()) std::cout << "no plan yet: " << output << " not written\n";
+  }
 }
 
 ExitCode exit_code_of(const PlanResult& r) {

@@ -16,6 +16,9 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
+/// SIGINT and SIGTERM ask the engine to stop (it polls the flag, reports what it has and exits 22).
+/// Every later signal does the same, nothing more: `timeout` sends its signal both to the program
+/// and to its process group, so one stop request can arrive twice.
 extern "C" void on_stop_signal(int) {
   g_interrupted.store(true);
 }

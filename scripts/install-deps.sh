@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev googletest libbenchmark-dev
   libcairo2-dev fonts-dejavu-core libexpat1-dev
+  clang libclang-rt-14-dev
 )
 
 if ! command -v dpkg >/dev/null 2>&1; then
