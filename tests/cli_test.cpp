@@ -784,3 +784,17 @@ TEST_F(RestructureCliTest, ResumptionRecognisesADeadEndAndEscapesIt) {
 
 }  // namespace
 }  // namespace trussplan
+
+namespace trussplan {
+namespace {
+
+TEST_F(CliTest, RepairSurveyStopsAtTheTimeLimitWithWhatItHas) {
+  const Result r = run("repair " + quoted((kDataDir / "nasa-102.json").string()) +
+                       " --all-struts --cost translation --time-limit 1 --threads 1");
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  EXPECT_NE(r.out.find("stopped after"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("out of time"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace trussplan
