@@ -273,7 +273,9 @@ struct RestructurePlanner<W>::Impl {
              open.size() * sizeof(Entry) + model.memo_bytes();
     };
     while (!open.empty()) {
-      const auto [f, id] = open.top();
+      // Not a structured binding: the lambdas below capture `id` (clang 14 cannot).
+      const double f = open.top().first;
+      const std::int32_t id = open.top().second;
       open.pop();
       if (nodes[static_cast<std::size_t>(id)].closed) continue;
       nodes[static_cast<std::size_t>(id)].closed = true;
