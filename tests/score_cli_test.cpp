@@ -159,14 +159,16 @@ TEST_F(ScoreCliTest, ADashPrintsCsvOrJsonToStdout) {
 }
 
 TEST_F(ScoreCliTest, ACandidateOverItsTimeBudgetIsReportedWhileTheOthersFinish) {
-  const Result r = run("score -q --threads 2 --candidate-time-limit 0.05 " + data("nasa-102.json") +
+  // 0.5 s: far below what the NASA truss needs (its forward enumeration alone takes seconds),
+  // and well above what the small ones need, also under the sanitizers (several times slower).
+  const Result r = run("score -q --threads 2 --candidate-time-limit 0.5 " + data("nasa-102.json") +
                        " hexagon:1 strip:2x3 --json " + path("s.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_text(scratch_ / "s.json"));
   ASSERT_EQ(j["candidates"].size(), 3u);
   EXPECT_EQ(j["candidates"][0]["status"], "over-time-budget");
   EXPECT_FALSE(j["candidates"][0]["stopped_in"].get<std::string>().empty());
-  EXPECT_LT(j["candidates"][0]["seconds"].get<double>(), 1.0);
+  EXPECT_LT(j["candidates"][0]["seconds"].get<double>(), 2.0);
   EXPECT_EQ(j["candidates"][1]["status"], "ok");
   EXPECT_EQ(j["candidates"][2]["status"], "ok");
   EXPECT_NE(r.out.find("over-time-budget"), std::string::npos);
