@@ -171,6 +171,40 @@ struct Completion {
   double cost = kInfinity;
 };
 
+/// The paper's preference: the cheapest next task from `s` after a task at `pose` (not the empty
+/// state) into a state `accept` takes, with `fixture` the first piece; rule -1 when there is none.
+/// Ties go to the first found, so the choice is deterministic.
+template <int W>
+struct GreedyStep {
+  double cost = kInfinity;
+  int rule = -1;
+  int slot = -1;
+  Bits<W> next{};
+};
+
+template <int W, typename Accept>
+GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& model,
+                                 const Bits<W>& s, int pose, PieceId fixture,
+                                 const Accept& accept) {
+  const double inertia = model.inertia(s);
+  const std::vector<std::uint64_t> present = model.present(s);
+  GreedyStep<W> pick;
+  rules.for_each_successor(s, [&](int rule_index, const Bits<W>& next, unsigned dirs) {
+    if (!accept(next)) return;
+    const TaskRule<W>& r = rules.rule(rule_index);
+    const double paid =
+        model.install(model.struts_added(present, rule_index)) + model.stability(next, fixture);
+    for (int d = 0; d < r.direction_count; ++d) {
+      if (!(dirs & (1u << d))) continue;
+      const int q = model.pose_of(rule_index, d);
+      if (!model.reachable(q)) continue;
+      const double c = paid + model.motion(pose, q, inertia);
+      if (c < pick.cost) pick = {c, rule_index, d, next};
+    }
+  });
+  return pick;
+}
+
 /// Appends to `tasks` the greedy completion from state `s` after a task at `pose` (not the empty
 /// state), with `fixture` the first piece (it matters only to the stability term); returns its
 /// cost, +infinity when it found no way on.
@@ -178,38 +212,14 @@ template <int W, typename Completable>
 double complete_greedily(const RuleTables<W>& rules, TaskCostModel<W>& model,
                          const Completable& completable, Bits<W> s, int pose, PieceId fixture,
                          std::vector<PlannedTask>& tasks) {
-  using State = Bits<W>;
   double total = 0.0;
   while (s != rules.complete_state()) {
-    const double inertia = model.inertia(s);
-    const std::vector<std::uint64_t> present = model.present(s);
-    double pick_cost = kInfinity;
-    int pick_rule = -1;
-    int pick_slot = -1;
-    State pick_next{};
-    rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
-      if (!completable(next)) return;
-      const TaskRule<W>& r = rules.rule(rule_index);
-      const double paid =
-          model.install(model.struts_added(present, rule_index)) + model.stability(next, fixture);
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (!(dirs & (1u << d))) continue;
-        const int q = model.pose_of(rule_index, d);
-        if (!model.reachable(q)) continue;
-        const double c = paid + model.motion(pose, q, inertia);
-        if (c < pick_cost) {
-          pick_cost = c;
-          pick_rule = rule_index;
-          pick_slot = d;
-          pick_next = next;
-        }
-      }
-    });
-    if (pick_rule < 0) return kInfinity;
-    tasks.push_back(planned_task(rules.rule(pick_rule), pick_slot));
-    total += pick_cost;
-    pose = model.pose_of(pick_rule, pick_slot);
-    s = pick_next;
+    const GreedyStep<W> pick = cheapest_next_task(rules, model, s, pose, fixture, completable);
+    if (pick.rule < 0) return kInfinity;
+    tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
+    total += pick.cost;
+    pose = model.pose_of(pick.rule, pick.slot);
+    s = pick.next;
   }
   return total;
 }
@@ -700,34 +710,13 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
           RunStatus::Complete) {
         break;
       }
-      const double inertia = model.inertia(s);
-      const std::vector<std::uint64_t> present = model.present(s);
-      double pick_cost = kInfinity;
-      int pick_rule = -1;
-      int pick_slot = -1;
-      State pick_next{};
-      rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
-        const TaskRule<W>& r = rules.rule(rule_index);
-        const double paid =
-            model.install(model.struts_added(present, rule_index)) + model.stability(next, first);
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (!(dirs & (1u << d))) continue;
-          const int q = model.pose_of(rule_index, d);
-          if (!model.reachable(q)) continue;
-          const double c = paid + model.motion(pose, q, inertia);
-          if (c < pick_cost) {
-            pick_cost = c;
-            pick_rule = rule_index;
-            pick_slot = d;
-            pick_next = next;
-          }
-        }
-      });
-      if (pick_rule < 0) break;
-      tasks.push_back(planned_task(rules.rule(pick_rule), pick_slot));
-      total += pick_cost;
-      pose = model.pose_of(pick_rule, pick_slot);
-      s = pick_next;
+      const GreedyStep<W> pick =
+          cheapest_next_task(rules, model, s, pose, first, [](const Bits<W>&) { return true; });
+      if (pick.rule < 0) break;
+      tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
+      total += pick.cost;
+      pose = model.pose_of(pick.rule, pick.slot);
+      s = pick.next;
       if (dead_after < 0 && !can_finish.contains(s)) dead_after = static_cast<int>(tasks.size());
     }
     if (result.run_status != RunStatus::Complete) break;
