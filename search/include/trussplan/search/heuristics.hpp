@@ -134,14 +134,16 @@ class RemainingCostBound {
       int fixed_direction = -1;  // -1: any direction may still serve this unit
       if (unit.kind == UnitKind::Octahedron) {
         const unsigned code = s.field6(offset);
-        const bool visit =
-            visits == Visits::Both || (visits == Visits::Incomplete ? code != 63u : code != 0u);
+        const bool visit = visits == Visits::Both ||
+                           (visits == Visits::Incomplete ? code != 63u : code != 0u) ||
+                           listed(also_removed, u);
         if (!visit) continue;
         if (code != 0 && code != 63u) fixed_direction = (kApexSlotOfHalfCode[code] + 3) % 6;
       } else {
         const bool installed = s.test(offset);
-        const bool visit =
-            visits == Visits::Both || (visits == Visits::Incomplete ? !installed : installed);
+        const bool visit = visits == Visits::Both ||
+                           (visits == Visits::Incomplete ? !installed : installed) ||
+                           listed(also_removed, u);
         if (!visit) continue;
         if (unit.kind == UnitKind::Pentahedron) fixed_direction = unit.apex.opposite().index();
       }
