@@ -178,11 +178,8 @@ ExitCode run_compare(const CompareOptions& options) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
     constexpr int W = decltype(words)::value;
     const RuleTables<W> rules(s);
-    EnumerationOptions enumeration;
-    enumeration.budget = budget;
-    enumeration.threads = options.control.threads();
-    enumeration.progress = progress.get();
-    const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
+    const LayeredStates<W> backward =
+        enumerate_backward(rules, options.control.enumeration_options(budget, progress.get()));
     if (backward.summary.status != RunStatus::Complete) {
       progress.reset();
       std::cout << "stopped while finding the states that can still be completed: "

@@ -174,12 +174,10 @@ void print_json(const Report& r) {
 ExitCode run_enumerate(const EnumerateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Structure s = options.source.load();
-  EnumerationOptions engine;
-  if (!options.first.empty()) engine.first_piece = parse_piece_spec(s, "--first", options.first);
-  engine.budget = options.control.budget();
-  engine.threads = options.control.threads();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
-  engine.progress = progress.get();
+  EnumerationOptions engine =
+      options.control.enumeration_options(options.control.budget(), progress.get());
+  if (!options.first.empty()) engine.first_piece = parse_piece_spec(s, "--first", options.first);
 
   Report report;
   report.structure = s.name().empty() ? "(unnamed structure)" : s.name();

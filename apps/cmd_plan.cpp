@@ -52,11 +52,8 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
     constexpr int W = decltype(words)::value;
     const RuleTables<W> rules(s);
-    EnumerationOptions enumeration;
-    enumeration.budget = plan_options.budget;
-    enumeration.threads = options.control.threads();
-    enumeration.progress = plan_options.progress;
-    const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
+    const LayeredStates<W> backward = enumerate_backward(
+        rules, options.control.enumeration_options(plan_options.budget, plan_options.progress));
     if (backward.summary.status != RunStatus::Complete) {
       // Before any engine ran: no plan and no bound beyond 0; no plan file is written.
       std::cout << "stopped (" << to_string(backward.summary.status)

@@ -117,6 +117,15 @@ int RunControl::threads() const {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+EnumerationOptions RunControl::enumeration_options(const Budget& budget,
+                                                   ProgressObserver* progress) const {
+  EnumerationOptions options;
+  options.budget = budget;
+  options.threads = threads();
+  options.progress = progress;
+  return options;
+}
+
 std::size_t RunControl::max_memory_bytes() const {
   return max_memory_.empty() ? default_memory_budget()
                              : parse_byte_size("--max-memory", max_memory_);

@@ -9,6 +9,7 @@
 
 #include "exit_codes.hpp"
 #include "trussplan/search/budget.hpp"
+#include "trussplan/search/enumerate.hpp"
 
 namespace trussplan::apps {
 
@@ -24,6 +25,8 @@ class RunControl {
   /// A progress bar on stderr, or nullptr when stderr is no terminal or --quiet was given.
   std::unique_ptr<ProgressObserver> progress() const;
   std::size_t max_memory_bytes() const;
+  /// What an enumeration run under these options gets: `budget`, --threads and `progress`.
+  EnumerationOptions enumeration_options(const Budget& budget, ProgressObserver* progress) const;
 
   /// The exit code of a run that ended with `status`.
   static ExitCode exit_code(RunStatus status);
