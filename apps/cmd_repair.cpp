@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -20,11 +19,6 @@ struct RepairOptions : RestructureOptions {
   std::string strut;
   bool all_struts = false;
 };
-
-bool parse_int(std::string_view text, int& value) {
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return error == std::errc() && end == text.data() + text.size() && !text.empty();
-}
 
 std::string strut_ends(const Structure& s, StrutId id) {
   const Strut& st = s.strut(id);

@@ -7,11 +7,6 @@
 namespace trussplan::apps {
 namespace {
 
-bool parse_int(std::string_view text, int& value) {
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return error == std::errc() && end == text.data() + text.size();
-}
-
 std::string what_cell_holds(const Structure& s, Cell c) {
   const UnitId u = s.unit_at(c);
   if (u == kNone) return "cell " + to_string(c) + " holds no unit";
@@ -23,6 +18,11 @@ std::string what_cell_holds(const Structure& s, Cell c) {
 }
 
 }  // namespace
+
+bool parse_int(std::string_view text, int& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && end == text.data() + text.size();
+}
 
 PieceId parse_piece_spec(const Structure& s, const std::string& option, const std::string& spec) {
   const std::string where = option + " " + spec;

@@ -2,10 +2,14 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "trussplan/core/structure.hpp"
 
 namespace trussplan::apps {
+
+/// Whether `text` is exactly a decimal integer (an empty text is not), stored in `value`.
+bool parse_int(std::string_view text, int& value);
 
 /// The piece `spec` names in `structure`; throws UsageError naming `option` and what the cell
 /// holds when there is no such piece.
