@@ -147,14 +147,12 @@ ExitCode run_resume(const ResumeOptions& options) {
         }
       }
     }
-    if (!start.installed.empty() && std::find(start.installed.begin(), start.installed.end(),
-                                              fixture) == start.installed.end()) {
-      bool held = false;  // a half octahedron is held by its full octahedron too
+    if (!start.installed.empty()) {
+      // Installed in the state: listed, or (a half octahedron) held by its full octahedron.
       AssemblyReplay replay(s);
       for (PieceId p : start.installed)
         replay.install(p);
-      held = replay.installed(fixture);
-      if (!held) {
+      if (!replay.installed(fixture)) {
         throw UsageError("--fixture " + options.fixture + ": " + piece_label(s.piece(fixture)) +
                          " is not installed in " + start.described);
       }
