@@ -8,7 +8,7 @@
 #include <queue>
 #include <unordered_map>
 
-#include "task_cost_model.hpp"
+#include "cost_to_go.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -133,23 +133,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Budgets. Every engine polls the budget every kPollInterval units of work (states valued, nodes
-// expanded, greedy steps): often enough that a stop lands within milliseconds even when each unit
-// pays a few stability analyses (10-30 us each), rarely enough to cost nothing. After a stop the
-// engines still complete a plan greedily (below) for the upper bound; that extra work is capped
-// by kCompletionSeconds so that a stopped run reports within a fraction of a second.
+// Budgets: every engine polls them every kPollInterval units of work (cost_to_go.hpp). After a
+// stop the engines still complete a plan greedily (below) for the upper bound; that extra work is
+// capped by kCompletionSeconds so that a stopped run reports within a fraction of a second.
 
-constexpr std::uint64_t kPollInterval = 64;
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
-
-/// Complete while time remains, no interruption was asked for and `bytes` fit the budget.
-RunStatus budget_status(const Budget& budget, std::size_t bytes) {
-  const RunStatus status = budget.check_time();
-  if (status != RunStatus::Complete) return status;
-  return budget.memory_exceeded(bytes) ? RunStatus::OutOfMemory : RunStatus::Complete;
-}
 
 /// What the backward enumeration holds while an engine runs (it is kept to the end).
 template <int W>
@@ -292,8 +282,8 @@ void finish_incomplete(PlanResult& result, Completion plan, double lower_bound) 
 }
 
 // ---------------------------------------------------------------------------------------------
-// Dynamic programming over the alive graph: V(S, p) = min over tasks (S -> T, pose q) of
-// motion(p, q, I(S)) + install + stability(T) + V(T, q); the first task pays nothing.
+// Dynamic programming over the alive graph: the cost-to-go table (cost_to_go.hpp), then the
+// cheapest first task (it pays nothing) and the argmins forward from it.
 
 template <int W>
 struct DpOutcome {
@@ -303,102 +293,32 @@ struct DpOutcome {
   std::size_t bytes = 0;  // the peak counted against the budget
 };
 
-/// `held_bytes`: what the caller holds besides the graph (the backward enumeration); the budget
-/// covers it, the graph, the entry poses, the value tables and the model's memo tables.
+/// `held_bytes`: what the caller holds besides the graph (the backward enumeration).
 template <int W>
 DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
                          TaskCostModel<W>& model, PieceId first, const Budget& budget,
                          std::size_t held_bytes, RunStatus& run_status) {
-  using Id = typename AliveGraph<W>::Id;
+  using Candidate = typename CostToGoTable<W>::Candidate;
   DpOutcome<W> out;
   if (!g.feasible()) return out;
-  const std::size_t n = g.size();
-  out.bytes = held_bytes + g.memory_bytes() + 2 * n * sizeof(std::vector<int>);
-  if ((run_status = budget_status(budget, out.bytes + model.memo_bytes())) != RunStatus::Complete) {
-    return out;
-  }
-  // Entry poses of each state (poses of the tasks that lead into it), deduplicated.
-  std::vector<std::vector<int>> entry(n);
-  for (Id id = 0; id < n; ++id) {
-    for (const auto& e : g.out_edges(id)) {
-      const TaskRule<W>& r = rules.rule(e.rule);
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (e.directions & (1u << d)) entry[e.target].push_back(model.pose_of(e.rule, d));
-      }
-    }
-  }
-  for (auto& poses : entry) {
-    std::sort(poses.begin(), poses.end());
-    poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
-    poses.shrink_to_fit();
-    out.bytes += poses.capacity() * sizeof(int);
-  }
-  std::vector<std::vector<double>> value(n);
-  struct Candidate {
-    int pose;
-    double rest;  // install + stability of the target + its value
-    std::int32_t rule;
-    int slot;
-    Id target;
-  };
+  CostToGoTable<W> table(rules, g, model, first);
+  run_status = table.build(budget, held_bytes);
+  out.values = table.values_computed();
+  out.bytes = table.bytes();
+  if (run_status != RunStatus::Complete) return out;
   std::vector<Candidate> candidates;
-  auto gather = [&](Id id, bool first_task) {
-    candidates.clear();
-    const std::vector<std::uint64_t> present = model.present(g.state(id));
-    for (const auto& e : g.out_edges(id)) {
-      const TaskRule<W>& r = rules.rule(e.rule);
-      const double paid = first_task ? 0.0
-                                     : model.install(model.struts_added(present, e.rule)) +
-                                           model.stability(g.state(e.target), first);
-      const auto& target_poses = entry[e.target];
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (!(e.directions & (1u << d))) continue;
-        const int q = model.pose_of(e.rule, d);
-        if (!model.reachable(q)) continue;
-        const auto at =
-            std::lower_bound(target_poses.begin(), target_poses.end(), q) - target_poses.begin();
-        const double rest = paid + value[e.target][static_cast<std::size_t>(at)];
-        if (rest < kInfinity) candidates.push_back({q, rest, e.rule, d, e.target});
-      }
-    }
-  };
-  for (Id id = static_cast<Id>(n); id-- > 0;) {
-    if (id % kPollInterval == 0 &&
-        (run_status = budget_status(budget, out.bytes + model.memo_bytes())) !=
-            RunStatus::Complete) {
-      return out;
-    }
-    value[id].assign(entry[id].size(), kInfinity);
-    out.bytes += value[id].capacity() * sizeof(double);
-    if (id == g.goal()) {
-      std::fill(value[id].begin(), value[id].end(), 0.0);
-      continue;
-    }
-    if (id == g.source()) break;
-    gather(id, false);
-    const double inertia = model.inertia(g.state(id));
-    for (std::size_t k = 0; k < entry[id].size(); ++k) {
-      double best = kInfinity;
-      for (const Candidate& c : candidates)
-        best = std::min(best, model.motion(entry[id][k], c.pose, inertia) + c.rest);
-      value[id][k] = best;
-      ++out.values;
-    }
-  }
-  // The source: the first task pays nothing.
-  gather(g.source(), true);
+  table.gather(g.source(), true, candidates);
   const Candidate* best = nullptr;
   for (const Candidate& c : candidates) {
     if (best == nullptr || c.rest < best->rest) best = &c;
   }
   if (best == nullptr) return out;
   out.value = best->rest;
-  // Follow the argmins forward.
   Candidate step = *best;
   while (true) {
     out.tasks.push_back(planned_task(rules.rule(step.rule), step.slot));
     if (step.target == g.goal()) break;
-    gather(step.target, false);
+    table.gather(step.target, false, candidates);
     const double inertia = model.inertia(g.state(step.target));
     const Candidate* pick = nullptr;
     double pick_value = kInfinity;

@@ -1,0 +1,247 @@
+#include "trussplan/search/advisor.hpp"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "cost_to_go.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan {
+
+using namespace detail;
+
+template <int W>
+struct TaskAdvisor<W>::Impl {
+  using State = Bits<W>;
+
+  /// An alive graph and its cost-to-go table (for one first piece when stability counts).
+  struct Table {
+    AliveGraph<W> graph;
+    std::unique_ptr<CostToGoTable<W>> values;
+  };
+
+  /// Where a valid sequence of tasks leaves the robot and the truss.
+  struct Position {
+    State state{};
+    int pose = -1;          // of the last task; -1 before the first
+    PieceId first = kNone;  // the first piece (the fixture), kNone before the first task
+  };
+
+  Impl(const RuleTables<W>& r, const LayeredStates<W>& b, const CostEvaluator& c,
+       const CostWeights& w)
+      : rules(r),
+        backward(b),
+        weights(w),
+        model(r, c, weights),
+        completable(completable_states(b)) {
+    for (const auto& layer : backward.layers)
+      held_bytes += layer.capacity() * sizeof(State);
+    held_bytes += completable.memory_bytes();
+  }
+
+  const RuleTables<W>& rules;
+  const LayeredStates<W>& backward;
+  const CostWeights weights;  // the model refers to this copy
+  TaskCostModel<W> model;
+  FlatStateSet<W> completable;
+  std::size_t held_bytes = 0;
+  std::map<PieceId, Table> tables;  // by first piece; kNone: one table for every first piece
+
+  /// The table whose values hold after first piece `first`, built on first use.
+  Table& table_for(PieceId first, const Budget& budget) {
+    const PieceId key = weights.uses(CostTerm::Stability) ? first : kNone;
+    const auto found = tables.find(key);
+    if (found != tables.end()) return found->second;
+    std::optional<PieceId> restriction;
+    if (key != kNone) restriction = key;
+    Table table{AliveGraph<W>::build(rules, backward, restriction), nullptr};
+    std::size_t other_tables = 0;
+    for (const auto& entry : tables)
+      other_tables += entry.second.values->bytes();
+    // The table refers to the graph: give both their final place first.
+    Table& placed = tables.emplace(key, std::move(table)).first->second;
+    placed.values =
+        std::make_unique<CostToGoTable<W>>(rules, placed.graph, model, key == kNone ? first : key);
+    const RunStatus status = placed.values->build(budget, held_bytes + other_tables);
+    if (status != RunStatus::Complete) {
+      tables.erase(key);
+      throw AdvisorStopped(status);
+    }
+    return placed;
+  }
+
+  /// The rule that installs `piece` in `s` (its role follows from the state), -1 when none.
+  int rule_for(const State& s, PieceId piece) const {
+    for (int k = 0; k < static_cast<int>(rules.rules().size()); ++k) {
+      const TaskRule<W>& r = rules.rule(k);
+      if (r.piece == piece && (s & r.unit_mask) == r.required) return k;
+    }
+    return -1;
+  }
+
+  /// The tasks of `done` with their roles as the state gives them, and where they lead; nullopt
+  /// (with `why`) at the first task the rules or the facility forbid.
+  std::optional<Position> replay(const std::vector<PlannedTask>& done,
+                                 std::optional<PlanViolation>* why) const {
+    std::vector<PlannedTask> normalised = done;
+    Position at;
+    for (std::size_t k = 0; k < done.size(); ++k) {
+      const PlannedTask& task = done[k];
+      const int step = static_cast<int>(k) + 1;
+      const int r = task.action == TaskAction::Install ? rule_for(at.state, task.piece) : -1;
+      if (r < 0) {
+        // The replay explains what is wrong.
+        if (why != nullptr) *why = trussplan::find_violation(rules.structure(), normalised);
+        if (why != nullptr && (!*why || (*why)->step > step)) {
+          *why = PlanViolation{step, task.action == TaskAction::Install
+                                         ? "the piece cannot be installed in this state"
+                                         : "the advisor plans installations only"};
+        }
+        return std::nullopt;
+      }
+      const TaskRule<W>& rule = rules.rule(r);
+      normalised[k].role = rule.role;
+      int slot = -1;
+      for (int d = 0; d < rule.direction_count; ++d) {
+        if (rule.directions[static_cast<std::size_t>(d)] == task.direction) slot = d;
+      }
+      const unsigned feasible = rules.feasible_directions(at.state, rule);
+      if (slot < 0 || !(feasible & (1u << slot))) {
+        if (why != nullptr) {
+          *why = trussplan::find_violation(rules.structure(), normalised);
+          if (!*why || (*why)->step > step) {
+            *why = PlanViolation{step, "the piece cannot be approached from this direction"};
+          }
+        }
+        return std::nullopt;
+      }
+      const int pose = model.pose_of(r, slot);
+      if (!model.reachable(pose)) {
+        if (why != nullptr) *why = PlanViolation{step, "the facility cannot reach the task's pose"};
+        return std::nullopt;
+      }
+      if (k == 0) at.first = task.piece;
+      at.state |= rule.adds;
+      at.pose = pose;
+    }
+    return at;
+  }
+
+  Position position(const std::vector<PlannedTask>& done) const {
+    std::optional<PlanViolation> why;
+    const std::optional<Position> at = replay(done, &why);
+    if (!at) {
+      throw std::invalid_argument("step " + std::to_string(why->step) + ": " + why->problem);
+    }
+    return *at;
+  }
+
+  std::vector<TaskOption> options(const std::vector<PlannedTask>& done, const Budget& budget) {
+    const Position at = position(done);
+    std::vector<TaskOption> out;
+    if (at.state == rules.complete_state()) return out;
+    const bool first_task = done.empty();
+    struct Successor {
+      int rule;
+      State next;
+      unsigned directions;
+    };
+    std::vector<Successor> successors;
+    rules.for_each_successor(at.state, [&](int rule, const State& next, unsigned dirs) {
+      successors.push_back({rule, next, dirs});
+    });
+    const double inertia = model.inertia(at.state);
+    const std::vector<std::uint64_t> present = model.present(at.state);
+    for (const Successor& s : successors) {
+      const TaskRule<W>& rule = rules.rule(s.rule);
+      const PieceId first = first_task ? rule.piece : at.first;
+      const bool alive = completable.contains(s.next);
+      // A dead end needs no table: building one for every first piece of an empty state would
+      // be wasted on the pieces an assembly cannot start with.
+      Table* table = alive ? &table_for(first, budget) : nullptr;
+      const typename AliveGraph<W>::Id id =
+          table != nullptr ? table->graph.find(s.next) : AliveGraph<W>::kAbsent;
+      const double paid = first_task ? 0.0
+                                     : model.install(model.struts_added(present, s.rule)) +
+                                           model.stability(s.next, first);
+      for (int d = 0; d < rule.direction_count; ++d) {
+        if (!(s.directions & (1u << d))) continue;
+        const int q = model.pose_of(s.rule, d);
+        if (!model.reachable(q)) continue;
+        TaskOption option;
+        option.task = planned_task(rule, d);
+        option.immediate = first_task ? 0.0 : model.motion(at.pose, q, inertia) + paid;
+        if (id != AliveGraph<W>::kAbsent) option.cost_to_go = table->values->value(id, q);
+        option.dead_end = !(option.cost_to_go < kInfinity);
+        out.push_back(option);
+      }
+    }
+    std::sort(out.begin(), out.end(), [](const TaskOption& a, const TaskOption& b) {
+      const auto key = [](const TaskOption& o) {
+        return std::make_tuple(o.dead_end, o.dead_end ? 0.0 : o.total(), o.immediate, o.task.piece,
+                               o.task.direction.index());
+      };
+      return key(a) < key(b);
+    });
+    return out;
+  }
+};
+
+template <int W>
+TaskAdvisor<W>::TaskAdvisor(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                            const CostEvaluator& costs, const CostWeights& weights)
+    : impl_(std::make_unique<Impl>(rules, backward, costs, weights)) {}
+
+template <int W>
+TaskAdvisor<W>::~TaskAdvisor() = default;
+
+template <int W>
+std::optional<PlanViolation> TaskAdvisor<W>::find_violation(
+    const std::vector<PlannedTask>& done) const {
+  std::optional<PlanViolation> why;
+  if (impl_->replay(done, &why)) return std::nullopt;
+  return why;
+}
+
+template <int W>
+bool TaskAdvisor<W>::complete(const std::vector<PlannedTask>& done) const {
+  return impl_->position(done).state == impl_->rules.complete_state();
+}
+
+template <int W>
+bool TaskAdvisor<W>::completable(const std::vector<PlannedTask>& done) const {
+  return impl_->completable.contains(impl_->position(done).state);
+}
+
+template <int W>
+std::vector<TaskOption> TaskAdvisor<W>::options(const std::vector<PlannedTask>& done,
+                                                const Budget& budget) {
+  return impl_->options(done, budget);
+}
+
+template <int W>
+double TaskAdvisor<W>::cost_to_go(const std::vector<PlannedTask>& done, const Budget& budget) {
+  if (complete(done)) return 0.0;
+  const std::vector<TaskOption> ranked = options(done, budget);
+  return ranked.empty() ? kInfinity : ranked.front().total();
+}
+
+template <int W>
+std::vector<PlannedTask> TaskAdvisor<W>::optimal_completion(const std::vector<PlannedTask>& done,
+                                                            const Budget& budget) {
+  std::vector<PlannedTask> sequence = done;
+  while (!complete(sequence)) {
+    const std::vector<TaskOption> ranked = options(sequence, budget);
+    if (ranked.empty() || ranked.front().dead_end) return {};
+    sequence.push_back(ranked.front().task);
+  }
+  return {sequence.begin() + static_cast<std::ptrdiff_t>(done.size()), sequence.end()};
+}
+
+#define TRUSSPLAN_INSTANTIATE(W) template class TaskAdvisor<W>;
+TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_INSTANTIATE)
+#undef TRUSSPLAN_INSTANTIATE
+
+}  // namespace trussplan

@@ -1,0 +1,147 @@
+// The optimal cost-to-go V(S, p) of every alive state S and every pose p of a task that leads
+// into it: what the dynamic programme of planner.cpp solves, and what the advisor looks up.
+//
+// V(S, p) = min over tasks (S -> T, pose q) of motion(p, q, I(S)) + install + stability(T)
+// + V(T, q), and V(goal, .) = 0. The alive graph's ids are a topological order, so one pass from
+// the last id to the first fills the table.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "task_cost_model.hpp"
+#include "trussplan/search/budget.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan::detail {
+
+// Every engine polls the budget every kPollInterval units of work (states valued, nodes
+// expanded, greedy steps): often enough that a stop lands within milliseconds even when each unit
+// pays a few stability analyses (10-30 us each), rarely enough to cost nothing.
+inline constexpr std::uint64_t kPollInterval = 64;
+
+/// Complete while time remains, no interruption was asked for and `bytes` fit the budget.
+inline RunStatus budget_status(const Budget& budget, std::size_t bytes) {
+  const RunStatus status = budget.check_time();
+  if (status != RunStatus::Complete) return status;
+  return budget.memory_exceeded(bytes) ? RunStatus::OutOfMemory : RunStatus::Complete;
+}
+
+template <int W>
+class CostToGoTable {
+ public:
+  using Id = typename AliveGraph<W>::Id;
+
+  /// A task out of a state into an alive one, with what it pays besides the motion to it.
+  struct Candidate {
+    int pose;
+    double rest;  // install + stability of the target + the target's value
+    std::int32_t rule;
+    int slot;
+    Id target;
+  };
+
+  /// `first` is the fixture of the stability analyses (any piece when stability does not count).
+  /// The graph and the model must outlive the table.
+  CostToGoTable(const RuleTables<W>& rules, const AliveGraph<W>& graph, TaskCostModel<W>& model,
+                PieceId first)
+      : rules_(rules), graph_(graph), model_(model), first_(first) {}
+
+  /// Fills the table; stops early (returning why) when `budget` runs out. `held_bytes`: what the
+  /// caller holds besides the graph; the budget covers it, the graph, the entry poses, the values
+  /// and the model's memo tables.
+  RunStatus build(const Budget& budget, std::size_t held_bytes) {
+    const std::size_t n = graph_.size();
+    if (!graph_.feasible()) return RunStatus::Complete;
+    bytes_ = held_bytes + graph_.memory_bytes() + 2 * n * sizeof(std::vector<int>);
+    RunStatus status = budget_status(budget, bytes_ + model_.memo_bytes());
+    if (status != RunStatus::Complete) return status;
+    // Entry poses of each state (poses of the tasks that lead into it), deduplicated.
+    entry_.assign(n, {});
+    for (Id id = 0; id < n; ++id) {
+      for (const auto& e : graph_.out_edges(id)) {
+        const TaskRule<W>& r = rules_.rule(e.rule);
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (e.directions & (1u << d)) entry_[e.target].push_back(model_.pose_of(e.rule, d));
+        }
+      }
+    }
+    for (auto& poses : entry_) {
+      std::sort(poses.begin(), poses.end());
+      poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
+      poses.shrink_to_fit();
+      bytes_ += poses.capacity() * sizeof(int);
+    }
+    value_.assign(n, {});
+    std::vector<Candidate> candidates;
+    for (Id id = static_cast<Id>(n); id-- > 0;) {
+      if (id % kPollInterval == 0 &&
+          (status = budget_status(budget, bytes_ + model_.memo_bytes())) != RunStatus::Complete) {
+        return status;
+      }
+      value_[id].assign(entry_[id].size(), kInfinity);
+      bytes_ += value_[id].capacity() * sizeof(double);
+      if (id == graph_.goal()) {
+        std::fill(value_[id].begin(), value_[id].end(), 0.0);
+        continue;
+      }
+      if (id == graph_.source()) break;
+      gather(id, false, candidates);
+      const double inertia = model_.inertia(graph_.state(id));
+      for (std::size_t k = 0; k < entry_[id].size(); ++k) {
+        double best = kInfinity;
+        for (const Candidate& c : candidates)
+          best = std::min(best, model_.motion(entry_[id][k], c.pose, inertia) + c.rest);
+        value_[id][k] = best;
+        ++values_;
+      }
+    }
+    complete_ = true;
+    return RunStatus::Complete;
+  }
+
+  bool complete() const { return complete_; }
+  /// V(id, pose); +inf when no task at `pose` leads into `id`.
+  double value(Id id, int pose) const {
+    const auto& poses = entry_[id];
+    const auto at = std::lower_bound(poses.begin(), poses.end(), pose);
+    if (at == poses.end() || *at != pose) return kInfinity;
+    return value_[id][static_cast<std::size_t>(at - poses.begin())];
+  }
+  /// The tasks out of `id` at reachable poses into states with a finite value. The first task of
+  /// an assembly (`first_task`) pays nothing.
+  void gather(Id id, bool first_task, std::vector<Candidate>& out) {
+    out.clear();
+    const std::vector<std::uint64_t> present = model_.present(graph_.state(id));
+    for (const auto& e : graph_.out_edges(id)) {
+      const TaskRule<W>& r = rules_.rule(e.rule);
+      const double paid = first_task ? 0.0
+                                     : model_.install(model_.struts_added(present, e.rule)) +
+                                           model_.stability(graph_.state(e.target), first_);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (!(e.directions & (1u << d))) continue;
+        const int q = model_.pose_of(e.rule, d);
+        if (!model_.reachable(q)) continue;
+        const double rest = paid + value(e.target, q);
+        if (rest < kInfinity) out.push_back({q, rest, e.rule, d, e.target});
+      }
+    }
+  }
+  std::uint64_t values_computed() const { return values_; }
+  /// The peak counted against the budget (without the model's memo tables).
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  const RuleTables<W>& rules_;
+  const AliveGraph<W>& graph_;
+  TaskCostModel<W>& model_;
+  PieceId first_;
+  std::vector<std::vector<int>> entry_;
+  std::vector<std::vector<double>> value_;
+  std::uint64_t values_ = 0;
+  std::size_t bytes_ = 0;
+  bool complete_ = false;
+};
+
+}  // namespace trussplan::detail

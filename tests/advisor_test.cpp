@@ -1,0 +1,217 @@
+// The advisor's menus: every feasible task offered, each option's immediate cost recomputed from
+// the plan alone, its cost-to-go against a memoised brute force over every installation order,
+// and the dead-end marks against that brute force's verdict.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "restructure_oracle.hpp"
+#include "trussplan/core/structure.hpp"
+#include "trussplan/search/advisor.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan {
+namespace {
+
+using oracle::BruteForceRestructure;
+
+std::vector<CostWeights> objectives() {
+  std::vector<CostWeights> out;
+  for (CostTerm t : kAllCostTerms)
+    out.push_back(single_term_weights(t));
+  out.push_back(parse_cost_expression("1*rotation+0.5*time+2*translation"));
+  return out;
+}
+
+struct Advised {
+  Advised(const Structure& s, const CostEvaluator& costs, const CostWeights& weights)
+      : rules(s),
+        backward(enumerate_backward(rules, EnumerationOptions{})),
+        advisor(rules, backward, costs, weights) {}
+  RuleTables<1> rules;
+  LayeredStates<1> backward;
+  TaskAdvisor<1> advisor;
+};
+
+/// The feasible (piece, direction) pairs after `done`, by AssemblyReplay, at reachable poses.
+std::set<std::pair<PieceId, int>> feasible_tasks(const Structure& s, const CostEvaluator& costs,
+                                                 const std::vector<PlannedTask>& done) {
+  AssemblyReplay replay(s);
+  for (const PlannedTask& t : done)
+    replay.install(t.piece);
+  std::set<std::pair<PieceId, int>> out;
+  for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+    for (Hour d : replay.check(p).directions) {
+      if (costs.reachable(Pose{s.piece(p).cell, d})) out.emplace(p, d.index());
+    }
+  }
+  return out;
+}
+
+std::vector<PieceId> pieces_of(const std::vector<PlannedTask>& tasks) {
+  std::vector<PieceId> out;
+  for (const PlannedTask& t : tasks)
+    out.push_back(t.piece);
+  return out;
+}
+
+/// Walks the menus from the empty state, checking every option, and follows random choices
+/// (dead ends included) to the end; `walks` times.
+void check_menus(const Structure& s, const CostWeights& weights, int walks) {
+  const CostEvaluator costs(s, default_facility());
+  Advised a(s, costs, weights);
+  BruteForceRestructure brute(s, costs, weights);
+  std::mt19937 random(7);
+  for (int walk = 0; walk < walks; ++walk) {
+    std::vector<PlannedTask> done;
+    while (true) {
+      const std::vector<TaskOption> menu = a.advisor.options(done);
+      std::set<std::pair<PieceId, int>> offered;
+      for (const TaskOption& o : menu)
+        offered.emplace(o.task.piece, o.task.direction.index());
+      ASSERT_EQ(offered, feasible_tasks(s, costs, done)) << "after " << done.size() << " tasks";
+      ASSERT_EQ(offered.size(), menu.size());
+      if (menu.empty()) break;
+      for (std::size_t k = 0; k < menu.size(); ++k) {
+        const TaskOption& o = menu[k];
+        std::vector<PlannedTask> next = done;
+        next.push_back(o.task);
+        const double immediate = weights.combine(task_cost_breakdown(s, costs, next).back());
+        EXPECT_NEAR(o.immediate, immediate, 1e-9 * (1 + immediate));
+        const PieceId fixture = next.front().piece;
+        const double expected = brute.completion(
+            pieces_of(next), fixture, Pose{s.piece(o.task.piece).cell, o.task.direction});
+        EXPECT_EQ(o.dead_end, std::isinf(expected));
+        if (!std::isinf(expected)) {
+          EXPECT_NEAR(o.cost_to_go, expected, 1e-7 * (1 + expected));
+        }
+        if (k > 0) {
+          const TaskOption& before = menu[k - 1];
+          EXPECT_TRUE(before.dead_end <= o.dead_end);
+          if (!o.dead_end) {
+            EXPECT_LE(before.total(), o.total() + 1e-12);
+          }
+        }
+      }
+      if (a.advisor.completable(done)) {
+        EXPECT_NEAR(a.advisor.cost_to_go(done), menu.front().total(), 1e-12);
+      } else {
+        EXPECT_TRUE(std::isinf(a.advisor.cost_to_go(done)));
+      }
+      done.push_back(
+          menu[std::uniform_int_distribution<std::size_t>(0, menu.size() - 1)(random)].task);
+    }
+    EXPECT_EQ(a.advisor.complete(done), a.advisor.completable(done));
+  }
+}
+
+TEST(Advisor, MenusEqualBruteForceOnSmallStructures) {
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3)}) {
+    for (const CostWeights& w : objectives()) {
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      check_menus(s, w, 6);
+    }
+  }
+}
+
+TEST(Advisor, FollowingTheOptimumGivesTheOptimalPlan) {
+  for (const Structure& s : {generate::hexagon(1), generate::triangle(3)}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w : objectives()) {
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      Advised a(s, costs, w);
+      const std::vector<PlannedTask> plan = a.advisor.optimal_completion({});
+      ASSERT_FALSE(plan.empty());
+      EXPECT_FALSE(find_violation(s, plan).has_value());
+      double total = 0.0;
+      for (const CostVector& v : task_cost_breakdown(s, costs, plan))
+        total += w.combine(v);
+      const double expected = a.advisor.cost_to_go({});
+      EXPECT_NEAR(total, expected, 1e-7 * (1 + expected));
+      PlanOptions options;
+      options.method = PlanMethod::DynamicProgramming;
+      options.weights = w;
+      const PlanResult dp = plan_assembly(a.rules, a.backward, costs, options);
+      EXPECT_NEAR(dp.objective, expected, 1e-7 * (1 + expected));
+      // Part-way: the completion of any prefix of the optimum is optimal from there.
+      const std::vector<PlannedTask> prefix(plan.begin(), plan.begin() + 3);
+      const std::vector<PlannedTask> rest = a.advisor.optimal_completion(prefix);
+      EXPECT_EQ(rest.size(), plan.size() - 3);
+    }
+  }
+}
+
+TEST(Advisor, ReferenceOneRingRotation) {
+  // Scenario section 6: the 1-ring hexagon's minimum rotation is 240 degrees.
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  Advised a(s, costs, single_term_weights(CostTerm::Rotation));
+  EXPECT_NEAR(a.advisor.cost_to_go({}), 240.0, 1e-9);
+}
+
+TEST(Advisor, ALoneTetrahedronIsMarkedADeadEnd) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  Advised a(s, costs, single_term_weights(CostTerm::Rotation));
+  int tetrahedra = 0;
+  for (const TaskOption& o : a.advisor.options({})) {
+    if (o.task.role != TaskRole::Tetrahedron) continue;
+    ++tetrahedra;
+    EXPECT_TRUE(o.dead_end);
+    EXPECT_TRUE(std::isinf(o.cost_to_go));
+    EXPECT_FALSE(a.advisor.completable({o.task}));
+    EXPECT_TRUE(a.advisor.optimal_completion({o.task}).empty());
+  }
+  EXPECT_GT(tetrahedra, 0);
+}
+
+TEST(Advisor, RejectsSequencesTheRulesForbid) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  Advised a(s, costs, single_term_weights(CostTerm::Rotation));
+  const std::vector<PlannedTask> plan = a.advisor.optimal_completion({});
+  // The same piece twice.
+  std::vector<PlannedTask> twice = {plan[0], plan[1], plan[1]};
+  const auto v = a.advisor.find_violation(twice);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->step, 3);
+  EXPECT_THROW(a.advisor.options(twice), std::invalid_argument);
+  // A direction the rules do not allow: a pentahedron's approach is fixed.
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    if (plan[k].role == TaskRole::Tetrahedron) continue;
+    std::vector<PlannedTask> turned(plan.begin(),
+                                    plan.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+    turned.back().direction = Hour::from_index((plan[k].direction.index() + 1) % 6);
+    const auto w = a.advisor.find_violation(turned);
+    ASSERT_TRUE(w.has_value());
+    EXPECT_EQ(w->step, static_cast<int>(k) + 1);
+    break;
+  }
+  EXPECT_FALSE(a.advisor.find_violation(plan).has_value());
+  EXPECT_TRUE(a.advisor.complete(plan));
+  EXPECT_TRUE(a.advisor.options(plan).empty());
+  EXPECT_EQ(a.advisor.cost_to_go(plan), 0.0);
+}
+
+TEST(Advisor, ABudgetStopsTheTableWithItsStatus) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Stability);
+  Advised a(s, costs, w);
+  std::atomic<bool> stop{true};
+  Budget budget;
+  budget.interrupt = &stop;
+  try {
+    a.advisor.options({}, budget);
+    FAIL() << "no stop";
+  } catch (const AdvisorStopped& e) {
+    EXPECT_EQ(e.status(), RunStatus::Interrupted);
+  }
+}
+
+}  // namespace
+}  // namespace trussplan
