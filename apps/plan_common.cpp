@@ -56,6 +56,7 @@ ExitCode exit_code_of(const PlanResult& r) {
   switch (r.status) {
     case PlanStatus::Optimal:
     case PlanStatus::Feasible:
+    case PlanStatus::Partial:
       return ExitCode::kSuccess;
     case PlanStatus::Infeasible:
       return ExitCode::kInfeasible;

@@ -62,7 +62,13 @@ class PlanChecker {
     // The rules first, over the whole plan: costs can only be recomputed for the tasks before the
     // first that breaks one (task_cost_breakdown installs every task it is given).
     const PlanScenario& scenario = plan_.scenario;
-    const std::optional<PlanViolation> rule_broken = find_violation(s_, tasks, scenario);
+    std::optional<PlanViolation> rule_broken = find_violation(s_, tasks, scenario);
+    // A partial assembly (saved part-way) need not reach the complete truss; every task it has
+    // is checked all the same.
+    if (rule_broken && plan_.status == "partial" && scenario.kind == PlanKind::Assembly &&
+        rule_broken->step == static_cast<int>(tasks.size()) + 1) {
+      rule_broken.reset();
+    }
     if (rule_broken && rule_broken->step == 0) {
       return with(std::move(verdict), {0, "", "start", rule_broken->problem});
     }

@@ -39,11 +39,11 @@ constexpr PlanKind kAllKinds[] = {PlanKind::Assembly, PlanKind::Disassembly, Pla
                                   PlanKind::Resume};
 constexpr TaskRole kAllRoles[] = {TaskRole::Tetrahedron, TaskRole::PeripheralPentahedron,
                                   TaskRole::FirstHalf, TaskRole::SecondHalf};
-constexpr PlanStatus kAllStatuses[] = {PlanStatus::Optimal, PlanStatus::Infeasible,
-                                       PlanStatus::Feasible, PlanStatus::DeadEnd,
-                                       PlanStatus::Incomplete};
-constexpr PlanMethod kAllMethods[] = {PlanMethod::DynamicProgramming, PlanMethod::AStar,
-                                      PlanMethod::Greedy};
+constexpr PlanStatus kAllStatuses[] = {PlanStatus::Optimal,    PlanStatus::Infeasible,
+                                       PlanStatus::Feasible,   PlanStatus::DeadEnd,
+                                       PlanStatus::Incomplete, PlanStatus::Partial};
+// The engines' names, and the interactive planner's (a person chose the tasks).
+constexpr std::string_view kAllMethods[] = {"dp", "astar", "greedy", "interactive"};
 
 /// "\"a\", \"b\" or \"c\"": the accepted spellings of a word field.
 template <typename Range, typename Name>
@@ -92,7 +92,7 @@ class PlanReader : public detail::JsonReader {
     plan.facility = read_facility(require(document, "facility", ""));
     plan.weights = read_cost(require(document, "cost", ""));
     plan.method = read_word(require(document, "method", ""), "method", kAllMethods,
-                            [](PlanMethod m) { return to_string(m); });
+                            [](std::string_view m) { return std::string(m); });
     plan.status = read_word(require(document, "status", ""), "status", kAllStatuses,
                             [](PlanStatus s) { return to_string(s); });
     plan.objective = read_number_or_infinity(require(document, "objective", ""), "objective");

@@ -28,6 +28,8 @@ const char* to_string(PlanStatus status) {
       return "dead end";
     case PlanStatus::Incomplete:
       return "incomplete";
+    case PlanStatus::Partial:
+      return "partial";
   }
   return "?";
 }

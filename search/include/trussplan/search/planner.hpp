@@ -8,7 +8,9 @@
 // Every engine returns a PlanResult with a status: Optimal (proven), Infeasible (proven: no
 // complete assembly exists), Feasible (a complete plan with no optimality claim: greedy),
 // DeadEnd (greedy walked into a state from which the truss cannot be completed) or Incomplete
-// (a budget stopped the search: the best bounds are reported).
+// (a budget stopped the search: the best bounds are reported). Partial is an assembly saved
+// part-way by the interactive planner: its tasks are valid, but it need not reach the complete
+// truss.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +24,7 @@
 
 namespace trussplan {
 
-enum class PlanStatus : std::uint8_t { Optimal, Infeasible, Feasible, DeadEnd, Incomplete };
+enum class PlanStatus : std::uint8_t { Optimal, Infeasible, Feasible, DeadEnd, Incomplete, Partial };
 const char* to_string(PlanStatus status);
 
 /// A task installs a piece, or takes one off: the reverse of installing it in the state the

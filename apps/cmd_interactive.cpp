@@ -1,0 +1,340 @@
+// `trussplan interactive`: the paper's interactive planner. After every task it shows the state
+// on the grid and a numbered menu of the feasible next tasks, ranked by the cost criterion, each
+// with its immediate cost, its exact optimal cost-to-go and a dead-end mark (TaskAdvisor). Reads
+// commands line by line from standard input, so it works as well with a pipe as with a person.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "plan_common.hpp"
+#include "run_control.hpp"
+#include "structure_source.hpp"
+#include "subcommands.hpp"
+#include "trussplan/io/atomic_write.hpp"
+#include "trussplan/io/errors.hpp"
+#include "trussplan/io/grid_drawing.hpp"
+#include "trussplan/io/plan_file.hpp"
+#include "trussplan/search/advisor.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+struct InteractiveOptions {
+  StructureSource source;
+  RunControl control;
+  CostOptions cost;
+  std::size_t menu_size = 12;
+};
+
+constexpr std::string_view kCommandHelp =
+    "Enter: the system's choice (1) | N: option N | u [N]: undo 1 or N tasks | o: follow the "
+    "optimum to the end | a: the whole menu | s FILE: save the plan so far | q: quit";
+
+/// A cost under the session's weights, with the term's unit when one term is optimised.
+class CostFormat {
+ public:
+  explicit CostFormat(const CostWeights& weights) {
+    int used = 0;
+    for (CostTerm t : kAllCostTerms) {
+      if (weights.uses(t)) {
+        ++used;
+        if (weights.weights[index_of(t)] == 1.0) unit_ = unit_of(t);
+      }
+    }
+    if (used != 1) unit_.clear();
+  }
+  std::string operator()(double value) const {
+    if (!(value < std::numeric_limits<double>::infinity())) return "-";
+    const std::string number = fmt::format("{:.6g}", value);
+    return unit_.empty() ? number : number + " " + unit_;
+  }
+
+ private:
+  std::string unit_;
+};
+
+template <int W>
+class Session {
+ public:
+  Session(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+          TaskAdvisor<W>& advisor, const Budget& budget, std::size_t menu_size)
+      : s_(s),
+        costs_(costs),
+        weights_(weights),
+        advisor_(advisor),
+        budget_(budget),
+        menu_size_(menu_size),
+        format_(weights) {}
+
+  /// Runs until `q` or the end of input; the exit code.
+  ExitCode run() {
+    optimum_ = advisor_.cost_to_go({}, budget_);
+    std::cout << fmt::format("{}: {} tasks; cost {}; the optimum is {}\n", s_.name(),
+                             s_.pieces().size(), weights_.expression, format_(optimum_))
+              << kCommandHelp << "\n";
+    show(false);
+    std::string line;
+    while (prompt(), std::getline(std::cin, line)) {
+      if (budget_.interrupt != nullptr && budget_.interrupt->load()) {
+        return ExitCode::kInterrupted;
+      }
+      if (!execute(line)) break;
+    }
+    std::cout << "\n";
+    return ExitCode::kSuccess;
+  }
+
+ private:
+  void prompt() const { std::cout << "> " << std::flush; }
+
+  /// One command; false to end the session.
+  bool execute(const std::string& line) {
+    std::istringstream words(line);
+    std::string command;
+    words >> command;
+    if (command.empty()) return choose(1);
+    if (command == "q" || command == "quit") return false;
+    if (command == "a") {
+      show(true);
+      return true;
+    }
+    if (command == "h" || command == "?" || command == "help") {
+      std::cout << kCommandHelp << "\n";
+      return true;
+    }
+    if (command == "u") {
+      std::size_t n = 1;
+      std::string count;
+      if (words >> count && !parse_count(count, n)) {
+        std::cout << "u: \"" << count << "\" is not a number of tasks\n";
+        return true;
+      }
+      if (done_.empty()) {
+        std::cout << "nothing to undo\n";
+        return true;
+      }
+      n = std::min(n, done_.size());
+      done_.resize(done_.size() - n);
+      std::cout << fmt::format("undid {} task{}\n", n, n == 1 ? "" : "s");
+      show(false);
+      return true;
+    }
+    if (command == "o") return follow_optimum();
+    if (command == "s") {
+      std::string file;
+      std::getline(words >> std::ws, file);
+      save(file);
+      return true;
+    }
+    std::size_t n = 0;
+    if (parse_count(command, n)) return choose(n);
+    std::cout << "unknown command \"" << command << "\"; " << kCommandHelp << "\n";
+    return true;
+  }
+
+  static bool parse_count(const std::string& text, std::size_t& n) {
+    if (text.empty() || text.size() > 6 ||
+        text.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    n = std::stoul(text);
+    return true;
+  }
+
+  bool choose(std::size_t n) {
+    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    if (menu.empty()) {
+      std::cout << (advisor_.complete(done_) ? "the truss is complete: s FILE saves the plan, q "
+                                               "quits\n"
+                                             : "no task can be done here: u undoes\n");
+      return true;
+    }
+    if (n < 1 || n > menu.size()) {
+      std::cout << fmt::format("no option {}: choose 1 to {}\n", n, menu.size());
+      return true;
+    }
+    const TaskOption& picked = menu[n - 1];
+    done_.push_back(picked.task);
+    std::cout << fmt::format(
+        "step {}: {}{}\n", done_.size(), describe(picked.task),
+        picked.dead_end ? " (a dead end: the truss can no longer be completed)" : "");
+    show(false);
+    return true;
+  }
+
+  bool follow_optimum() {
+    if (!advisor_.completable(done_)) {
+      std::cout << "a dead end: no completion exists; u undoes\n";
+      return true;
+    }
+    const std::vector<PlannedTask> rest = advisor_.optimal_completion(done_, budget_);
+    for (const PlannedTask& t : rest) {
+      done_.push_back(t);
+      std::cout << fmt::format("step {}: {}\n", done_.size(), describe(t));
+    }
+    show(false);
+    return true;
+  }
+
+  void save(const std::string& file) {
+    if (file.empty()) {
+      std::cout << "s: name the file, e.g. s plan.json\n";
+      return;
+    }
+    PlanResult result;
+    result.method = "interactive";
+    result.tasks = done_;
+    result.status = advisor_.complete(done_) ? PlanStatus::Feasible : PlanStatus::Partial;
+    result.objective = spent();
+    result.lower_bound = result.upper_bound = result.objective;
+    try {
+      io::write_file_atomically(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
+      std::cout << fmt::format("saved {} task{} ({}) to {}\n", done_.size(),
+                               done_.size() == 1 ? "" : "s", to_string(result.status), file);
+    } catch (const std::exception& e) {
+      std::cout << "error: " << io::single_line(e.what()) << "\n";
+    }
+  }
+
+  /// What the tasks done so far cost.
+  double spent() const {
+    double total = 0.0;
+    for (const CostVector& v : task_cost_breakdown(s_, costs_, done_))
+      total += weights_.combine(v);
+    return total;
+  }
+
+  std::string describe(const PlannedTask& t) const {
+    return fmt::format("{} {} from {}", piece_label(s_.piece(t.piece)), to_string(t.role),
+                       to_string(t.direction));
+  }
+
+  /// The state on the grid, then the menu (the first `menu_size_` options unless `all`).
+  void show(bool all) {
+    AssemblyReplay replay(s_);
+    for (const PlannedTask& t : done_)
+      replay.install(t.piece);
+    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    // Each unit shows the number of its best option on the menu.
+    std::vector<std::size_t> best_option(s_.units().size(), 0);
+    for (std::size_t k = menu.size(); k-- > 0;) {
+      best_option[static_cast<std::size_t>(s_.piece(menu[k].task.piece).unit)] = k + 1;
+    }
+    io::GridDrawingOptions drawing;
+    drawing.unit_text = [&](UnitId id, const Unit& u) {
+      std::string text = io::unit_symbol(u);
+      int halves = 0;
+      std::string half;
+      for (std::size_t p = 0; p < s_.pieces().size(); ++p) {
+        const Piece& piece = s_.pieces()[p];
+        if (piece.unit == id && replay.installed(static_cast<PieceId>(p))) {
+          ++halves;
+          half = "P" + to_string(piece.apex);
+        }
+      }
+      if (halves > 0) {
+        text = "[" + (u.kind == UnitKind::Octahedron && halves == 1 ? half : text) + "]";
+      }
+      const std::size_t option = best_option[static_cast<std::size_t>(id)];
+      if (option > 0 && (all || option <= menu_size_)) text += "#" + std::to_string(option);
+      return text;
+    };
+    const double spent_so_far = spent();
+    std::cout << "\n"
+              << fmt::format("after {} of {} tasks: spent {}, optimal cost to go {}{}\n",
+                             done_.size(), s_.pieces().size(), format_(spent_so_far),
+                             format_(advisor_.cost_to_go(done_, budget_)),
+                             advisor_.completable(done_) ? "" : " (a dead end)")
+              << io::draw_grid(s_, drawing)
+              << "[X] installed, [Pm] half octahedron, #N: the unit's best option on the menu\n";
+    if (menu.empty()) {
+      if (advisor_.complete(done_)) {
+        const double excess = spent_so_far - optimum_;
+        std::cout << fmt::format("complete: {} in all; the optimum is {}", format_(spent_so_far),
+                                 format_(optimum_));
+        if (optimum_ > 0) {
+          std::cout << fmt::format(" ({:+.1f}%)", 100.0 * excess / optimum_);
+        }
+        std::cout << "\n";
+      } else {
+        std::cout << "no task can be done here: u undoes\n";
+      }
+      return;
+    }
+    std::cout << fmt::format("{:>4}  {:<42} {:>12} {:>12} {:>12}\n", "#", "next task", "now",
+                             "to go", "total");
+    const std::size_t shown = all ? menu.size() : std::min(menu.size(), menu_size_);
+    for (std::size_t k = 0; k < shown; ++k) {
+      const TaskOption& o = menu[k];
+      std::cout << fmt::format("{:>4}  {:<42} {:>12} {:>12} {:>12}{}\n", k + 1, describe(o.task),
+                               format_(o.immediate), format_(o.cost_to_go), format_(o.total()),
+                               o.dead_end ? "  dead end" : "");
+    }
+    if (shown < menu.size()) {
+      std::size_t dead = 0;
+      for (std::size_t k = shown; k < menu.size(); ++k)
+        dead += menu[k].dead_end ? 1 : 0;
+      std::cout << fmt::format("      ... {} more ({} of them dead ends): a lists them all\n",
+                               menu.size() - shown, dead);
+    }
+  }
+
+  const Structure& s_;
+  const CostEvaluator& costs_;
+  const CostWeights& weights_;
+  TaskAdvisor<W>& advisor_;
+  const Budget& budget_;
+  std::size_t menu_size_;
+  CostFormat format_;
+  std::vector<PlannedTask> done_;
+  double optimum_ = 0.0;
+};
+
+ExitCode run_interactive(const InteractiveOptions& options) {
+  const Structure s = options.source.load();
+  const CostWeights weights = options.cost.weights();
+  const CostEvaluator costs(s, options.cost.facility());
+  const Budget budget = options.control.budget();
+  const std::unique_ptr<ProgressObserver> progress = options.control.progress();
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
+    constexpr int W = decltype(words)::value;
+    const RuleTables<W> rules(s);
+    const LayeredStates<W> backward =
+        enumerate_backward(rules, options.control.enumeration_options(budget, progress.get()));
+    if (backward.summary.status != RunStatus::Complete) {
+      std::cout << "stopped while finding the states that can still be completed: "
+                << to_string(backward.summary.status) << "\n";
+      return RunControl::exit_code(backward.summary.status);
+    }
+    TaskAdvisor<W> advisor(rules, backward, costs, weights);
+    Session<W> session(s, costs, weights, advisor, budget, options.menu_size);
+    try {
+      return session.run();
+    } catch (const AdvisorStopped& e) {
+      std::cout << e.what() << "\n";
+      return RunControl::exit_code(e.status());
+    }
+  });
+}
+
+}  // namespace
+
+Subcommand add_interactive_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "interactive",
+      "Plan step by step: a menu of the feasible next tasks with their exact cost-to-go");
+  auto options = std::make_shared<InteractiveOptions>();
+  options->source.add_options(*command);
+  options->control.add_options(*command);
+  options->cost.add_options(*command);
+  command->add_option("--menu", options->menu_size, "Options listed after each task (a: all)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  return {command, [options] { return run_interactive(*options); }};
+}
+
+}  // namespace trussplan::apps
