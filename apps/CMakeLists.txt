@@ -2,7 +2,7 @@
 add_executable(trussplan main.cpp structure_source.cpp run_control.cpp piece_spec.cpp cmd_info.cpp
                          cmd_generate.cpp cmd_enumerate.cpp cmd_plan.cpp cmd_check.cpp
                          plan_common.cpp cmd_disassemble.cpp cmd_repair.cpp cmd_resume.cpp
-                         cmd_score.cpp cmd_compare.cpp)
+                         cmd_score.cpp cmd_compare.cpp cmd_draw.cpp)
 target_link_libraries(trussplan PRIVATE trussplan::io trussplan::search CLI11::CLI11 fmt::fmt)
 target_compile_definitions(trussplan PRIVATE TRUSSPLAN_VERSION="${PROJECT_VERSION}")
 # build/trussplan, where README.md and the scripts run it.

@@ -10,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "cairo_output.hpp"
+
 namespace trussplan::io {
 namespace {
 
@@ -36,19 +38,15 @@ constexpr Rgb kSeries[] = {rgb(31, 119, 180),  rgb(255, 127, 14), rgb(44, 160, 4
                            rgb(148, 103, 189), rgb(140, 86, 75),  rgb(227, 119, 194),
                            rgb(127, 127, 127), rgb(188, 189, 34), rgb(23, 190, 207)};
 
-cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 /// A cairo surface of the chart's size for `format`, its context, and the bytes once finished.
 class Canvas {
  public:
   explicit Canvas(ChartFormat format) : format_(format) {
-    surface_ = format == ChartFormat::Svg
-                   ? cairo_svg_surface_create_for_stream(append_bytes, &bytes_, kWidth, kHeight)
-                   : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(kWidth),
-                                                static_cast<int>(kHeight));
+    surface_ =
+        format == ChartFormat::Svg
+            ? cairo_svg_surface_create_for_stream(detail::append_bytes, &bytes_, kWidth, kHeight)
+            : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(kWidth),
+                                         static_cast<int>(kHeight));
     cr_ = cairo_create(surface_);
     cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     set(rgb(255, 255, 255));
@@ -90,22 +88,11 @@ class Canvas {
   }
 
   std::string finish() {
-    if (format_ == ChartFormat::Png) {
-      cairo_surface_flush(surface_);
-      if (cairo_surface_write_to_png_stream(surface_, append_bytes, &bytes_) !=
-          CAIRO_STATUS_SUCCESS) {
-        throw std::runtime_error("cairo could not encode the PNG");
-      }
-    }
-    cairo_destroy(cr_);
+    cairo_t* cr = cr_;
+    cairo_surface_t* surface = surface_;
     cr_ = nullptr;
-    cairo_surface_finish(surface_);
-    const cairo_status_t status = cairo_surface_status(surface_);
-    cairo_surface_destroy(surface_);
     surface_ = nullptr;
-    if (status != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(status));
-    }
+    detail::finish_surface(cr, surface, format_ == ChartFormat::Png, bytes_);
     return std::move(bytes_);
   }
 
