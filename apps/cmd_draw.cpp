@@ -181,9 +181,10 @@ ExitCode run_draw(const DrawOptions& options) {
       io::StateDrawing drawing;
       drawing.installed = installed;
       if (!described.empty()) {
-        drawing.title =
-            fmt::format("{}: {}, {} of {} tasks done", s.name().empty() ? "truss" : s.name(),
-                        described, installed.size(), s.task_count());
+        drawing.title = (s.name().empty() ? "truss" : s.name()) + ": " + described;
+        if (!plan) {
+          drawing.title += fmt::format(", {} of {} tasks done", installed.size(), s.task_count());
+        }
       }
       const std::vector<io::TaskOption> feasible = io::feasible_tasks(s, installed);
       if (!options.choose.empty()) drawing.chosen = chosen_task(s, options.choose, feasible);

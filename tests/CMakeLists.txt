@@ -30,3 +30,9 @@ trussplan_add_test(score_cli_test score_cli_test.cpp LIBS nlohmann_json::nlohman
                    PkgConfig::EXPAT)
 target_compile_definitions(score_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(score_cli_test trussplan)
+# The drawings (grid, state, plan as SVG/PNG; the state graph as DOT); expat parses the SVG.
+trussplan_add_test(drawing_test drawing_test.cpp LIBS trussplan::io PkgConfig::EXPAT)
+# `trussplan draw` end to end.
+trussplan_add_test(draw_cli_test draw_cli_test.cpp)
+target_compile_definitions(draw_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
+add_dependencies(draw_cli_test trussplan)

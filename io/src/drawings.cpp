@@ -639,7 +639,7 @@ void draw_clearance(Scene& scene, const Structure& s, const PlannedTask& task) {
   const Point u = toward(task.direction);
   scene.arrow("arrow approach", at + (1.7 * kSide) * u, at + (0.3 * kSide) * u, kChosen, 3.0);
   scene.text("chosen-label", piece_label(piece) + " from " + to_string(task.direction) + " o'clock",
-             at + (1.95 * kSide) * u, 11.0, kChosen, true);
+             at + (2.15 * kSide) * u, 11.0, kChosen, true);
 }
 
 }  // namespace
@@ -778,6 +778,7 @@ std::string render_plan(const Structure& s, const std::vector<PlannedTask>& task
   draw_units(scene, s, &shown);
   // Tasks on one piece (a removal and its reinstallation) share a place: later ones move down.
   std::map<PieceId, int> on_piece;
+  std::map<std::pair<UnitId, int>, int> on_side;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const PlannedTask& t = tasks[k];
     const Piece& p = s.piece(t.piece);
@@ -785,11 +786,18 @@ std::string render_plan(const Structure& s, const std::vector<PlannedTask>& task
     const Rgb colour = removal ? kRemoval : kInstall;
     const int repeat = on_piece[t.piece]++;
     const Point at = piece_anchor(scene.frame(), p) + Point{0.0, 12.0 + 13.0 * repeat};
+    // The arrow ends at the unit's edge on the approach side (a lone half-hexagon's edge there
+    // is its diameter, through the cell); two tasks from one side of a cell sit side by side.
     const Point u = toward(t.direction);
-    const double reach = p.is_tetrahedron() ? 0.40 * kSide : 0.48 * kSide;
-    const Point edge = piece_anchor(scene.frame(), p) + reach * u;
-    scene.arrow(removal ? "arrow task removal" : "arrow task", edge + (0.22 * kSide) * u,
-                edge + (-0.14 * kSide) * u, colour, 1.6, removal);
+    const Unit& unit = s.unit(p.unit);
+    const double reach = unit.is_tetrahedron()                ? 0.27 * kSide
+                         : unit.kind == UnitKind::Pentahedron ? 0.02 * kSide
+                                                              : 0.78 * kSide;
+    const int beside = on_side[{p.unit, t.direction.index()}]++;
+    const Point shift = (9.0 * beside) * Point{-u.y, u.x};
+    const Point edge = cell_point(scene.frame(), p.cell) + reach * u + shift;
+    scene.arrow(removal ? "arrow task removal" : "arrow task", edge + (0.36 * kSide) * u, edge,
+                colour, 1.6, removal);
     scene.text(removal ? "step removal" : "step", std::to_string(k + 1), at, 12.0, colour, true);
   }
   draw_legend(scene,
@@ -936,12 +944,16 @@ std::string graph_dot(const RuleTables<W>& rules, const Bits<W>& centre, int dep
       const bool octahedron = s.units()[u].kind == UnitKind::Octahedron;
       tasks += octahedron && states[u] == kWhole ? 2 : 1;
     }
-    std::string heading = std::to_string(tasks) + " tasks done";
+    std::string heading = std::to_string(tasks) + (tasks == 1 ? " task done" : " tasks done");
     if (dead) heading += ", dead end";
     out += "  n" + std::to_string(k) + " [class=\"" + cls + "\", label=\"" + heading + "\\l" +
            grid_label(s, states) + "\"";
-    if (v.distance == 0) out += ", fillcolor=\"#d8e8ff\", penwidth=2";
-    if (dead) out += ", fillcolor=\"#f8d0d0\", color=\"#d62728\"";
+    if (dead) {
+      out += ", fillcolor=\"#f8d0d0\", color=\"#d62728\"";
+    } else if (v.distance == 0) {
+      out += ", fillcolor=\"#d8e8ff\"";
+    }
+    if (v.distance == 0) out += ", penwidth=2";
     out += "];\n";
   }
   for (const Edge& e : edges) {
