@@ -1,13 +1,14 @@
 include(GoogleTest)
 
-# trussplan_add_test(NAME SOURCES... [LIBS libs...]): one GoogleTest executable, registered with ctest.
+# trussplan_add_test(NAME SOURCES... [LIBS libs...] [PREFIX text]): one GoogleTest executable,
+# registered with ctest (each test's name preceded by PREFIX, if given).
 function(trussplan_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TRUSSPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                              TRUSSPLAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
 trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
@@ -31,8 +32,8 @@ trussplan_add_test(score_cli_test score_cli_test.cpp LIBS nlohmann_json::nlohman
 target_compile_definitions(score_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(score_cli_test trussplan)
 # The drawings (grid, state, plan as SVG/PNG; the state graph as DOT); expat parses the SVG.
-trussplan_add_test(drawing_test drawing_test.cpp LIBS trussplan::io PkgConfig::EXPAT)
+trussplan_add_test(drawing_test drawing_test.cpp LIBS trussplan::io PkgConfig::EXPAT PREFIX drawing.)
 # `trussplan draw` end to end.
-trussplan_add_test(draw_cli_test draw_cli_test.cpp)
+trussplan_add_test(draw_cli_test draw_cli_test.cpp PREFIX draw_cli.)
 target_compile_definitions(draw_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(draw_cli_test trussplan)
