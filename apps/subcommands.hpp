@@ -52,5 +52,6 @@ Subcommand add_resume_command(CLI::App& app);
 Subcommand add_score_command(CLI::App& app);
 Subcommand add_compare_command(CLI::App& app);
 Subcommand add_interactive_command(CLI::App& app);
+Subcommand add_draw_command(CLI::App& app);
 
 }  // namespace trussplan::apps
