@@ -28,41 +28,15 @@ using trussplan::test::kBadInputDir;
 using trussplan::test::kDataDir;
 using trussplan::test::read_text;
 
-std::string quoted(const std::string& word) {
-  std::string out = "'";
-  for (char c : word) {
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  }
-  return out + "'";
-}
+using trussplan::test::quoted;
 
 class CliTest : public trussplan::test::ScratchDirectoryTest {
  protected:
-  struct Result {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-  };
+  using Result = trussplan::test::CommandResult;
 
   /// Runs trussplan with `args` (already shell-quoted where needed).
   Result run(const std::string& args) const {
-    const fs::path err_file = scratch_ / "stderr";
-    const std::string command =
-        quoted(TRUSSPLAN_EXE) + " " + args + " 2>" + quoted(err_file.string());
-    Result result;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) {
-      ADD_FAILURE() << "cannot run " << command;
-      return result;
-    }
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
-      result.out.append(buffer, n);
-    }
-    const int status = ::pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    result.err = read_text(err_file);
-    return result;
+    return trussplan::test::run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
   }
 
   /// The run failed with `exit_code` and said so in exactly one line "trussplan: error: ...".
@@ -794,6 +768,93 @@ TEST_F(CliTest, RepairSurveyStopsAtTheTimeLimitWithWhatItHas) {
   EXPECT_EQ(r.exit_code, 21) << r.err;
   EXPECT_NE(r.out.find("stopped after"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("out of time"), std::string::npos) << r.out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// trussplan interactive, driven through a pipe as a person would type.
+
+class InteractiveCliTest : public CliTest {
+ protected:
+  Result session(const std::string& input, const std::string& args = "--hexagon 1") const {
+    return trussplan::test::run_command(
+        "printf '%s' " + quoted(input) + " | " + quoted(TRUSSPLAN_EXE) + " interactive " + args,
+        scratch_ / "stderr");
+  }
+  std::string path(const std::string& name) const { return (scratch_ / name).string(); }
+};
+
+TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFile) {
+  const Result r = session("o\ns " + path("plan.json") + "\nq\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the optimum is 240 deg"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("complete: 240 deg in all"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saved 7 tasks (feasible)"), std::string::npos) << r.out;
+  const Result check = run("check " + quoted(path("plan.json")));
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NE(check.out.find("rotation 240 deg"), std::string::npos) << check.out;
+}
+
+TEST_F(InteractiveCliTest, EnterTakesTheSystemsChoiceAndTheMenuShowsTheCostToGo) {
+  // Seven Enters: the system's choice each time, which follows the optimum.
+  const Result r = session("\n\n\n\n\n\n\ns " + path("plan.json") + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("after 0 of 7 tasks: spent 0 deg, optimal cost to go 240 deg"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("complete: 240 deg in all; the optimum is 240 deg (+0.0%)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(run("check " + quoted(path("plan.json"))).exit_code, 0);
+}
+
+TEST_F(InteractiveCliTest, ADeadEndIsMarkedAndUndone) {
+  // The empty state's menu: the three pentahedra, then the lone tetrahedra, all dead ends.
+  const Result r =
+      session("4\ns " + path("dead.json") + "\nu\n1\ns " + path("partial.json") + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("   4  Tv(-1,-1) tetrahedron from 12"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dead end"), std::string::npos);
+  EXPECT_NE(r.out.find("step 1: Tv(-1,-1) tetrahedron from 12 (a dead end"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("optimal cost to go - (a dead end)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("undid 1 task"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saved 1 task (partial)"), std::string::npos) << r.out;
+  // Both partial plans replay; the one that can still be completed resumes to the optimum.
+  for (const char* name : {"dead.json", "partial.json"}) {
+    const Result check = run("check " + quoted(path(name)));
+    EXPECT_EQ(check.exit_code, 0) << name << ": " << check.err;
+  }
+  const Result resumed = run("resume --plan " + quoted(path("partial.json")));
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("objective (rotation): 240"), std::string::npos) << resumed.out;
+  const Result stuck = run("resume --plan " + quoted(path("dead.json")));
+  EXPECT_EQ(stuck.exit_code, 10) << stuck.out;
+}
+
+TEST_F(InteractiveCliTest, BadCommandsAreAnsweredAndTheSessionGoesOn) {
+  const Result r = session("xyz\n99\nu\nu lots\ns\ns /nonexistent/dir/plan.json\no\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("unknown command \"xyz\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no option 99: choose 1 to 27"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nothing to undo"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("u: \"lots\" is not a number of tasks"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("s: name the file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("error: /nonexistent/dir/plan.json: cannot write"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("complete: 240 deg in all"), std::string::npos) << r.out;
+}
+
+TEST_F(InteractiveCliTest, AWeightedCostRanksByItsOwnOptimum) {
+  const Result plan = run("plan --hexagon 1 --cost \"rotation+10*translation\" --json");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const double optimum = nlohmann::json::parse(plan.out)["objective"].get<double>();
+  const Result r = session("o\n", "--hexagon 1 --cost \"rotation+10*translation\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "the optimum is %.6g\n", optimum);
+  EXPECT_NE(r.out.find(expected), std::string::npos) << expected << r.out;
+  std::snprintf(expected, sizeof expected, "complete: %.6g in all", optimum);
+  EXPECT_NE(r.out.find(expected), std::string::npos) << expected << r.out;
 }
 
 }  // namespace

@@ -220,9 +220,10 @@ const MalformedPlan kMalformedPlans[] = {
     {"objective_mistyped", [](ordered_json& p) { p["objective"] = "240"; }, "objective",
      "expected a number (or null for +infinity), got string \"240\""},
     {"unknown_method", [](ordered_json& p) { p["method"] = "magic"; }, "method",
-     "expected \"dp\", \"astar\" or \"greedy\", got string \"magic\""},
+     "expected \"dp\", \"astar\", \"greedy\" or \"interactive\", got string \"magic\""},
     {"unknown_status", [](ordered_json& p) { p["status"] = "great"; }, "status",
-     "expected \"optimal\", \"infeasible\", \"feasible\", \"dead end\" or \"incomplete\""},
+     "expected \"optimal\", \"infeasible\", \"feasible\", \"dead end\", \"incomplete\" or "
+     "\"partial\""},
     {"bad_cost_expression", [](ordered_json& p) { p["cost"] = "1*rotaton"; }, "cost",
      "\"1*rotaton\": at 3: unknown term \"rotaton\""},
     {"cost_mistyped", [](ordered_json& p) { p["cost"] = 1; }, "cost",

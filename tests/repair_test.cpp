@@ -112,8 +112,9 @@ TEST(Restructure, RepairOfEveryStrutEqualsBruteForce) {
         EXPECT_EQ(static_cast<int>(r.tasks.size()), 2 * removed);
         // A strut of the fixture: everything comes off.
         const auto& held = s.piece(fixture).struts;
-        if (std::find(held.begin(), held.end(), strut) != held.end())
+        if (std::find(held.begin(), held.end(), strut) != held.end()) {
           EXPECT_EQ(removed, s.task_count());
+        }
 
         const double teardown_expected = brute.run(BruteForceRestructure::Job::Teardown,
                                                    s.complete_piece_list(), fixture, strut);

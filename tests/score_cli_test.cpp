@@ -22,12 +22,7 @@ namespace fs = std::filesystem;
 using trussplan::test::kDataDir;
 using trussplan::test::read_text;
 
-std::string quoted(const std::string& word) {
-  std::string out = "'";
-  for (char c : word)
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using trussplan::test::quoted;
 
 std::string data(const char* name) {
   return quoted((kDataDir / name).string());
@@ -35,25 +30,9 @@ std::string data(const char* name) {
 
 class ScoreCliTest : public trussplan::test::ScratchDirectoryTest {
  protected:
-  struct Result {
-    int exit_code = -1;
-    std::string out;
-    std::string err;
-  };
+  using Result = trussplan::test::CommandResult;
   Result run(const std::string& args) const {
-    const fs::path err_file = scratch_ / "stderr";
-    const std::string command =
-        quoted(TRUSSPLAN_EXE) + " " + args + " 2>" + quoted(err_file.string());
-    Result result;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return result;
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
-      result.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    result.err = read_text(err_file);
-    return result;
+    return trussplan::test::run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
   }
   std::string path(const char* name) const { return quoted((scratch_ / name).string()); }
 };

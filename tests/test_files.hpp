@@ -3,7 +3,10 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -38,5 +41,39 @@ class ScratchDirectoryTest : public ::testing::Test {
 
   std::filesystem::path scratch_;
 };
+
+/// `word` in single quotes for the shell.
+inline std::string quoted(const std::string& word) {
+  std::string out = "'";
+  for (char c : word)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// What a command run through the shell did.
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `command` (already shell-quoted where needed) with stderr to `err_file`.
+inline CommandResult run_command(const std::string& command,
+                                 const std::filesystem::path& err_file) {
+  const std::string line = command + " 2>" + quoted(err_file.string());
+  CommandResult result;
+  FILE* pipe = ::popen(line.c_str(), "r");
+  if (pipe == nullptr) {
+    ADD_FAILURE() << "cannot run " << line;
+    return result;
+  }
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    result.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.err = read_text(err_file);
+  return result;
+}
 
 }  // namespace trussplan::test
