@@ -831,6 +831,21 @@ TEST_F(InteractiveCliTest, ADeadEndIsMarkedAndUndone) {
   EXPECT_EQ(stuck.exit_code, 10) << stuck.out;
 }
 
+TEST_F(InteractiveCliTest, APartialPlanIsStillCheckedTaskByTask) {
+  const Result r = session("1\n1\ns " + path("partial.json") + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::ordered_json plan = nlohmann::ordered_json::parse(read_text(path("partial.json")));
+  ASSERT_EQ(plan["status"], "partial");
+  ASSERT_EQ(plan["tasks"].size(), 2u);
+  nlohmann::ordered_json again = plan["tasks"][1];
+  again["step"] = 3;
+  plan["tasks"].push_back(again);
+  std::ofstream(path("twice.json")) << plan.dump(2);
+  const Result check = run("check " + quoted(path("twice.json")));
+  EXPECT_EQ(check.exit_code, 12) << check.out << check.err;
+  EXPECT_NE(check.err.find("step 3"), std::string::npos) << check.err;
+}
+
 TEST_F(InteractiveCliTest, BadCommandsAreAnsweredAndTheSessionGoesOn) {
   const Result r = session("xyz\n99\nu\nu lots\ns\ns /nonexistent/dir/plan.json\no\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;

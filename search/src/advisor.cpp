@@ -47,29 +47,55 @@ struct TaskAdvisor<W>::Impl {
   TaskCostModel<W> model;
   FlatStateSet<W> completable;
   std::size_t held_bytes = 0;
-  std::map<PieceId, Table> tables;  // by first piece; kNone: one table for every first piece
+  // The table of the first piece in use (kNone: one table for every first piece, when stability
+  // does not count). With stability only one is kept: a table per first piece of a truss the
+  // size of NASA's would not fit in memory together.
+  PieceId table_key = kNone;
+  std::optional<Table> table;
+  // With stability: the cost-to-go of each first task (rule, direction slot), kept when its
+  // first piece's table is dropped, so that the empty state's menu is built once.
+  std::map<std::pair<int, int>, double> first_task_values;
 
   /// The table whose values hold after first piece `first`, built on first use.
   Table& table_for(PieceId first, const Budget& budget) {
     const PieceId key = weights.uses(CostTerm::Stability) ? first : kNone;
-    const auto found = tables.find(key);
-    if (found != tables.end()) return found->second;
+    if (table && table_key == key) return *table;
+    if (table && table_key != kNone) model.forget_stability(table_key);
+    table.reset();
     std::optional<PieceId> restriction;
     if (key != kNone) restriction = key;
-    Table table{AliveGraph<W>::build(rules, backward, restriction), nullptr};
-    std::size_t other_tables = 0;
-    for (const auto& entry : tables)
-      other_tables += entry.second.values->bytes();
-    // The table refers to the graph: give both their final place first.
-    Table& placed = tables.emplace(key, std::move(table)).first->second;
-    placed.values =
-        std::make_unique<CostToGoTable<W>>(rules, placed.graph, model, key == kNone ? first : key);
-    const RunStatus status = placed.values->build(budget, held_bytes + other_tables);
+    // The cost-to-go table refers to the graph: give the graph its final place first.
+    table.emplace(Table{AliveGraph<W>::build(rules, backward, restriction), nullptr});
+    table_key = key;
+    table->values =
+        std::make_unique<CostToGoTable<W>>(rules, table->graph, model, key == kNone ? first : key);
+    const RunStatus status = table->values->build(budget, held_bytes);
     if (status != RunStatus::Complete) {
-      tables.erase(key);
+      table.reset();
+      if (key != kNone) model.forget_stability(key);
       throw AdvisorStopped(status);
     }
-    return placed;
+    return *table;
+  }
+
+  /// The cost-to-go after the first task (`rule`, `slot`) into `next`.
+  double first_task_value(int rule, int slot, int pose, const State& next, const Budget& budget) {
+    if (!weights.uses(CostTerm::Stability))
+      return value_after(rules.rule(rule).piece, next, pose, budget);
+    const auto key = std::make_pair(rule, slot);
+    const auto found = first_task_values.find(key);
+    if (found != first_task_values.end()) return found->second;
+    const double value = value_after(rules.rule(rule).piece, next, pose, budget);
+    first_task_values.emplace(key, value);
+    return value;
+  }
+
+  /// V(next, pose) with `first` the first piece; +inf when `next` is no alive state.
+  double value_after(PieceId first, const State& next, int pose, const Budget& budget) {
+    if (!completable.contains(next)) return kInfinity;
+    Table& t = table_for(first, budget);
+    const typename AliveGraph<W>::Id id = t.graph.find(next);
+    return id == AliveGraph<W>::kAbsent ? kInfinity : t.values->value(id, pose);
   }
 
   /// The rule that installs `piece` in `s` (its role follows from the state), -1 when none.
@@ -157,12 +183,6 @@ struct TaskAdvisor<W>::Impl {
     for (const Successor& s : successors) {
       const TaskRule<W>& rule = rules.rule(s.rule);
       const PieceId first = first_task ? rule.piece : at.first;
-      const bool alive = completable.contains(s.next);
-      // A dead end needs no table: building one for every first piece of an empty state would
-      // be wasted on the pieces an assembly cannot start with.
-      Table* table = alive ? &table_for(first, budget) : nullptr;
-      const typename AliveGraph<W>::Id id =
-          table != nullptr ? table->graph.find(s.next) : AliveGraph<W>::kAbsent;
       const double paid = first_task ? 0.0
                                      : model.install(model.struts_added(present, s.rule)) +
                                            model.stability(s.next, first);
@@ -173,7 +193,10 @@ struct TaskAdvisor<W>::Impl {
         TaskOption option;
         option.task = planned_task(rule, d);
         option.immediate = first_task ? 0.0 : model.motion(at.pose, q, inertia) + paid;
-        if (id != AliveGraph<W>::kAbsent) option.cost_to_go = table->values->value(id, q);
+        // A dead end needs no table (value_after looks at the completable states first): a
+        // table for each first piece of an empty state would be wasted on the lone tetrahedra.
+        option.cost_to_go = first_task ? first_task_value(s.rule, d, q, s.next, budget)
+                                       : value_after(first, s.next, q, budget);
         option.dead_end = !(option.cost_to_go < kInfinity);
         out.push_back(option);
       }

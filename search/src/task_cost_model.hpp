@@ -151,6 +151,8 @@ class TaskCostModel {
     return value;
   }
   std::uint64_t analyses() const { return analyses_; }
+  /// Drops the memoised deflections with `first` fixed (a caller done with that fixture).
+  void forget_stability(PieceId first) { stability_.erase(first); }
   std::size_t memo_bytes() const {
     std::size_t n = inertia_.size();
     for (const auto& [k, m] : stability_)
