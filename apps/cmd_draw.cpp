@@ -55,7 +55,7 @@ Format output_format(const DrawOptions& options) {
 
 /// The task --choose names, "CELL:PIECE" or "CELL:PIECE@HOUR", if the rules allow it now.
 PlannedTask chosen_task(const Structure& s, const std::string& spec,
-                        const std::vector<io::TaskOption>& feasible) {
+                        const std::vector<io::DrawnTask>& feasible) {
   const auto at = spec.find('@');
   const PieceId piece = parse_piece_spec(s, "--choose", spec.substr(0, at));
   std::optional<Hour> hour;
@@ -66,7 +66,7 @@ PlannedTask chosen_task(const Structure& s, const std::string& spec,
     hour = Hour::from_clock(clock);
   }
   const auto it = std::find_if(feasible.begin(), feasible.end(),
-                               [piece](const io::TaskOption& o) { return o.piece == piece; });
+                               [piece](const io::DrawnTask& o) { return o.piece == piece; });
   if (it == feasible.end()) {
     throw UsageError("--choose " + spec + ": " + piece_label(s.piece(piece)) +
                      " is not a feasible task in this state");
@@ -186,12 +186,12 @@ ExitCode run_draw(const DrawOptions& options) {
           drawing.title += fmt::format(", {} of {} tasks done", installed.size(), s.task_count());
         }
       }
-      const std::vector<io::TaskOption> feasible = io::feasible_tasks(s, installed);
+      const std::vector<io::DrawnTask> feasible = io::feasible_tasks(s, installed);
       if (!options.choose.empty()) drawing.chosen = chosen_task(s, options.choose, feasible);
       if (options.options) {
         drawing.options = feasible;
         for (std::size_t k = 0; k < drawing.options.size(); ++k) {
-          io::TaskOption& o = drawing.options[k];
+          io::DrawnTask& o = drawing.options[k];
           o.label = std::to_string(k + 1);
           std::string hours;
           for (Hour h : o.directions)

@@ -4,6 +4,7 @@
 // commands line by line from standard input, so it works as well with a pipe as with a person.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "structure_source.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/atomic_write.hpp"
+#include "trussplan/io/drawings.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/io/grid_drawing.hpp"
 #include "trussplan/io/plan_file.hpp"
@@ -32,7 +34,8 @@ struct InteractiveOptions {
 
 constexpr std::string_view kCommandHelp =
     "Enter: the system's choice (1) | N: option N | u [N]: undo 1 or N tasks | o: follow the "
-    "optimum to the end | a: the whole menu | s FILE: save the plan so far | q: quit";
+    "optimum to the end | a: the whole menu | s FILE: save the plan so far | d FILE.svg|.png: draw "
+    "the state | q: quit";
 
 /// A cost under the session's weights, with the term's unit when one term is optimised.
 class CostFormat {
@@ -130,6 +133,12 @@ class Session {
       save(file);
       return true;
     }
+    if (command == "d") {
+      std::string file;
+      std::getline(words >> std::ws, file);
+      draw(file);
+      return true;
+    }
     std::size_t n = 0;
     if (parse_count(command, n)) return choose(n);
     std::cout << "unknown command \"" << command << "\"; " << kCommandHelp << "\n";
@@ -195,6 +204,38 @@ class Session {
       io::write_file_atomically(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
       std::cout << fmt::format("saved {} task{} ({}) to {}\n", done_.size(),
                                done_.size() == 1 ? "" : "s", to_string(result.status), file);
+    } catch (const std::exception& e) {
+      std::cout << "error: " << io::single_line(e.what()) << "\n";
+    }
+  }
+
+  /// The state as a drawing: installed pieces filled, the menu's tasks outlined with their
+  /// numbers, and the clearance line of the system's choice (option 1).
+  void draw(const std::string& file) {
+    const bool png = file.ends_with(".png");
+    if (!png && !file.ends_with(".svg")) {
+      std::cout << "d: name an .svg or .png file, e.g. d state.svg\n";
+      return;
+    }
+    io::StateDrawing drawing;
+    for (const PlannedTask& t : done_)
+      drawing.installed.push_back(t.piece);
+    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    for (std::size_t k = 0; k < menu.size(); ++k) {
+      const PlannedTask& t = menu[k].task;
+      const auto same_piece = [&](const io::DrawnTask& d) { return d.piece == t.piece; };
+      auto at = std::find_if(drawing.options.begin(), drawing.options.end(), same_piece);
+      if (at == drawing.options.end()) {
+        drawing.options.push_back({t.piece, t.role, {}, std::to_string(k + 1)});
+        at = drawing.options.end() - 1;
+      }
+      at->directions.push_back(t.direction);
+    }
+    if (!menu.empty()) drawing.chosen = menu.front().task;
+    try {
+      io::write_file_atomically(
+          file, io::render_state(s_, drawing, png ? io::ChartFormat::Png : io::ChartFormat::Svg));
+      std::cout << "drew the state after " << done_.size() << " tasks to " << file << "\n";
     } catch (const std::exception& e) {
       std::cout << "error: " << io::single_line(e.what()) << "\n";
     }

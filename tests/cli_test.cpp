@@ -784,8 +784,12 @@ class InteractiveCliTest : public CliTest {
 };
 
 TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFile) {
-  const Result r = session("o\ns " + path("plan.json") + "\nq\n");
+  const Result r = session("1\nd " + path("state.svg") + "\no\ns " + path("plan.json") + "\nq\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("drew the state after 1 tasks"), std::string::npos) << r.out;
+  const std::string svg = read_text(path("state.svg"));
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("clearance"), std::string::npos);
   EXPECT_NE(r.out.find("the optimum is 240 deg"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("complete: 240 deg in all"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("saved 7 tasks (feasible)"), std::string::npos) << r.out;

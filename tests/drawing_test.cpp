@@ -177,9 +177,9 @@ TEST(DrawingTest, StateFillsInstalledUnitsAndHighlightsTheFeasibleTasks) {
       if (!v.feasible()) continue;
       ++feasible;
     }
-    const std::vector<io::TaskOption> options = io::feasible_tasks(s, installed);
+    const std::vector<io::DrawnTask> options = io::feasible_tasks(s, installed);
     ASSERT_EQ(static_cast<int>(options.size()), feasible) << n << " pieces";
-    for (const io::TaskOption& o : options)
+    for (const io::DrawnTask& o : options)
       EXPECT_EQ(o.directions, replay.check(o.piece).directions) << piece_label(s.piece(o.piece));
 
     io::StateDrawing drawing;
@@ -214,7 +214,7 @@ TEST(DrawingTest, ClearanceLineLiesOnTheChosenTasksLine) {
   const io::DrawingFrame f = io::drawing_frame(s);
   const std::vector<PieceId> installed = partial_state(s, 8);
   int checked = 0;
-  for (const io::TaskOption& o : io::feasible_tasks(s, installed)) {
+  for (const io::DrawnTask& o : io::feasible_tasks(s, installed)) {
     for (Hour d : o.directions) {
       io::StateDrawing drawing;
       drawing.installed = installed;

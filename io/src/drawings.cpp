@@ -682,7 +682,7 @@ std::string state_problem(const Structure& s, const std::vector<PieceId>& instal
   return problem;
 }
 
-std::vector<TaskOption> feasible_tasks(const Structure& s, const std::vector<PieceId>& installed) {
+std::vector<DrawnTask> feasible_tasks(const Structure& s, const std::vector<PieceId>& installed) {
   const UnitStates states = checked_states(s, installed);
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
     constexpr int W = decltype(words)::value;
@@ -692,10 +692,10 @@ std::vector<TaskOption> feasible_tasks(const Structure& s, const std::vector<Pie
       found.emplace_back(r, m);
     });
     std::sort(found.begin(), found.end());
-    std::vector<TaskOption> out;
+    std::vector<DrawnTask> out;
     for (const auto& rule_and_mask : found) {
       const TaskRule<W>& r = rules.rule(rule_and_mask.first);
-      TaskOption o;
+      DrawnTask o;
       o.piece = r.piece;
       o.role = r.role;
       o.directions = hours_of(rule_and_mask.second, r.directions, r.direction_count);
@@ -734,7 +734,7 @@ std::string render_state(const Structure& s, const StateDrawing& drawing, ChartF
   draw_title(scene, title, subtitle);
   if (drawing.chosen) draw_robot_side(scene, s, *drawing.chosen);
   draw_units(scene, s, &states);
-  for (const TaskOption& o : drawing.options) {
+  for (const DrawnTask& o : drawing.options) {
     const Piece& p = s.piece(o.piece);
     Paint outline;
     outline.stroke = kOption;

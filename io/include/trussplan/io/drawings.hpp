@@ -55,7 +55,7 @@ DrawingFrame drawing_frame(const Structure& structure);
 
 /// A feasible task as a drawing shows it: the piece, its role and the approach directions the
 /// rules allow now; `label` (e.g. its number in a printed list) is written beside it.
-struct TaskOption {
+struct DrawnTask {
   PieceId piece = kNone;
   TaskRole role = TaskRole::Tetrahedron;
   std::vector<Hour> directions;
@@ -70,7 +70,7 @@ std::string state_problem(const Structure& structure, const std::vector<PieceId>
 /// The tasks the production rules allow after `installed` (a state), in the rule tables' order
 /// (by unit, then apex hour), each with its feasible directions; the empty state allows every
 /// first piece.
-std::vector<TaskOption> feasible_tasks(const Structure& structure,
+std::vector<DrawnTask> feasible_tasks(const Structure& structure,
                                        const std::vector<PieceId>& installed);
 
 /// The structure alone: every unit in its shape and kind colour, with its cell index.
@@ -80,7 +80,7 @@ struct StateDrawing {
   std::string title;  // empty: the structure's name and the number of pieces installed
   std::vector<PieceId> installed;
   /// Highlighted feasible tasks (one outline each, with its label).
-  std::vector<TaskOption> options;
+  std::vector<DrawnTask> options;
   /// A task to show as in the paper's Figure 14: its piece outlined, the line through its cell
   /// beyond which nothing may lie, the robot's side shaded, and the approach arrow.
   std::optional<PlannedTask> chosen;
