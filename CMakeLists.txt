@@ -12,6 +12,8 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 option(TRUSSPLAN_BUILD_TESTS "Build the test suite" ON)
 option(TRUSSPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The page of `trussplan serve` (web/): three.js and the bundler come from npm at build time.
+option(TRUSSPLAN_WEB "Build the web viewer page of trussplan serve (needs node and npm)" ON)
 option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native): the rule kernel uses its vector units" ON)
 # Sanitizers for every target, e.g. "address,undefined" (scripts/sanitize.sh). Undefined behaviour
 # then stops the program (no recovery), so a test that meets it fails.
@@ -52,11 +54,15 @@ find_package(Threads REQUIRED)
 # cairo draws the charts (SVG and PNG); Debian ships no CMake package for it, only pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# cpp-httplib serves `trussplan serve`; Debian builds it as a library (with OpenSSL, zlib and
+# brotli, which only its pkg-config file names).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(core)
 add_subdirectory(search)
 add_subdirectory(costs)
 add_subdirectory(io)
+add_subdirectory(web)
 add_subdirectory(apps)
 
 if(TRUSSPLAN_BUILD_TESTS)

@@ -25,10 +25,10 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(exit_codes_help());
   const std::vector<Subcommand> subcommands = {
-      add_info_command(app),   add_generate_command(app), add_enumerate_command(app),
-      add_plan_command(app),   add_check_command(app),    add_disassemble_command(app),
-      add_repair_command(app), add_resume_command(app),   add_score_command(app),
-      add_compare_command(app)};
+      add_info_command(app),    add_generate_command(app), add_enumerate_command(app),
+      add_plan_command(app),    add_check_command(app),    add_disassemble_command(app),
+      add_repair_command(app),  add_resume_command(app),   add_score_command(app),
+      add_compare_command(app), add_serve_command(app)};
 
   try {
     app.parse(argc, argv);

@@ -51,5 +51,6 @@ Subcommand add_repair_command(CLI::App& app);
 Subcommand add_resume_command(CLI::App& app);
 Subcommand add_score_command(CLI::App& app);
 Subcommand add_compare_command(CLI::App& app);
+Subcommand add_serve_command(CLI::App& app);
 
 }  // namespace trussplan::apps

@@ -10,7 +10,13 @@ packages=(
   libgtest-dev googletest libbenchmark-dev
   libcairo2-dev fonts-dejavu-core libexpat1-dev
   clang libclang-rt-14-dev
+  libcpp-httplib-dev chromium
 )
+# node and npm build the viewer page (web/) and run the browser tests; any node 18 or later does,
+# so Debian's are installed only when there is none.
+if ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 if ! command -v dpkg >/dev/null 2>&1; then
   echo "install-deps: dpkg not found; install these packages by hand: ${packages[*]}" >&2
