@@ -31,3 +31,23 @@ trussplan_add_test(score_cli_test score_cli_test.cpp LIBS nlohmann_json::nlohman
                    PkgConfig::EXPAT)
 target_compile_definitions(score_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(score_cli_test trussplan)
+# The viewer of `trussplan serve` in headless Chromium (Debian's, driven by playwright-core from
+# web/node_modules), and its API's answers to bad requests; screenshots go to test-artifacts/.
+if(TARGET trussplan_web)
+  find_program(TRUSSPLAN_CHROMIUM NAMES chromium chromium-browser)
+  set(browser_args --trussplan $<TARGET_FILE:trussplan> --web "${PROJECT_SOURCE_DIR}/web"
+                   --artifacts "${CMAKE_BINARY_DIR}/test-artifacts")
+  add_test(NAME browser_bad_requests
+           COMMAND "${TRUSSPLAN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/bad_requests.test.mjs"
+                   ${browser_args})
+  set_tests_properties(browser_bad_requests PROPERTIES LABELS browser TIMEOUT 120)
+  if(TRUSSPLAN_CHROMIUM)
+    add_test(NAME browser_viewer
+             COMMAND "${TRUSSPLAN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs"
+                     ${browser_args} --chromium "${TRUSSPLAN_CHROMIUM}")
+    set_tests_properties(browser_viewer PROPERTIES LABELS browser TIMEOUT 180)
+  else()
+    message(WARNING "chromium not found: the browser test of the viewer is not run "
+                    "(scripts/install-deps.sh installs it)")
+  endif()
+endif()

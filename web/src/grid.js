@@ -1,6 +1,7 @@
 // The 2D grid: every unit as the outline of its nodes seen from above (hexagons for octahedra,
 // triangles for tetrahedra, half hexagons for pentahedra), installed pieces filled.
 const SVG = 'http://www.w3.org/2000/svg';
+const SHRINK = 0.5;
 
 function hull(points) {
   const p = [...points].sort((a, b) => a[0] - b[0] || a[1] - b[1]);
@@ -39,8 +40,13 @@ export class Grid {
     const unitLayer = document.createElementNS(SVG, 'g');
     const labelLayer = document.createElementNS(SVG, 'g');
     svg.replaceChildren(this.pieceLayer, unitLayer, labelLayer);
+    // Sizes follow the strut length, so that the grid reads the same for any truss.
+    const s0 = structure.struts[0];
+    const strut = s0 ? Math.hypot(this.xy[s0.a][0] - this.xy[s0.b][0], this.xy[s0.a][1] - this.xy[s0.b][1]) / this.scale : 0.1;
+    svg.style.setProperty('--stroke', (0.02 * strut).toFixed(5));
     for (const unit of structure.units) {
-      const poly = this.polygon(unit.nodes, 0.92);
+      // Seen from above, neighbouring units overlap: each is drawn at half its size.
+      const poly = this.polygon(unit.nodes, SHRINK, this.centroid(unit.nodes));
       poly.setAttribute('class', `unit ${unit.kind}`);
       poly.dataset.unit = unit.id;
       unitLayer.appendChild(poly);
@@ -48,6 +54,7 @@ export class Grid {
       const text = document.createElementNS(SVG, 'text');
       text.setAttribute('x', cx);
       text.setAttribute('y', cy);
+      text.setAttribute('font-size', (0.07 * strut).toFixed(5));
       text.textContent = unit.label;
       labelLayer.appendChild(text);
     }
@@ -63,8 +70,7 @@ export class Grid {
     return [x / nodes.length / this.scale, y / nodes.length / this.scale];
   }
 
-  polygon(nodes, shrink) {
-    const [cx, cy] = this.centroid(nodes);
+  polygon(nodes, shrink, [cx, cy]) {
     const points = hull(nodes.map((n) => [this.xy[n][0] / this.scale, this.xy[n][1] / this.scale]))
       .map(([x, y]) => `${(cx + (x - cx) * shrink).toFixed(5)},${(cy + (y - cy) * shrink).toFixed(5)}`);
     const poly = document.createElementNS(SVG, 'polygon');
@@ -83,7 +89,8 @@ export class Grid {
     this.pieceLayer.replaceChildren();
     for (const id of installed.keys()) {
       const piece = this.structure.pieces[id];
-      const poly = this.polygon(piece.nodes, 0.86);
+      const unit = this.structure.units[piece.unit];
+      const poly = this.polygon(piece.nodes, SHRINK * 0.92, this.centroid(unit.nodes));
       poly.setAttribute('class', `piece ${piece.kind.replace(' ', '-')}${id === last ? ' current' : ''}`);
       poly.dataset.piece = id;
       const title = document.createElementNS(SVG, 'title');

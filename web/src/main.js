@@ -213,7 +213,9 @@ async function start() {
     viewer.plan = plan;
     $('truss-name').textContent = structure.name;
     $('cost-expression').textContent = `cost: ${plan.cost}`;
-    $('plan-status').textContent = `(${plan.source}, ${plan.status}, total ${fmt(plan.objective)})`;
+    $('plan-status').textContent = plan.source === 'optimal'
+      ? `(optimal, total ${fmt(plan.objective)})`
+      : `(${plan.source}: ${plan.status}, total ${fmt(plan.objective)})`;
     scene = new TrussScene($('view3d'), structure);
     grid = new Grid($('grid-svg'), structure);
     const scrub = $('scrub');
