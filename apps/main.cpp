@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
       add_plan_command(app),    add_check_command(app),       add_disassemble_command(app),
       add_repair_command(app),  add_resume_command(app),      add_score_command(app),
       add_compare_command(app), add_interactive_command(app), add_draw_command(app),
+      add_serve_command(app),
   };
 
   try {

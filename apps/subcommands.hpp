@@ -53,5 +53,6 @@ Subcommand add_score_command(CLI::App& app);
 Subcommand add_compare_command(CLI::App& app);
 Subcommand add_interactive_command(CLI::App& app);
 Subcommand add_draw_command(CLI::App& app);
+Subcommand add_serve_command(CLI::App& app);
 
 }  // namespace trussplan::apps
