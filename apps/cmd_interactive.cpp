@@ -194,12 +194,8 @@ class Session {
       std::cout << "s: name the file, e.g. s plan.json\n";
       return;
     }
-    PlanResult result;
-    result.method = "interactive";
-    result.tasks = done_;
-    result.status = advisor_.complete(done_) ? PlanStatus::Feasible : PlanStatus::Partial;
-    result.objective = spent();
-    result.lower_bound = result.upper_bound = result.objective;
+    const PlanResult result =
+        interactive_plan(s_, costs_, weights_, done_, advisor_.complete(done_), optimum_);
     try {
       io::write_file_atomically(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
       std::cout << fmt::format("saved {} task{} ({}) to {}\n", done_.size(),

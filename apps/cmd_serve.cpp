@@ -324,23 +324,9 @@ ExitCode run_serve(const ServeOptions& options) {
       return options_json(s, costs, weights, advisor, done, advice_budget);
     };
     advice.plan_file = [&](const std::vector<PlannedTask>& done) {
-      if (!advisor.complete(done))
-        throw ApiError(422, "the session does not install the whole truss yet");
-      double total = 0.0;
-      for (const CostVector& c : task_cost_breakdown(s, costs, done))
-        total += weights.combine(c);
-      // The plan format has no word for a person's choices: the method is the dynamic programme
-      // whose cost-to-go table ranked them, and the status says whether they reached its optimum.
-      const double optimum = advisor.cost_to_go({}, advice_budget);
-      PlanResult result;
-      result.status = total <= optimum + 1e-9 * std::max(1.0, std::abs(optimum))
-                          ? PlanStatus::Optimal
-                          : PlanStatus::Feasible;
-      result.method = to_string(PlanMethod::DynamicProgramming);
-      result.tasks = done;
-      result.objective = total;
-      result.lower_bound = result.status == PlanStatus::Optimal ? total : optimum;
-      result.upper_bound = total;
+      // A session part-way is a partial plan, which `check` replays and `resume --plan` completes.
+      const PlanResult result = interactive_plan(s, costs, weights, done, advisor.complete(done),
+                                                 advisor.cost_to_go({}, advice_budget));
       return io::plan_json(s, costs, weights, result);
     };
     return serve(options, s, advice, plan_body, advice_budget.interrupt);

@@ -52,6 +52,24 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
   }
 }
 
+PlanResult interactive_plan(const Structure& structure, const CostEvaluator& costs,
+                            const CostWeights& weights, const std::vector<PlannedTask>& done,
+                            bool complete, double optimum) {
+  PlanResult result;
+  result.method = "interactive";
+  result.tasks = done;
+  for (const CostVector& v : task_cost_breakdown(structure, costs, done))
+    result.objective += weights.combine(v);
+  const bool optimal =
+      complete && result.objective <= optimum + 1e-9 * std::max(1.0, std::abs(optimum));
+  result.status = !complete ? PlanStatus::Partial
+                  : optimal ? PlanStatus::Optimal
+                            : PlanStatus::Feasible;
+  result.upper_bound = result.objective;
+  result.lower_bound = complete ? std::min(optimum, result.objective) : 0.0;
+  return result;
+}
+
 ExitCode exit_code_of(const PlanResult& r) {
   switch (r.status) {
     case PlanStatus::Optimal:

@@ -32,6 +32,13 @@ void emit_plan(const Structure& structure, const CostEvaluator& costs, const Cos
                const PlanResult& result, const PlanResult* compare, const std::string& output,
                bool json);
 
+/// The plan of an interactive session (a person chose the tasks `done`, an assembly from the
+/// empty state): method "interactive"; status partial until it installs the whole truss
+/// (`complete`), then optimal when its cost is the proven `optimum`, else feasible.
+PlanResult interactive_plan(const Structure& structure, const CostEvaluator& costs,
+                            const CostWeights& weights, const std::vector<PlannedTask>& done,
+                            bool complete, double optimum);
+
 /// 0 for a plan, 10 proven infeasible, 11 greedy dead end, 20-22 a budget or signal stop.
 ExitCode exit_code_of(const PlanResult& result);
 

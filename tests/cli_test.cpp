@@ -792,7 +792,7 @@ TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFi
   EXPECT_NE(svg.find("clearance"), std::string::npos);
   EXPECT_NE(r.out.find("the optimum is 240 deg"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("complete: 240 deg in all"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("saved 7 tasks (feasible)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saved 7 tasks (optimal)"), std::string::npos) << r.out;
   const Result check = run("check " + quoted(path("plan.json")));
   EXPECT_EQ(check.exit_code, 0) << check.err;
   EXPECT_NE(check.out.find("rotation 240 deg"), std::string::npos) << check.out;

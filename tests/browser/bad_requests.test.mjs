@@ -24,7 +24,9 @@ try {
     ['unknown state (a piece twice)', 422, () => postJson(`${url}api/options`, {
       tasks: [{ piece: first.piece, direction: first.direction }, { piece: first.piece, direction: first.direction }],
     })],
-    ['incomplete session as a plan file', 422, () => postJson(`${url}api/plan-file`, { tasks: [] })],
+    ['unknown state as a plan file', 422, () => postJson(`${url}api/plan-file`, {
+      tasks: [{ piece: first.piece, direction: first.direction }, { piece: first.piece, direction: first.direction }],
+    })],
   ];
   for (const [name, status, send] of cases) {
     const answer = await send();
