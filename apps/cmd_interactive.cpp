@@ -337,25 +337,19 @@ ExitCode run_interactive(const InteractiveOptions& options) {
   const CostEvaluator costs(s, options.cost.facility());
   const Budget budget = options.control.budget();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
-  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
-    constexpr int W = decltype(words)::value;
-    const RuleTables<W> rules(s);
-    const LayeredStates<W> backward =
-        enumerate_backward(rules, options.control.enumeration_options(budget, progress.get()));
-    if (backward.summary.status != RunStatus::Complete) {
-      std::cout << "stopped while finding the states that can still be completed: "
-                << to_string(backward.summary.status) << "\n";
-      return RunControl::exit_code(backward.summary.status);
-    }
-    TaskAdvisor<W> advisor(rules, backward, costs, weights);
-    Session<W> session(s, costs, weights, advisor, budget, options.menu_size);
-    try {
-      return session.run();
-    } catch (const AdvisorStopped& e) {
-      std::cout << e.what() << "\n";
-      return RunControl::exit_code(e.status());
-    }
-  });
+  return with_completable_states(
+      options.control, s, budget, progress.get(),
+      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
+        constexpr int W = decltype(words)::value;
+        TaskAdvisor<W> advisor(rules, backward, costs, weights);
+        Session<W> session(s, costs, weights, advisor, budget, options.menu_size);
+        try {
+          return session.run();
+        } catch (const AdvisorStopped& e) {
+          std::cout << e.what() << "\n";
+          return RunControl::exit_code(e.status());
+        }
+      });
 }
 
 }  // namespace

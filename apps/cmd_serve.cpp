@@ -294,43 +294,40 @@ ExitCode run_serve(const ServeOptions& options) {
   advice_budget.max_memory_bytes = budget.max_memory_bytes;
   advice_budget.interrupt = budget.interrupt;
 
-  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
-    constexpr int W = decltype(words)::value;
-    const RuleTables<W> rules(s);
-    const LayeredStates<W> backward =
-        enumerate_backward(rules, options.control.enumeration_options(budget, progress.get()));
-    if (backward.summary.status != RunStatus::Complete) {
-      std::cout << "stopped while finding the states that can still be completed: "
-                << to_string(backward.summary.status) << "\n";
-      return RunControl::exit_code(backward.summary.status);
-    }
-    TaskAdvisor<W> advisor(rules, backward, costs, weights);
-    std::string plan_body;
-    try {
-      if (plan) {
-        plan_body =
-            plan_view_json(s, costs, weights, plan->tasks, options.plan_file, plan->status).dump();
-      } else {
-        const std::vector<PlannedTask> best = advisor.optimal_completion({}, budget);
-        const std::string status = best.empty() ? "infeasible" : "optimal";
-        plan_body = plan_view_json(s, costs, weights, best, "optimal", status).dump();
-      }
-    } catch (const AdvisorStopped& e) {
-      std::cout << "stopped while planning: " << to_string(e.status()) << "\n";
-      return RunControl::exit_code(e.status());
-    }
-    Advice advice;
-    advice.options = [&](const std::vector<PlannedTask>& done) {
-      return options_json(s, costs, weights, advisor, done, advice_budget);
-    };
-    advice.plan_file = [&](const std::vector<PlannedTask>& done) {
-      // A session part-way is a partial plan, which `check` replays and `resume --plan` completes.
-      const PlanResult result = interactive_plan(s, costs, weights, done, advisor.complete(done),
-                                                 advisor.cost_to_go({}, advice_budget));
-      return io::plan_json(s, costs, weights, result);
-    };
-    return serve(options, s, advice, plan_body, advice_budget.interrupt);
-  });
+  return with_completable_states(
+      options.control, s, budget, progress.get(),
+      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
+        constexpr int W = decltype(words)::value;
+        TaskAdvisor<W> advisor(rules, backward, costs, weights);
+        std::string plan_body;
+        try {
+          if (plan) {
+            plan_body =
+                plan_view_json(s, costs, weights, plan->tasks, options.plan_file, plan->status)
+                    .dump();
+          } else {
+            const std::vector<PlannedTask> best = advisor.optimal_completion({}, budget);
+            const std::string status = best.empty() ? "infeasible" : "optimal";
+            plan_body = plan_view_json(s, costs, weights, best, "optimal", status).dump();
+          }
+        } catch (const AdvisorStopped& e) {
+          std::cout << "stopped while planning: " << to_string(e.status()) << "\n";
+          return RunControl::exit_code(e.status());
+        }
+        Advice advice;
+        advice.options = [&](const std::vector<PlannedTask>& done) {
+          return options_json(s, costs, weights, advisor, done, advice_budget);
+        };
+        advice.plan_file = [&](const std::vector<PlannedTask>& done) {
+          // A session part-way is a partial plan, which `check` replays and `resume --plan`
+          // completes.
+          const PlanResult result =
+              interactive_plan(s, costs, weights, done, advisor.complete(done),
+                               advisor.cost_to_go({}, advice_budget));
+          return io::plan_json(s, costs, weights, result);
+        };
+        return serve(options, s, advice, plan_body, advice_budget.interrupt);
+      });
 }
 
 }  // namespace

@@ -67,26 +67,20 @@ ExitCode with_restructure_session(const RestructureOptions& options, const Struc
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   PieceId named = kNone;
   if (!options.fixture.empty()) named = parse_piece_spec(s, "--fixture", options.fixture);
-  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
-    constexpr int W = decltype(words)::value;
-    const RuleTables<W> rules(s);
-    const LayeredStates<W> backward =
-        enumerate_backward(rules, options.control.enumeration_options(budget, progress.get()));
-    if (backward.summary.status != RunStatus::Complete) {
-      std::cout << "stopped while finding the states that can still be completed: "
-                << to_string(backward.summary.status) << "\n";
-      return RunControl::exit_code(backward.summary.status);
-    }
-    RestructurePlanner<W> planner(rules, backward, costs, weights);
-    PieceId fixture = named != kNone ? named : fixture_default;
-    if (fixture == kNone) fixture = planner.default_fixture();
-    if (fixture == kNone) {
-      throw CommandFailure(ExitCode::kInfeasible,
-                           "no complete assembly of the truss exists, from any first piece");
-    }
-    RestructureSession<W> session{s, costs, weights, rules, planner, fixture, budget};
-    return body(session);
-  });
+  return with_completable_states(
+      options.control, s, budget, progress.get(),
+      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
+        constexpr int W = decltype(words)::value;
+        RestructurePlanner<W> planner(rules, backward, costs, weights);
+        PieceId fixture = named != kNone ? named : fixture_default;
+        if (fixture == kNone) fixture = planner.default_fixture();
+        if (fixture == kNone) {
+          throw CommandFailure(ExitCode::kInfeasible,
+                               "no complete assembly of the truss exists, from any first piece");
+        }
+        RestructureSession<W> session{s, costs, weights, rules, planner, fixture, budget};
+        return body(session);
+      });
 }
 
 }  // namespace trussplan::apps

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <iostream>
 #include <memory>
 #include <string>
 
@@ -37,6 +38,27 @@ class RunControl {
   int threads_ = 0;
   bool quiet_ = false;
 };
+
+/// Builds the rule tables of `s` and their complete backward enumeration (the states that can
+/// still be completed) under `budget`, then returns body(words, rules, backward), `words` the
+/// packed-state width as a std::integral_constant. A budget stop while enumerating is one line
+/// on stdout and the stop's exit code.
+template <typename Body>
+ExitCode with_completable_states(const RunControl& control, const Structure& s,
+                                 const Budget& budget, ProgressObserver* progress, Body&& body) {
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
+    constexpr int W = decltype(words)::value;
+    const RuleTables<W> rules(s);
+    const LayeredStates<W> backward =
+        enumerate_backward(rules, control.enumeration_options(budget, progress));
+    if (backward.summary.status != RunStatus::Complete) {
+      std::cout << "stopped while finding the states that can still be completed: "
+                << to_string(backward.summary.status) << "\n";
+      return RunControl::exit_code(backward.summary.status);
+    }
+    return body(words, rules, backward);
+  });
+}
 
 /// "8G", "512M", "100000" -> bytes; throws UsageError naming the option on anything else.
 std::size_t parse_byte_size(const std::string& option, const std::string& text);
