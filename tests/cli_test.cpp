@@ -30,15 +30,8 @@ using trussplan::test::read_text;
 
 using trussplan::test::quoted;
 
-class CliTest : public trussplan::test::ScratchDirectoryTest {
+class CliTest : public trussplan::test::CommandLineTest {
  protected:
-  using Result = trussplan::test::CommandResult;
-
-  /// Runs trussplan with `args` (already shell-quoted where needed).
-  Result run(const std::string& args) const {
-    return trussplan::test::run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
-  }
-
   /// The run failed with `exit_code` and said so in exactly one line "trussplan: error: ...".
   static void expect_one_line_error(const Result& r, int exit_code, const std::string& args) {
     EXPECT_EQ(r.exit_code, exit_code) << args << "\n" << r.err;

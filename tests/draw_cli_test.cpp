@@ -18,17 +18,8 @@ using trussplan::test::read_text;
 
 using trussplan::test::quoted;
 
-std::string data(const char* name) {
-  return quoted((kDataDir / name).string());
-}
-
-class DrawCliTest : public trussplan::test::ScratchDirectoryTest {
+class DrawCliTest : public trussplan::test::CommandLineTest {
  protected:
-  using Result = trussplan::test::CommandResult;
-  Result run(const std::string& args) const {
-    return trussplan::test::run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
-  }
-  std::string path(const char* name) const { return quoted((scratch_ / name).string()); }
   std::string file(const char* name) const { return read_text(scratch_ / name); }
   /// The command fails with `code` and one line on stderr.
   void expect_failure(const std::string& args, int code) const {

@@ -24,17 +24,8 @@ using trussplan::test::read_text;
 
 using trussplan::test::quoted;
 
-std::string data(const char* name) {
-  return quoted((kDataDir / name).string());
-}
-
-class ScoreCliTest : public trussplan::test::ScratchDirectoryTest {
+class ScoreCliTest : public trussplan::test::CommandLineTest {
  protected:
-  using Result = trussplan::test::CommandResult;
-  Result run(const std::string& args) const {
-    return trussplan::test::run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
-  }
-  std::string path(const char* name) const { return quoted((scratch_ / name).string()); }
 };
 
 /// RFC 4180 CSV: fields separated by commas, quoted fields may hold commas, quotes (doubled)

@@ -76,4 +76,19 @@ inline CommandResult run_command(const std::string& command,
   return result;
 }
 
+#ifdef TRUSSPLAN_EXE
+/// A test that runs the built `trussplan` in its own scratch directory.
+class CommandLineTest : public ScratchDirectoryTest {
+ protected:
+  using Result = CommandResult;
+  /// Runs trussplan with `args` (already shell-quoted where needed).
+  Result run(const std::string& args) const {
+    return run_command(quoted(TRUSSPLAN_EXE) + " " + args, scratch_ / "stderr");
+  }
+  /// A shipped data file and a file of the scratch directory, quoted for the shell.
+  static std::string data(const char* name) { return quoted((kDataDir / name).string()); }
+  std::string path(const char* name) const { return quoted((scratch_ / name).string()); }
+};
+#endif
+
 }  // namespace trussplan::test
