@@ -24,8 +24,9 @@ export class Grid {
   constructor(svg, structure) {
     this.svg = svg;
     this.structure = structure;
-    // SVG's y grows downwards: flip the truss's Y.
-    this.xy = structure.nodes.map((n) => [n.xyz[0], -n.xyz[1]]);
+    // As the paper's Figure 8 (and `trussplan draw`): the truss's X axis (line i) points down,
+    // its Y axis (column j) right.
+    this.xy = structure.nodes.map((n) => [n.xyz[1], n.xyz[0]]);
     const xs = this.xy.map((p) => p[0]);
     const ys = this.xy.map((p) => p[1]);
     const margin = 0.1 * Math.max(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys), 1e-6);
