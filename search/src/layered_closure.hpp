@@ -25,7 +25,7 @@
 #include <thread>
 #include <vector>
 
-#include "huge_page_allocator.hpp"
+#include "trussplan/search/huge_page_allocator.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/state_set.hpp"

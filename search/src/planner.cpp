@@ -415,6 +415,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     std::int32_t pose;   // -1 for the empty state
     std::int32_t first;  // first piece when the fixture matters, else -1
     double g;
+    double h;  // the heuristic, computed once per node
     std::int32_t parent;
     std::int32_t rule;
     std::int32_t slot;
@@ -422,10 +423,10 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   };
   // Sized from the completable states up front: growing (relocating nodes, rehashing slots,
   // first-touch page faults) was a third of the search time on the NASA truss.
-  std::vector<Node> nodes;
+  std::vector<Node, HugePageAllocator<Node>> nodes;
   nodes.reserve(can_finish.size());
   // Node ids in an open-addressing table, compared through `nodes` (as StateRegistry does).
-  std::vector<std::int32_t> slots(
+  std::vector<std::int32_t, HugePageAllocator<std::int32_t>> slots(
       std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * can_finish.size())), -1);
   auto key_hash = [](const State& state, std::int32_t pose, std::int32_t first) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
@@ -435,7 +436,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   auto find_or_add = [&](const State& state, std::int32_t pose, std::int32_t first,
                          const Node& fresh) -> std::pair<std::int32_t, bool> {
     if ((nodes.size() + 1) * 2 > slots.size()) {
-      std::vector<std::int32_t> bigger(slots.size() * 2, -1);
+      std::vector<std::int32_t, HugePageAllocator<std::int32_t>> bigger(slots.size() * 2, -1);
       for (std::int32_t id : slots) {
         if (id < 0) continue;
         const Node& n = nodes[static_cast<std::size_t>(id)];
@@ -457,7 +458,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     return {slots[at], true};
   };
   using Entry = std::pair<double, std::int32_t>;  // f, node
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open;
 
   const State empty{};
   if (!can_finish.contains(empty)) {
@@ -465,7 +466,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
   }
-  find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, -1, -1, -1, false});
+  find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, 0.0, -1, -1, -1, false});
   open.push({0.0, 0});
   const State goal = rules.complete_state();
   std::int32_t found = -1;
@@ -518,10 +519,12 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
         const int q = model.pose_of(rule_index, d);
         if (!model.reachable(q)) continue;
         const double child_g = g + paid + (first_task ? 0.0 : model.motion(pose, q, inertia));
-        const auto [child, inserted] = find_or_add(
-            next, q, child_first, Node{next, q, child_first, child_g, id, rule_index, d, false});
+        const auto [child, inserted] =
+            find_or_add(next, q, child_first,
+                        Node{next, q, child_first, child_g, 0.0, id, rule_index, d, false});
+        Node& reached = nodes[static_cast<std::size_t>(child)];
         if (!inserted) {
-          Node& old = nodes[static_cast<std::size_t>(child)];
+          Node& old = reached;
           if (child_g >= old.g - 1e-12) continue;
           // A better path to a known node (also re-opens closed ones: the bound need not be
           // consistent, only admissible).
@@ -532,8 +535,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
           old.closed = false;
         } else {
           ++result.stats.states_generated;
+          reached.h = heuristic.lower_bound(next, q, next_inertia, missing);
         }
-        open.push({child_g + heuristic.lower_bound(next, q, next_inertia, missing), child});
+        open.push({child_g + reached.h, child});
       }
     });
   }

@@ -19,6 +19,13 @@
 //   first and then the other, so it is at least min(d(here, u), d(here, v)) + d(u, v), with d
 //   between units the distance of their nearest poses over all directions (a lower bound of the
 //   poses actually allowed); the bound is the larger of the two over all units and pairs.
+//   Best, the rest of the plan is a path from here through an actual pose of every remaining
+//   unit; keeping only the poses of a subset of the units shortens it (L1 distances obey the
+//   triangle inequality), and the shortened path is a spanning tree of here and the subset
+//   whose every edge is at least the units' distance d (or the distance from here). So the
+//   weight of a minimum spanning tree over here and any subset of the remaining units, with
+//   those distances, is a bound too; it is taken over the farthest units (a spanning tree over
+//   more units can weigh less: the extra units act as Steiner points).
 // - time: per axis, the trapezoidal move time t(d) is non-decreasing and subadditive
 //   (t(d1 + d2) <= t(d1) + t(d2): concave with t(0) = 0), and per-axis distances obey the triangle
 //   inequality, so the time of the max-of-axes move obeys it too: the farthest remaining unit's
@@ -180,17 +187,20 @@ class RemainingCostBound {
     // all of it at a fraction of the cost of every pair.
     if (weights_.uses(CostTerm::Translation)) {
       if (remaining_count > kPairUnits) {
-        std::array<std::size_t, 256> order{};
-        for (std::size_t k = 0; k < remaining_count; ++k)
-          order[k] = k;
-        std::partial_sort(order.begin(), order.begin() + kPairUnits,
-                          order.begin() + remaining_count,
-                          [&](std::size_t x, std::size_t y) { return near[x] > near[y]; });
+        // The kPairUnits farthest by insertion into a short list, farthest first: a few dozen
+        // units, so cheaper than a general partial sort.
         std::array<std::uint16_t, kPairUnits> top_units{};
         std::array<double, kPairUnits> top_near{};
-        for (std::size_t k = 0; k < kPairUnits; ++k) {
-          top_units[k] = remaining[order[k]];
-          top_near[k] = near[order[k]];
+        std::size_t kept = 0;
+        for (std::size_t k = 0; k < remaining_count; ++k) {
+          if (kept == kPairUnits && near[k] <= top_near[kPairUnits - 1]) continue;
+          std::size_t at = kept < kPairUnits ? kept++ : kPairUnits - 1;
+          for (; at > 0 && top_near[at - 1] < near[k]; --at) {
+            top_near[at] = top_near[at - 1];
+            top_units[at] = top_units[at - 1];
+          }
+          top_near[at] = near[k];
+          top_units[at] = remaining[k];
         }
         std::copy(top_units.begin(), top_units.end(), remaining.begin());
         std::copy(top_near.begin(), top_near.end(), near.begin());
@@ -203,6 +213,7 @@ class RemainingCostBound {
           translation = std::max(translation, pair);
         }
       }
+      translation = std::max(translation, spanning_tree(remaining, near, remaining_count));
     }
     CostVector bound{};
     bound[index_of(CostTerm::Rotation)] = rotation_table_[pose % 6][headings];
@@ -216,6 +227,28 @@ class RemainingCostBound {
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr std::size_t kPairUnits = 8;
+
+  /// The weight of a minimum spanning tree over here and the first `count` units of `units`
+  /// (Prim's algorithm; `near` the distances from here).
+  double spanning_tree(const std::array<std::uint16_t, 256>& units,
+                       const std::array<double, 256>& near, std::size_t count) const {
+    std::array<double, 256> best = near;  // distance of each unit to the tree (here, at first)
+    std::array<bool, 256> in_tree{};
+    double weight = 0.0;
+    for (std::size_t step = 0; step < count; ++step) {
+      std::size_t pick = count;
+      for (std::size_t k = 0; k < count; ++k) {
+        if (!in_tree[k] && (pick == count || best[k] < best[pick])) pick = k;
+      }
+      in_tree[pick] = true;
+      weight += best[pick];
+      const double* row = &unit_distance_[units[pick] * units_];
+      for (std::size_t k = 0; k < count; ++k) {
+        if (!in_tree[k]) best[k] = std::min(best[k], row[units[k]]);
+      }
+    }
+    return weight;
+  }
 
   static bool listed(std::span<const UnitId> units, std::size_t u) {
     return std::find(units.begin(), units.end(), static_cast<UnitId>(u)) != units.end();

@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "trussplan/search/huge_page_allocator.hpp"
 #include "trussplan/search/packed_state.hpp"
 
 namespace trussplan {
@@ -76,8 +77,12 @@ class FlatStateSet {
   std::size_t memory_bytes() const { return slots_.capacity() * sizeof(State); }
 
  private:
+  // Big tables are mapped on huge pages: first-touch page faults of 4 KiB pages cost more than
+  // filling the table (docs/performance.md).
+  using Slots = std::vector<State, detail::HugePageAllocator<State>>;
+
   void grow() {
-    std::vector<State> old;
+    Slots old;
     old.swap(slots_);
     const bool had_zero = has_zero_;
     reset(std::max<std::size_t>(16, old.size()));
@@ -87,7 +92,7 @@ class FlatStateSet {
     if (had_zero) insert(State{});
   }
 
-  std::vector<State> slots_;
+  Slots slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
   bool has_zero_ = false;
