@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
-#include "trussplan/search/huge_page_allocator.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/huge_page_allocator.hpp"
 #include "trussplan/search/state_set.hpp"
 
 namespace trussplan::detail {
@@ -180,26 +180,8 @@ class LayerExpander {
         StateBuffer<W>& out = unique_[b];
         out.clear();
         seen.reset(total);
-        // The table outgrows the caches on big layers: fetch each probe slot kAhead inserts
-        // early so that the misses overlap.
-        constexpr std::size_t kAhead = 16;
-        for (const auto& per_thread : buckets_) {
-          const StateBuffer<W>& in = per_thread[b];
-          const std::size_t m = in.size();
-          std::uint64_t hashes[kAhead];  // hash of in[k] at k % kAhead, computed once
-          for (std::size_t k = 0; k < std::min(m, kAhead); ++k) {
-            hashes[k] = in[k].hash();
-            seen.prefetch(hashes[k]);
-          }
-          for (std::size_t k = 0; k < m; ++k) {
-            const std::uint64_t h = hashes[k % kAhead];
-            if (k + kAhead < m) {
-              hashes[k % kAhead] = in[k + kAhead].hash();
-              seen.prefetch(hashes[k % kAhead]);
-            }
-            if (seen.insert(in[k], h)) out.push_back(in[k]);
-          }
-        }
+        for (const auto& per_thread : buckets_)
+          seen.insert_all(per_thread[b], [&out](const State& s) { out.push_back(s); });
         if (sorted_output_) std::sort(out.begin(), out.end());
       }
     });

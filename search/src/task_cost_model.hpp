@@ -197,10 +197,8 @@ FlatStateSet<W> completable_states(const LayeredStates<W>& backward) {
   for (const auto& layer : backward.layers)
     total += layer.size();
   set.reset(total);
-  for (const auto& layer : backward.layers) {
-    for (const Bits<W>& s : layer)
-      set.insert(s);
-  }
+  for (const auto& layer : backward.layers)
+    set.insert_all(layer, [](const Bits<W>&) {});
   return set;
 }
 

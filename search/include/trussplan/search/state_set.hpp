@@ -2,6 +2,7 @@
 // marks a free slot and is tracked by a separate flag, so no slot needs a tag.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -58,6 +59,28 @@ class FlatStateSet {
       }
       if (slot == s) return false;
       at = (at + 1) & mask_;
+    }
+  }
+
+  /// Inserts every state of `states` (a contiguous range), calling on_new(s) for each one not
+  /// yet present. A table that outgrows the caches would wait on every probe: each probe slot
+  /// is fetched kAhead inserts early so that the misses overlap.
+  template <typename Range, typename OnNew>
+  void insert_all(const Range& states, OnNew&& on_new) {
+    constexpr std::size_t kAhead = 16;
+    const std::size_t m = std::size(states);
+    std::uint64_t hashes[kAhead];  // hash of states[k] at k % kAhead, computed once
+    for (std::size_t k = 0; k < std::min(m, kAhead); ++k) {
+      hashes[k] = states[k].hash();
+      prefetch(hashes[k]);
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint64_t h = hashes[k % kAhead];
+      if (k + kAhead < m) {
+        hashes[k % kAhead] = states[k + kAhead].hash();
+        prefetch(hashes[k % kAhead]);
+      }
+      if (insert(states[k], h)) on_new(states[k]);
     }
   }
 
