@@ -138,12 +138,8 @@ ExitCode run_draw(const DrawOptions& options) {
       installed = io::read_state_file(options.state_file, *structure);
       described = std::filesystem::path(options.state_file).filename().string();
     }
-    for (const std::string& spec : options.installed) {
-      const PieceId p = parse_piece_spec(*structure, "--installed", spec);
-      if (std::find(installed.begin(), installed.end(), p) != installed.end())
-        throw UsageError("--installed " + spec + ": given twice");
-      installed.push_back(p);
-    }
+    if (!options.installed.empty())
+      installed = parse_piece_specs(*structure, "--installed", options.installed);
   }
   const Structure& s = *structure;
   if (const std::string problem = io::state_problem(s, installed); !problem.empty()) {

@@ -107,12 +107,7 @@ StartingPoint starting_point(const ResumeOptions& options) {
     start.installed = io::read_state_file(options.state_file, s);
     start.described = options.state_file;
   } else {
-    for (const std::string& spec : options.installed) {
-      const PieceId p = parse_piece_spec(s, "--installed", spec);
-      if (std::find(start.installed.begin(), start.installed.end(), p) != start.installed.end())
-        throw UsageError("--installed " + spec + ": given twice");
-      start.installed.push_back(p);
-    }
+    start.installed = parse_piece_specs(s, "--installed", options.installed);
     start.described = "the pieces given";
   }
   PlanScenario check;

@@ -1,5 +1,6 @@
 #include "piece_spec.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 #include "subcommands.hpp"
@@ -56,6 +57,18 @@ PieceId parse_piece_spec(const Structure& s, const std::string& option, const st
     if (p != kNone) return p;
   }
   throw UsageError(where + ": no such piece (" + what_cell_holds(s, c) + ")");
+}
+
+std::vector<PieceId> parse_piece_specs(const Structure& structure, const std::string& option,
+                                       const std::vector<std::string>& specs) {
+  std::vector<PieceId> pieces;
+  for (const std::string& spec : specs) {
+    const PieceId p = parse_piece_spec(structure, option, spec);
+    if (std::find(pieces.begin(), pieces.end(), p) != pieces.end())
+      throw UsageError(option + " " + spec + ": given twice");
+    pieces.push_back(p);
+  }
+  return pieces;
 }
 
 }  // namespace trussplan::apps

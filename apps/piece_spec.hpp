@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "trussplan/core/structure.hpp"
 
@@ -15,5 +16,9 @@ bool parse_int(std::string_view text, int& value);
 /// holds when there is no such piece.
 PieceId parse_piece_spec(const Structure& structure, const std::string& option,
                          const std::string& spec);
+
+/// The pieces `specs` name, in their order; UsageError for a piece given twice.
+std::vector<PieceId> parse_piece_specs(const Structure& structure, const std::string& option,
+                                       const std::vector<std::string>& specs);
 
 }  // namespace trussplan::apps
