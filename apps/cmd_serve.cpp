@@ -122,11 +122,11 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
   out["cost_to_go"] = number_or_null(to_go);
   out["dead_end"] = !out["complete"].get<bool>() && !std::isfinite(to_go);
   auto& options = out["options"] = ordered_json::array();
-  std::vector<PlannedTask> next = done;
-  next.emplace_back();
+  AssemblyReplay replay(s);
+  for (const PlannedTask& t : done)
+    replay.install(t.piece);
   for (const TaskOption& o : advisor.options(done, budget)) {
-    next.back() = o.task;
-    ordered_json j = std::move(tasks_json(s, next).back());
+    ordered_json j = next_task_json(s, replay, o.task, done.size() + 1);
     j["immediate"] = number_or_null(o.immediate);
     j["cost_to_go"] = number_or_null(o.cost_to_go);
     j["total"] = number_or_null(o.total());
@@ -141,7 +141,7 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
 struct Advice {
   /// The /api/options answer for a task sequence.
   std::function<ordered_json(const std::vector<PlannedTask>&)> options;
-  /// The plan file of a complete session (ApiError 422 for an incomplete one).
+  /// The session as a plan file (status partial until it is complete).
   std::function<ordered_json(const std::vector<PlannedTask>&)> plan_file;
 };
 
@@ -182,7 +182,7 @@ ExitCode serve(const ServeOptions& options, const Structure& s, const Advice& ad
       return advice.options(done);
     });
   });
-  // The session as a plan file that `trussplan check` accepts (complete sessions only).
+  // The session as a plan file that `trussplan check` accepts.
   server.Post("/api/plan-file", [&](const httplib::Request& req, httplib::Response& res) {
     respond(res, [&] {
       const std::vector<PlannedTask> done = read_tasks(req);

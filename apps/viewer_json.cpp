@@ -27,6 +27,26 @@ double rounded(double v) {
   return std::round(v * 1e6) / 1e6;
 }
 
+/// Task `t`, step `step` (1-based), which installs or takes off the struts `moved`.
+ordered_json task_json(const Structure& s, const PlannedTask& t, std::size_t step,
+                       const std::vector<StrutId>& moved) {
+  const Piece& p = s.piece(t.piece);
+  ordered_json j = {{"step", step},
+                    {"action", to_string(t.action)},
+                    {"piece", t.piece},
+                    {"label", piece_label(p)},
+                    {"kind", io::plan_kind_word(p.kind)},
+                    {"role", to_string(t.role)},
+                    {"cell", cell_json(p.cell)},
+                    {"direction", t.direction.clock()}};
+  auto& struts = j["struts"] = ordered_json::array();
+  for (const io::StrutMotion& m : io::strut_motions(s, t, moved)) {
+    const Strut& st = s.strut(m.strut);
+    struts.push_back({{"id", m.strut}, {"a", st.a}, {"b", st.b}, {"motion", m.motion}});
+  }
+  return j;
+}
+
 }  // namespace
 
 ordered_json structure_json(const Structure& s) {
@@ -92,22 +112,14 @@ std::vector<ordered_json> tasks_json(const Structure& s, const std::vector<Plann
       replay.remove(t.piece);
       added = replay.struts_added_by(t.piece);  // what it took off
     }
-    ordered_json j = {{"step", k + 1},
-                      {"action", to_string(t.action)},
-                      {"piece", t.piece},
-                      {"label", piece_label(p)},
-                      {"kind", io::plan_kind_word(p.kind)},
-                      {"role", to_string(t.role)},
-                      {"cell", cell_json(p.cell)},
-                      {"direction", t.direction.clock()}};
-    auto& struts = j["struts"] = ordered_json::array();
-    for (const io::StrutMotion& m : io::strut_motions(s, t, added)) {
-      const Strut& st = s.strut(m.strut);
-      struts.push_back({{"id", m.strut}, {"a", st.a}, {"b", st.b}, {"motion", m.motion}});
-    }
-    out.push_back(std::move(j));
+    out.push_back(task_json(s, t, k + 1, added));
   }
   return out;
+}
+
+ordered_json next_task_json(const Structure& s, const AssemblyReplay& replay, const PlannedTask& t,
+                            std::size_t step) {
+  return task_json(s, t, step, replay.struts_added_by(t.piece));
 }
 
 double add_task_costs(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,

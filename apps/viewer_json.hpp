@@ -12,6 +12,7 @@
 #include "trussplan/costs/cost_expression.hpp"
 #include "trussplan/costs/cost_model.hpp"
 #include "trussplan/search/planner.hpp"
+#include "trussplan/search/reference_rules.hpp"
 
 namespace trussplan::apps {
 
@@ -33,6 +34,11 @@ nlohmann::ordered_json structure_json(const Structure& s);
 /// the 3D view). Throws ApiError 422 at the first task that is not feasible.
 std::vector<nlohmann::ordered_json> tasks_json(const Structure& s,
                                                const std::vector<PlannedTask>& tasks);
+
+/// The installation `t` as tasks_json writes it when it follows the state of `replay` as step
+/// `step` (1-based); `replay` is not changed.
+nlohmann::ordered_json next_task_json(const Structure& s, const AssemblyReplay& replay,
+                                      const PlannedTask& t, std::size_t step);
 
 /// Adds "cost" (weighted) and "costs" (per term) of every task to `tasks_out` (from tasks_json),
 /// and returns the weighted total.
