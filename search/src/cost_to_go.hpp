@@ -97,11 +97,9 @@ class CostToGoTable {
         ++values_;
       }
     }
-    complete_ = true;
     return RunStatus::Complete;
   }
 
-  bool complete() const { return complete_; }
   /// V(id, pose); +inf when no task at `pose` leads into `id`.
   double value(Id id, int pose) const {
     const auto& poses = entry_[id];
@@ -141,7 +139,6 @@ class CostToGoTable {
   std::vector<std::vector<double>> value_;
   std::uint64_t values_ = 0;
   std::size_t bytes_ = 0;
-  bool complete_ = false;
 };
 
 }  // namespace trussplan::detail
