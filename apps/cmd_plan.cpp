@@ -1,8 +1,6 @@
 // `trussplan plan`: the minimum-cost assembly plan under a cost term or weighted sum, proven
 // optimal (DP or A*), or the paper's greedy preference; a table on stdout, the plan file with -o.
-#include <fmt/format.h>
 
-#include <iostream>
 #include <memory>
 
 #include "piece_spec.hpp"
@@ -52,23 +50,15 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
     constexpr int W = decltype(words)::value;
     const RuleTables<W> rules(s);
-    const LayeredStates<W> backward = enumerate_backward(
-        rules, options.control.enumeration_options(plan_options.budget, plan_options.progress));
-    if (backward.summary.status != RunStatus::Complete) {
-      // Before any engine ran: no plan and no bound beyond 0; no plan file is written.
-      std::cout << "stopped (" << to_string(backward.summary.status)
-                << ") while finding the states that can still be completed, in "
-                << format_bytes(backward.summary.peak_bytes) << " and "
-                << fmt::format("{:.3f}", backward.summary.seconds)
-                << " s: no plan; the optimum is between 0 and +infinity\n";
-      return RunControl::exit_code(backward.summary.status);
-    }
-    const PlanResult result = plan_assembly(rules, backward, costs, plan_options);
+    // Dead ends are recognised lazily (completion_oracle.hpp): faster than enumerating every
+    // completable state even where they fit, and the only way where they do not.
+    CompletionOracle<W> oracle(rules);
+    const PlanResult result = plan_assembly(rules, oracle, costs, plan_options);
     std::optional<PlanResult> greedy;
     if (plan_options.method != PlanMethod::Greedy && result.status == PlanStatus::Optimal) {
       PlanOptions greedy_options = plan_options;
       greedy_options.method = PlanMethod::Greedy;
-      greedy = plan_assembly(rules, backward, costs, greedy_options);
+      greedy = plan_assembly(rules, oracle, costs, greedy_options);
       // The optimum is complete; a comparison the budget cut short is left out, not reported
       // half done.
       if (greedy->run_status != RunStatus::Complete) greedy.reset();

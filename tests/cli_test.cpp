@@ -476,10 +476,9 @@ TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
 }
 
 TEST_F(StoppedPlanTest, AStarAtTheMemoryBudget) {
-  // Its node table, sized from the completable states, passes 30M at once; the backward pass
-  // does not (one thread: the budget then does not depend on the core count).
+  // Its tables start at 3.5 MiB and grow past 4 MiB before the optimum is proven.
   const nlohmann::json plan = expect_partial_plan(
-      "--cost translation --method astar --threads 1 --max-memory 30M", 20, "out of memory budget");
+      "--cost translation --method astar --threads 1 --max-memory 3M", 20, "out of memory budget");
   EXPECT_EQ(plan["method"], "astar");
   EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);
 }
@@ -495,21 +494,6 @@ TEST_F(StoppedPlanTest, DynamicProgrammingAtTheMemoryBudget) {
 TEST_F(StoppedPlanTest, DynamicProgrammingAtTheTimeLimit) {
   // Stability: one DP per first piece, minutes in all.
   expect_partial_plan("--cost stability --time-limit 1.5", 21, "out of time");
-}
-
-TEST_F(CliTest, PlanStoppedBeforeAnyPlanWritesNoFile) {
-  const fs::path file = scratch_ / "plan.json";
-  {
-    std::ofstream out(file);
-    out << "left as it was\n";
-  }
-  const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +
-                       " --threads 1 --max-memory 1M -o " + quoted(file.string()));
-  EXPECT_EQ(r.exit_code, 20) << r.err;
-  EXPECT_NE(r.out.find("stopped (out of memory budget) while finding the states"),
-            std::string::npos)
-      << r.out;
-  EXPECT_EQ(read_text(file), "left as it was\n");
 }
 
 /// Starts `trussplan ARGS` in `directory` (stdout and stderr to files there), sends `signal` after

@@ -142,14 +142,27 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
+// A* node ids are int32 (-1 is "none").
+constexpr std::size_t kMaxNodes = std::numeric_limits<std::int32_t>::max();
 
-/// What the backward enumeration holds while an engine runs (it is kept to the end).
+/// What the completion oracle holds while an engine runs, with the backward enumeration behind it
+/// (both are kept to the end).
 template <int W>
-std::size_t backward_bytes(const LayeredStates<W>& backward) {
-  std::size_t bytes = 0;
-  for (const auto& layer : backward.layers)
-    bytes += layer.capacity() * sizeof(Bits<W>);
+std::size_t oracle_bytes(const CompletionOracle<W>& oracle) {
+  std::size_t bytes = oracle.memory_bytes();
+  if (const LayeredStates<W>* backward = oracle.backward()) {
+    for (const auto& layer : backward->layers)
+      bytes += layer.capacity() * sizeof(Bits<W>);
+  }
   return bytes;
+}
+
+/// The budget's verdict, or the oracle's when one of its searches was stopped by it.
+template <int W>
+RunStatus engine_status(const Budget& budget, const CompletionOracle<W>& oracle,
+                        std::size_t bytes) {
+  const RunStatus own = budget_status(budget, bytes);
+  return own != RunStatus::Complete ? own : oracle.status();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -337,7 +350,7 @@ DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
 }
 
 template <int W>
-PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                    const CostEvaluator& costs, const PlanOptions& options) {
   PlanResult result;
   result.method = "dp";
@@ -350,11 +363,11 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
   } else {
     runs.push_back(options.first_piece);
   }
-  const std::size_t held = backward_bytes(backward);
   double best = kInfinity;
   Completion partial;  // on a budget stop: the best plan found
   for (const auto& first : runs) {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, first);
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first);
+    const std::size_t held = oracle_bytes(oracle);
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
     RunStatus status = RunStatus::Complete;
     // Without stability the fixture never matters; with it, `first` is set.
@@ -399,16 +412,14 @@ PlanResult plan_dp(const RuleTables<W>& rules, const LayeredStates<W>& backward,
 // into states that can still be completed, heuristic from heuristics.hpp.
 
 template <int W>
-PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                       const CostEvaluator& costs, const PlanOptions& options) {
   using State = Bits<W>;
   PlanResult result;
   result.method = "astar";
   TaskCostModel<W> model(rules, costs, options.weights);
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
-  const FlatStateSet<W> can_finish = completable_states(backward);
   const bool fixture_matters = options.weights.uses(CostTerm::Stability);
-  const std::size_t held = backward_bytes(backward) + can_finish.memory_bytes();
 
   struct Node {
     State state;
@@ -421,13 +432,14 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     std::int32_t slot;
     bool closed;
   };
-  // Sized from the completable states up front: growing (relocating nodes, rehashing slots,
-  // first-touch page faults) was a third of the search time on the NASA truss.
+  // Sized from the completable states up front where they are known: growing (relocating nodes,
+  // rehashing slots, first-touch page faults) was a third of the search time on the NASA truss.
+  const std::size_t expected = oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16;
   std::vector<Node, HugePageAllocator<Node>> nodes;
-  nodes.reserve(can_finish.size());
+  nodes.reserve(expected);
   // Node ids in an open-addressing table, compared through `nodes` (as StateRegistry does).
   std::vector<std::int32_t, HugePageAllocator<std::int32_t>> slots(
-      std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * can_finish.size())), -1);
+      std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * expected)), -1);
   auto key_hash = [](const State& state, std::int32_t pose, std::int32_t first) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
     h ^= static_cast<std::uint64_t>(first + 3) * 0xc2b2ae3d27d4eb4fULL;
@@ -461,7 +473,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open;
 
   const State empty{};
-  if (!can_finish.contains(empty)) {
+  if (!oracle.can_complete(empty)) {
     result.status = PlanStatus::Infeasible;
     result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
@@ -484,11 +496,15 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
       found = id;
       break;
     }
-    if (++expansions % kPollInterval == 0) {
-      const std::size_t bytes = held + nodes.capacity() * sizeof(Node) +
+    // Node ids are 31-bit: a search that would need more stops as out of memory, never wraps.
+    const bool ids_left = nodes.size() < kMaxNodes;
+    if (++expansions % kPollInterval == 0 || !ids_left) {
+      const std::size_t bytes = oracle_bytes(oracle) + nodes.capacity() * sizeof(Node) +
                                 slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
                                 model.memo_bytes();
-      if ((result.run_status = budget_status(options.budget, bytes)) != RunStatus::Complete) {
+      result.run_status =
+          ids_left ? engine_status(options.budget, oracle, bytes) : RunStatus::OutOfMemory;
+      if (result.run_status != RunStatus::Complete) {
         // The node is not expanded: it stays open. f is the least f of the open list, a proven
         // lower bound on the optimum (every optimal path has an open node with f <= optimum).
         node.closed = false;
@@ -505,9 +521,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     const double inertia = first_task ? 0.0 : model.inertia(s);
     const std::vector<std::uint64_t> present = model.present(s);
     rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
-      if (!can_finish.contains(next)) return;
       const TaskRule<W>& r = rules.rule(rule_index);
       if (first_task && options.first_piece && r.piece != *options.first_piece) return;
+      if (!oracle.may_complete(next)) return;
       const std::int32_t child_first = fixture_matters ? (first_task ? r.piece : first) : -1;
       const double paid = first_task ? 0.0
                                      : model.install(model.struts_added(present, rule_index)) +
@@ -543,7 +559,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
   }
   result.stats.states_expanded = expansions;
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes = held + nodes.capacity() * sizeof(Node) +
+  result.stats.memory_bytes = oracle_bytes(oracle) + nodes.capacity() * sizeof(Node) +
                               slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
                               model.memo_bytes();
   // The tasks on the search path to a node.
@@ -562,7 +578,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(kCompletionSeconds));
-    const auto completable = [&can_finish](const State& s) { return can_finish.contains(s); };
+    const auto completable = [&oracle](const State& s) { return oracle.can_complete(s); };
     Completion best;
     for (std::size_t tried = 0; tried < kCompletionNodes && !open.empty(); open.pop()) {
       const std::int32_t id = open.top().second;
@@ -602,15 +618,13 @@ PlanResult plan_astar(const RuleTables<W>& rules, const LayeredStates<W>& backwa
 // With the first piece free, every first piece is tried and the best complete run kept.
 
 template <int W>
-PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                        const CostEvaluator& costs, const PlanOptions& options) {
   using State = Bits<W>;
   PlanResult result;
   result.method = "greedy";
   result.status = PlanStatus::DeadEnd;
   TaskCostModel<W> model(rules, costs, options.weights);
-  const FlatStateSet<W> can_finish = completable_states(backward);
-  const std::size_t held = backward_bytes(backward) + can_finish.memory_bytes();
   double best = kInfinity;
   int longest = -1;
   for (PieceId first : first_pieces(rules, options)) {
@@ -629,10 +643,11 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
         break;
       }
     }
-    if (!can_finish.contains(s)) dead_after = 1;
+    if (!oracle.can_complete(s)) dead_after = 1;
     while (s != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
-      if ((result.run_status = budget_status(options.budget, held + model.memo_bytes())) !=
+      if ((result.run_status =
+               engine_status(options.budget, oracle, oracle_bytes(oracle) + model.memo_bytes())) !=
           RunStatus::Complete) {
         break;
       }
@@ -643,7 +658,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
       total += pick.cost;
       pose = model.pose_of(pick.rule, pick.slot);
       s = pick.next;
-      if (dead_after < 0 && !can_finish.contains(s)) dead_after = static_cast<int>(tasks.size());
+      if (dead_after < 0 && !oracle.can_complete(s)) dead_after = static_cast<int>(tasks.size());
     }
     if (result.run_status != RunStatus::Complete) break;
     const bool complete = s == rules.complete_state();
@@ -659,7 +674,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
     }
   }
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes = held + model.memo_bytes();
+  result.stats.memory_bytes = oracle_bytes(oracle) + model.memo_bytes();
   if (result.run_status != RunStatus::Complete) {
     // The best complete run so far, if any; greedy proves no lower bound.
     finish_incomplete(result, best < kInfinity ? Completion{result.tasks, best} : Completion{},
@@ -675,26 +690,36 @@ PlanResult plan_greedy(const RuleTables<W>& rules, const LayeredStates<W>& backw
 }  // namespace
 
 template <int W>
-PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                          const CostEvaluator& costs, const PlanOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  oracle.set_budget(options.budget);
   PlanResult result;
   switch (options.method) {
     case PlanMethod::DynamicProgramming:
-      result = plan_dp(rules, backward, costs, options);
+      result = plan_dp(rules, oracle, costs, options);
       break;
     case PlanMethod::AStar:
-      result = plan_astar(rules, backward, costs, options);
+      result = plan_astar(rules, oracle, costs, options);
       break;
     case PlanMethod::Greedy:
-      result = plan_greedy(rules, backward, costs, options);
+      result = plan_greedy(rules, oracle, costs, options);
       break;
   }
   result.stats.seconds = seconds_since(start);
   return result;
 }
 
+template <int W>
+PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                         const CostEvaluator& costs, const PlanOptions& options) {
+  CompletionOracle<W> oracle(rules, backward);
+  return plan_assembly(rules, oracle, costs, options);
+}
+
 #define TRUSSPLAN_INSTANTIATE(W)                                                      \
+  template PlanResult plan_assembly<W>(const RuleTables<W>&, CompletionOracle<W>&,    \
+                                       const CostEvaluator&, const PlanOptions&);     \
   template PlanResult plan_assembly<W>(const RuleTables<W>&, const LayeredStates<W>&, \
                                        const CostEvaluator&, const PlanOptions&);
 TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_INSTANTIATE)

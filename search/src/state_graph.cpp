@@ -8,24 +8,27 @@ namespace trussplan {
 template <int W>
 AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                                    std::optional<PieceId> first_piece) {
+  CompletionOracle<W> oracle(rules, backward);
+  return build(rules, oracle, first_piece);
+}
+
+template <int W>
+AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
+                                   std::optional<PieceId> first_piece) {
   AliveGraph g;
   const int tasks = rules.task_count();
-  std::vector<FlatStateSet<W>> can_finish(static_cast<std::size_t>(tasks) + 1);
-  std::size_t total = 0;
-  for (int k = 0; k <= tasks; ++k) {
-    const auto& layer = backward.layers[static_cast<std::size_t>(k)];
-    can_finish[static_cast<std::size_t>(k)].reset(layer.size());
-    for (const State& s : layer)
-      can_finish[static_cast<std::size_t>(k)].insert(s);
-    total += layer.size();
-  }
   g.layer_begin_.push_back(0);
   g.edge_begin_.push_back(0);
-  if (!can_finish[0].contains(State{})) return no_states();
+  if (!oracle.can_complete(State{})) return no_states();
   std::optional<State> first;
   if (first_piece) first = first_piece_state(rules, *first_piece);
 
-  g.registry_.reserve(total);
+  if (const LayeredStates<W>* backward = oracle.backward()) {
+    std::size_t total = 0;
+    for (const auto& layer : backward->layers)
+      total += layer.size();
+    g.registry_.reserve(total);
+  }
   g.registry_.intern(State{});
   for (int k = 0; k <= tasks; ++k) {
     const Id begin = g.layer_begin_.back();
@@ -35,10 +38,9 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
     for (Id id = begin; id < end; ++id) {
       const State s = g.registry_.state(id);
       if (k < tasks) {
-        const FlatStateSet<W>& next_layer = can_finish[static_cast<std::size_t>(k) + 1];
         rules.for_each_successor(s, [&](int rule, const State& next, unsigned dirs) {
           if (first && k == 0 && next != *first) return;
-          if (!next_layer.contains(next)) return;
+          if (!oracle.can_complete(next)) return;
           g.edges_.push_back({g.registry_.intern(next), rule, dirs});
         });
       }

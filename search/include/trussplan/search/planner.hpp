@@ -20,11 +20,19 @@
 
 #include "trussplan/costs/cost_model.hpp"
 #include "trussplan/search/budget.hpp"
+#include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/enumerate.hpp"
 
 namespace trussplan {
 
-enum class PlanStatus : std::uint8_t { Optimal, Infeasible, Feasible, DeadEnd, Incomplete, Partial };
+enum class PlanStatus : std::uint8_t {
+  Optimal,
+  Infeasible,
+  Feasible,
+  DeadEnd,
+  Incomplete,
+  Partial
+};
 const char* to_string(PlanStatus status);
 
 /// A task installs a piece, or takes one off: the reverse of installing it in the state the
@@ -101,8 +109,13 @@ struct PlanOptions {
   ProgressObserver* progress = nullptr;
 };
 
-/// Plans with `options.method`. `backward` is the complete backward enumeration of `rules`
-/// (every engine uses it to recognise dead ends).
+/// Plans with `options.method`. Every engine recognises dead ends by asking `oracle`, exact
+/// whether it is lazy or holds the backward enumeration; DP also builds the alive graph through
+/// it, so on a lazy oracle DP is for trusses whose alive graph fits.
+template <int W>
+PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
+                         const CostEvaluator& costs, const PlanOptions& options);
+/// The same with the oracle of `backward`, a complete backward enumeration of `rules`.
 template <int W>
 PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                          const CostEvaluator& costs, const PlanOptions& options);

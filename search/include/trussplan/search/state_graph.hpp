@@ -1,7 +1,8 @@
 // The alive state graph: every state on some complete assembly sequence, interned with dense ids
 // in layer order (so id order is a topological order), and its edges in compressed sparse row
-// form. Built from the backward enumeration by a forward pass that only enters backward states:
-// a reachable state is alive exactly when it can still reach the complete structure.
+// form. Built by a forward pass that only enters states that can still be completed (the backward
+// enumeration's, or the lazy oracle's): a reachable state is alive exactly when it can still
+// reach the complete structure.
 #pragma once
 
 #include <boost/multiprecision/cpp_int.hpp>
@@ -10,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/state_set.hpp"
 
@@ -32,6 +34,10 @@ class AliveGraph {
 
   /// `backward` must be a complete backward enumeration of the same rules.
   static AliveGraph build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
+                          std::optional<PieceId> first_piece = std::nullopt);
+  /// The same from any completion oracle of the same rules: the forward pass enters the states
+  /// it accepts.
+  static AliveGraph build(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                           std::optional<PieceId> first_piece = std::nullopt);
 
   /// False when no complete assembly exists (under the first-piece restriction, if any).

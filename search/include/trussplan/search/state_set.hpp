@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "trussplan/search/huge_page_allocator.hpp"
@@ -143,6 +144,9 @@ class StateRegistry {
     while (true) {
       const Id id = table_[at];
       if (id == kAbsent) {
+        // Never silently: past 2^32 - 1 states the ids would wrap onto earlier states.
+        if (states_.size() >= kAbsent)
+          throw std::length_error("StateRegistry: more than 2^32 - 1 states");
         table_[at] = static_cast<Id>(states_.size());
         states_.push_back(s);
         return table_[at];

@@ -1,0 +1,140 @@
+// The lazy completion oracle against the complete backward enumeration, and the engines on it
+// against the engines on the full set: the same answers for every state, the same alive graphs
+// and sequence counts, the same optima and the same plans.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/completion_oracle.hpp"
+#include "trussplan/search/dead_ends.hpp"
+#include "trussplan/search/planner.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan {
+namespace {
+
+/// Every shipped truss and every generated shape up to the 2-ring.
+std::vector<Structure> structures() {
+  std::vector<Structure> out;
+  for (const auto& entry : std::filesystem::directory_iterator(TRUSSPLAN_DATA_DIR)) {
+    if (entry.path().extension() == ".json") out.push_back(io::read_truss_file(entry.path()));
+  }
+  for (LargeFace face : {LargeFace::Top, LargeFace::Bottom}) {
+    out.push_back(generate::hexagon(1, face));
+    if (face == LargeFace::Bottom) out.push_back(generate::hexagon(2, face));  // top: data/
+    out.push_back(generate::parallelogram(3, 3, face));
+    out.push_back(generate::parallelogram(2, 6, face));
+    out.push_back(generate::parallelogram(4, 4, face));
+    out.push_back(generate::triangle(4, face));
+    out.push_back(generate::triangle(5, face));
+    out.push_back(generate::trimmed_hexagon(2, 3, face));
+  }
+  return out;
+}
+
+template <typename F>
+void for_each_structure(F&& f) {
+  for (const Structure& s : structures()) {
+    SCOPED_TRACE(s.name());
+    dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+      constexpr int W = decltype(w)::value;
+      const RuleTables<W> rules(s);
+      f(rules, enumerate_backward(rules, EnumerationOptions{}));
+    });
+  }
+}
+
+TEST(CompletionOracle, LazyAnswersEqualTheBackwardSetOnEveryReachableState) {
+  for_each_structure([](const auto& rules, const auto& backward) {
+    using State = typename std::decay_t<decltype(rules.complete_state())>;
+    constexpr int W = State::kWords;
+    CompletionOracle<W> exact(rules, backward);
+    CompletionOracle<W> lazy(rules);
+    const DeadEndTest<W> test(rules);
+    // Every reachable state, layer by layer, asked in the order a forward walk meets them; on
+    // trusses of over 30 tasks (22 million reachable states on the NASA truss) every alive state
+    // and every successor of one, which holds every dead end a walk can step into.
+    const bool every_state = rules.task_count() <= 30;
+    std::vector<State> layer{State{}};
+    std::uint64_t asked = 0;
+    while (!layer.empty()) {
+      FlatStateSet<W> seen;
+      seen.reset(layer.size() * 8);
+      std::vector<State> next;
+      for (const State& s : layer) {
+        const bool completable = exact.can_complete(s);
+        ASSERT_EQ(lazy.can_complete(s), completable);
+        // The monotone test never calls a completable state dead.
+        if (completable) ASSERT_FALSE(test.dead(s));
+        ++asked;
+        rules.for_each_successor(s, [&](int, const State& n, unsigned) {
+          if (!seen.insert(n)) return;
+          if (every_state || exact.can_complete(n)) {
+            next.push_back(n);
+          } else {
+            ASSERT_FALSE(lazy.can_complete(n));
+          }
+        });
+      }
+      layer.swap(next);
+    }
+    EXPECT_GT(asked, 0u);
+    EXPECT_EQ(lazy.status(), RunStatus::Complete);
+  });
+}
+
+TEST(CompletionOracle, AliveGraphsAndSequenceCountsAgree) {
+  for_each_structure([](const auto& rules, const auto& backward) {
+    constexpr int W = std::decay_t<decltype(rules.complete_state())>::kWords;
+    CompletionOracle<W> lazy(rules);
+    const AliveGraph<W> a = AliveGraph<W>::build(rules, backward);
+    const AliveGraph<W> b = AliveGraph<W>::build(rules, lazy);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(a.edge_count(), b.edge_count());
+    EXPECT_EQ(a.count_sequences(), b.count_sequences());
+    for (std::size_t id = 0; id < a.size(); ++id)
+      ASSERT_NE(b.find(a.state(static_cast<typename AliveGraph<W>::Id>(id))),
+                AliveGraph<W>::kAbsent);
+  });
+}
+
+TEST(CompletionOracle, PlansOnTheLazyOracleEqualPlansOnTheFullSet) {
+  for_each_structure([](const auto& rules, const auto& backward) {
+    constexpr int W = std::decay_t<decltype(rules.complete_state())>::kWords;
+    const CostEvaluator costs(rules.structure(), default_facility());
+    for (CostTerm term : {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time}) {
+      for (PlanMethod method :
+           {PlanMethod::AStar, PlanMethod::DynamicProgramming, PlanMethod::Greedy}) {
+        if (method == PlanMethod::AStar && term == CostTerm::Time) continue;  // DP's job
+        SCOPED_TRACE(std::string(to_string(term)) + " " + to_string(method));
+        PlanOptions options;
+        options.method = method;
+        options.weights = single_term_weights(term);
+        CompletionOracle<W> lazy(rules);
+        const PlanResult a = plan_assembly(rules, backward, costs, options);
+        const PlanResult b = plan_assembly(rules, lazy, costs, options);
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_EQ(a.objective, b.objective);
+        EXPECT_EQ(a.dead_end_after, b.dead_end_after);
+        ASSERT_EQ(a.tasks.size(), b.tasks.size());
+        // A* on the lazy oracle may also open the few dead ends the test misses, which can
+        // break a tie between optimal plans the other way.
+        if (method == PlanMethod::AStar) {
+          if (b.status != PlanStatus::Optimal) continue;
+          const auto violation = find_violation(rules.structure(), b.tasks);
+          EXPECT_FALSE(violation.has_value()) << violation->step << ": " << violation->problem;
+          continue;
+        }
+        for (std::size_t k = 0; k < a.tasks.size(); ++k) {
+          EXPECT_EQ(a.tasks[k].piece, b.tasks[k].piece);
+          EXPECT_EQ(a.tasks[k].direction, b.tasks[k].direction);
+        }
+      }
+    }
+  });
+}
+
+}  // namespace
+}  // namespace trussplan
