@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "cost_to_go.hpp"
+#include "node_table.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -142,8 +143,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
-// A* node ids are int32 (-1 is "none").
-constexpr std::size_t kMaxNodes = std::numeric_limits<std::int32_t>::max();
+// At most this many nodes are added by one expansion (every rule in each of six directions).
+constexpr std::size_t kMaxSuccessorNodes = 1 << 16;
 
 /// What the completion oracle holds while an engine runs, with the backward enumeration behind it
 /// (both are kept to the end).
@@ -178,7 +179,8 @@ struct Completion {
 
 /// The paper's preference: the cheapest next task from `s` after a task at `pose` (not the empty
 /// state) into a state `accept` takes, with `fixture` the first piece; rule -1 when there is none.
-/// Ties go to the first found, so the choice is deterministic.
+/// Ties go to the first found, so the choice is deterministic. `accept` is asked in order of
+/// cost, only until one state passes: with the lazy oracle each answer can be a search.
 template <int W>
 struct GreedyStep {
   double cost = kInfinity;
@@ -193,21 +195,27 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
                                  const Accept& accept) {
   const double inertia = model.inertia(s);
   const std::vector<std::uint64_t> present = model.present(s);
-  GreedyStep<W> pick;
+  std::vector<GreedyStep<W>> candidates;  // each successor at its cheapest reachable direction
   rules.for_each_successor(s, [&](int rule_index, const Bits<W>& next, unsigned dirs) {
-    if (!accept(next)) return;
     const TaskRule<W>& r = rules.rule(rule_index);
     const double paid =
         model.install(model.struts_added(present, rule_index)) + model.stability(next, fixture);
+    GreedyStep<W> best;
     for (int d = 0; d < r.direction_count; ++d) {
       if (!(dirs & (1u << d))) continue;
       const int q = model.pose_of(rule_index, d);
       if (!model.reachable(q)) continue;
       const double c = paid + model.motion(pose, q, inertia);
-      if (c < pick.cost) pick = {c, rule_index, d, next};
+      if (c < best.cost) best = {c, rule_index, d, next};
     }
+    if (best.rule >= 0) candidates.push_back(best);
   });
-  return pick;
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const GreedyStep<W>& a, const GreedyStep<W>& b) { return a.cost < b.cost; });
+  for (const GreedyStep<W>& c : candidates) {
+    if (accept(c.next)) return c;
+  }
+  return {};
 }
 
 /// Appends to `tasks` the greedy completion from state `s` after a task at `pose` (not the empty
@@ -432,42 +440,16 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     std::int32_t slot;
     bool closed;
   };
-  // Sized from the completable states up front where they are known: growing (relocating nodes,
-  // rehashing slots, first-touch page faults) was a third of the search time on the NASA truss.
-  const std::size_t expected = oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16;
-  std::vector<Node, HugePageAllocator<Node>> nodes;
-  nodes.reserve(expected);
-  // Node ids in an open-addressing table, compared through `nodes` (as StateRegistry does).
-  std::vector<std::int32_t, HugePageAllocator<std::int32_t>> slots(
-      std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * expected)), -1);
-  auto key_hash = [](const State& state, std::int32_t pose, std::int32_t first) {
+  // Sized from the completable states up front where they are known: growing (rehashing,
+  // first-touch page faults) was a third of the search time on the NASA truss.
+  NodeTable<Node> nodes(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16);
+  auto find_or_add = [&](const State& state, std::int32_t pose, std::int32_t first,
+                         const Node& fresh) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
     h ^= static_cast<std::uint64_t>(first + 3) * 0xc2b2ae3d27d4eb4fULL;
-    return h ^ (h >> 29);
-  };
-  auto find_or_add = [&](const State& state, std::int32_t pose, std::int32_t first,
-                         const Node& fresh) -> std::pair<std::int32_t, bool> {
-    if ((nodes.size() + 1) * 2 > slots.size()) {
-      std::vector<std::int32_t, HugePageAllocator<std::int32_t>> bigger(slots.size() * 2, -1);
-      for (std::int32_t id : slots) {
-        if (id < 0) continue;
-        const Node& n = nodes[static_cast<std::size_t>(id)];
-        std::size_t at = key_hash(n.state, n.pose, n.first) & (bigger.size() - 1);
-        while (bigger[at] >= 0)
-          at = (at + 1) & (bigger.size() - 1);
-        bigger[at] = id;
-      }
-      slots.swap(bigger);
-    }
-    std::size_t at = key_hash(state, pose, first) & (slots.size() - 1);
-    while (slots[at] >= 0) {
-      const Node& n = nodes[static_cast<std::size_t>(slots[at])];
-      if (n.pose == pose && n.first == first && n.state == state) return {slots[at], false};
-      at = (at + 1) & (slots.size() - 1);
-    }
-    slots[at] = static_cast<std::int32_t>(nodes.size());
-    nodes.push_back(fresh);
-    return {slots[at], true};
+    return nodes.find_or_add(h ^ (h >> 29), fresh, [&](const Node& n) {
+      return n.pose == pose && n.first == first && n.state == state;
+    });
   };
   using Entry = std::pair<double, std::int32_t>;  // f, node
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open;
@@ -480,28 +462,65 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   }
   find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, 0.0, -1, -1, -1, false});
   open.push({0.0, 0});
+  // The tasks on the search path to a node.
+  auto path_to = [&](std::int32_t at) {
+    std::vector<PlannedTask> tasks;
+    for (; nodes[at].parent >= 0; at = nodes[at].parent) {
+      const Node& n = nodes[at];
+      tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
+    }
+    std::reverse(tasks.begin(), tasks.end());
+    return tasks;
+  };
+  const auto completable = [&oracle](const State& s) { return oracle.can_complete(s); };
+  // The node's path completed greedily: a plan, so its cost bounds the optimum from above.
+  auto dive_from = [&](std::int32_t at, std::chrono::steady_clock::time_point until) {
+    const Node node = nodes[at];
+    if (node.pose < 0)
+      return complete_from_empty(rules, model, completable, first_pieces(rules, options), until);
+    Completion c;
+    c.tasks = path_to(at);
+    const PieceId fixture = node.first >= 0 ? node.first : c.tasks.front().piece;
+    c.cost = node.g +
+             complete_greedily(rules, model, completable, node.state, node.pose, fixture, c.tasks);
+    return c;
+  };
+
   const State goal = rules.complete_state();
   std::int32_t found = -1;
   std::uint64_t expansions = 0;
+  // Anytime: the best plan known (dives from the best open node after 1, 2, 4, ... expansions).
+  // Children with f >= its cost are not opened, and once the least f reaches it, it is optimal.
+  Completion incumbent;
+  std::uint64_t next_dive = 1;
+  bool incumbent_proven = false;
 
   while (!open.empty()) {
     // Not a structured binding: clang 14 cannot capture one in the successor lambda below.
     const double f = open.top().first;
     const std::int32_t id = open.top().second;
     open.pop();
-    Node& node = nodes[static_cast<std::size_t>(id)];
+    Node& node = nodes[id];
     if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
+    if (f >= incumbent.cost) {
+      incumbent_proven = true;
+      break;
+    }
     node.closed = true;
     if (node.state == goal) {
       found = id;
       break;
     }
+    if (expansions + 1 == next_dive) {
+      next_dive *= 2;
+      Completion c = dive_from(id, std::chrono::steady_clock::now());
+      if (c.cost < incumbent.cost) incumbent = std::move(c);
+    }
     // Node ids are 31-bit: a search that would need more stops as out of memory, never wraps.
-    const bool ids_left = nodes.size() < kMaxNodes;
+    const bool ids_left = nodes.size() + kMaxSuccessorNodes < NodeTable<Node>::kMaxNodes;
     if (++expansions % kPollInterval == 0 || !ids_left) {
-      const std::size_t bytes = oracle_bytes(oracle) + nodes.capacity() * sizeof(Node) +
-                                slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
-                                model.memo_bytes();
+      const std::size_t bytes = oracle_bytes(oracle) + nodes.memory_bytes() +
+                                open.size() * sizeof(Entry) + model.memo_bytes();
       result.run_status =
           ids_left ? engine_status(options.budget, oracle, bytes) : RunStatus::OutOfMemory;
       if (result.run_status != RunStatus::Complete) {
@@ -538,7 +557,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
         const auto [child, inserted] =
             find_or_add(next, q, child_first,
                         Node{next, q, child_first, child_g, 0.0, id, rule_index, d, false});
-        Node& reached = nodes[static_cast<std::size_t>(child)];
+        Node& reached = nodes[child];
         if (!inserted) {
           Node& old = reached;
           if (child_g >= old.g - 1e-12) continue;
@@ -553,52 +572,38 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
           ++result.stats.states_generated;
           reached.h = heuristic.lower_bound(next, q, next_inertia, missing);
         }
+        if (child_g + reached.h >= incumbent.cost) continue;  // it cannot beat the incumbent
         open.push({child_g + reached.h, child});
       }
     });
   }
   result.stats.states_expanded = expansions;
   result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes = oracle_bytes(oracle) + nodes.capacity() * sizeof(Node) +
-                              slots.size() * sizeof(std::int32_t) + open.size() * sizeof(Entry) +
-                              model.memo_bytes();
-  // The tasks on the search path to a node.
-  auto path_to = [&](std::int32_t at) {
-    std::vector<PlannedTask> tasks;
-    for (; nodes[static_cast<std::size_t>(at)].parent >= 0;
-         at = nodes[static_cast<std::size_t>(at)].parent) {
-      const Node& n = nodes[static_cast<std::size_t>(at)];
-      tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
-    }
-    std::reverse(tasks.begin(), tasks.end());
-    return tasks;
-  };
+  result.stats.memory_bytes = oracle_bytes(oracle) + nodes.memory_bytes() +
+                              open.size() * sizeof(Entry) + model.memo_bytes();
   if (found < 0 && result.run_status != RunStatus::Complete) {
     // The best plan so far: each of the best open nodes' paths, completed greedily.
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(kCompletionSeconds));
-    const auto completable = [&oracle](const State& s) { return oracle.can_complete(s); };
-    Completion best;
+    Completion best = std::move(incumbent);
     for (std::size_t tried = 0; tried < kCompletionNodes && !open.empty(); open.pop()) {
       const std::int32_t id = open.top().second;
-      const Node node = nodes[static_cast<std::size_t>(id)];
-      if (node.closed) continue;
-      nodes[static_cast<std::size_t>(id)].closed = true;  // each node once
+      if (nodes[id].closed) continue;
+      nodes[id].closed = true;  // each node once
       if (tried++ > 0 && std::chrono::steady_clock::now() > until) break;
-      Completion c;
-      if (node.pose < 0) {
-        c = complete_from_empty(rules, model, completable, first_pieces(rules, options), until);
-      } else {
-        c.tasks = path_to(id);
-        const PieceId fixture = node.first >= 0 ? node.first : c.tasks.front().piece;
-        c.cost = node.g + complete_greedily(rules, model, completable, node.state, node.pose,
-                                            fixture, c.tasks);
-      }
+      Completion c = dive_from(id, until);
       if (c.cost < best.cost) best = std::move(c);
     }
     result.stats.stability_analyses = model.analyses();
     finish_incomplete(result, std::move(best), result.lower_bound);
+    return result;
+  }
+  if (found < 0 && (incumbent_proven || incumbent.cost < kInfinity)) {
+    // Every node that could beat the incumbent was expanded (or the least f reached it).
+    result.tasks = std::move(incumbent.tasks);
+    result.status = PlanStatus::Optimal;
+    result.objective = result.lower_bound = result.upper_bound = incumbent.cost;
     return result;
   }
   if (found < 0) {
@@ -608,8 +613,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   }
   result.tasks = path_to(found);
   result.status = PlanStatus::Optimal;
-  result.objective = result.lower_bound = result.upper_bound =
-      nodes[static_cast<std::size_t>(found)].g;
+  result.objective = result.lower_bound = result.upper_bound = nodes[found].g;
   return result;
 }
 
