@@ -184,18 +184,38 @@ struct Completion {
 template <int W>
 struct GreedyStep {
   double cost = kInfinity;
+  double rank = kInfinity;  // cost plus the look-ahead's bound on the rest
   int rule = -1;
   int slot = -1;
   Bits<W> next{};
 };
 
-template <int W, typename Accept>
+/// The paper's preference looks no further than the next task.
+struct NoLookahead {
+  template <typename State>
+  double operator()(const State&, int, int, const std::vector<std::uint64_t>&) const {
+    return 0.0;
+  }
+};
+
+/// A dive's preference: the next task's cost plus the admissible bound on the rest after it.
+template <int W>
+struct BoundLookahead {
+  const RemainingCostBound<W>& bound;
+  TaskCostModel<W>& model;
+  double operator()(const Bits<W>& next, int pose, int rule,
+                    const std::vector<std::uint64_t>& present) const {
+    return bound.lower_bound(next, pose, model.inertia(next), model.missing_after(present, rule));
+  }
+};
+
+template <int W, typename Accept, typename Lookahead = NoLookahead>
 GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& model,
-                                 const Bits<W>& s, int pose, PieceId fixture,
-                                 const Accept& accept) {
+                                 const Bits<W>& s, int pose, PieceId fixture, const Accept& accept,
+                                 const Lookahead& lookahead = {}) {
   const double inertia = model.inertia(s);
   const std::vector<std::uint64_t> present = model.present(s);
-  std::vector<GreedyStep<W>> candidates;  // each successor at its cheapest reachable direction
+  std::vector<GreedyStep<W>> candidates;  // each successor at its best reachable direction
   rules.for_each_successor(s, [&](int rule_index, const Bits<W>& next, unsigned dirs) {
     const TaskRule<W>& r = rules.rule(rule_index);
     const double paid =
@@ -206,12 +226,13 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
       const int q = model.pose_of(rule_index, d);
       if (!model.reachable(q)) continue;
       const double c = paid + model.motion(pose, q, inertia);
-      if (c < best.cost) best = {c, rule_index, d, next};
+      const double rank = c + lookahead(next, q, rule_index, present);
+      if (rank < best.rank) best = {c, rank, rule_index, d, next};
     }
     if (best.rule >= 0) candidates.push_back(best);
   });
   std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const GreedyStep<W>& a, const GreedyStep<W>& b) { return a.cost < b.cost; });
+                   [](const GreedyStep<W>& a, const GreedyStep<W>& b) { return a.rank < b.rank; });
   for (const GreedyStep<W>& c : candidates) {
     if (accept(c.next)) return c;
   }
@@ -221,13 +242,14 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
 /// Appends to `tasks` the greedy completion from state `s` after a task at `pose` (not the empty
 /// state), with `fixture` the first piece (it matters only to the stability term); returns its
 /// cost, +infinity when it found no way on.
-template <int W, typename Completable>
+template <int W, typename Completable, typename Lookahead = NoLookahead>
 double complete_greedily(const RuleTables<W>& rules, TaskCostModel<W>& model,
                          const Completable& completable, Bits<W> s, int pose, PieceId fixture,
-                         std::vector<PlannedTask>& tasks) {
+                         std::vector<PlannedTask>& tasks, const Lookahead& lookahead = {}) {
   double total = 0.0;
   while (s != rules.complete_state()) {
-    const GreedyStep<W> pick = cheapest_next_task(rules, model, s, pose, fixture, completable);
+    const GreedyStep<W> pick =
+        cheapest_next_task(rules, model, s, pose, fixture, completable, lookahead);
     if (pick.rule < 0) return kInfinity;
     tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
     total += pick.cost;
@@ -240,10 +262,11 @@ double complete_greedily(const RuleTables<W>& rules, TaskCostModel<W>& model,
 /// The best greedy completion from the empty state over the first pieces `firsts` and each of
 /// their reachable first directions (the first task pays nothing). Gives up trying further first
 /// tasks once `until` has passed (the first one is always completed).
-template <int W, typename Completable>
+template <int W, typename Completable, typename Lookahead = NoLookahead>
 Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& model,
                                const Completable& completable, const std::vector<PieceId>& firsts,
-                               std::chrono::steady_clock::time_point until) {
+                               std::chrono::steady_clock::time_point until,
+                               const Lookahead& lookahead = {}) {
   Completion best;
   bool tried = false;
   for (PieceId first : firsts) {
@@ -260,7 +283,7 @@ Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& mod
         tried = true;
         std::vector<PlannedTask> tasks = {planned_task(rule, d)};
         const double cost =
-            complete_greedily(rules, model, completable, rule.adds, q, first, tasks);
+            complete_greedily(rules, model, completable, rule.adds, q, first, tasks, lookahead);
         if (cost < best.cost) best = {std::move(tasks), cost};
       }
     }
@@ -451,7 +474,19 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
       return n.pose == pose && n.first == first && n.state == state;
     });
   };
-  using Entry = std::pair<double, std::int32_t>;  // f, node
+  // Ties on f go to the node with more installed (its state's bit count grows along every path):
+  // on the wide plateaus of equal f that rotation has, a breadth-first order among them reached
+  // no goal and gave the dives shallow nodes to start from.
+  struct Entry {
+    double f;
+    std::int32_t installed;
+    std::int32_t id;
+    bool operator>(const Entry& o) const {
+      if (f != o.f) return f > o.f;
+      if (installed != o.installed) return installed < o.installed;
+      return id > o.id;
+    }
+  };
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open;
 
   const State empty{};
@@ -461,7 +496,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     return result;
   }
   find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, 0.0, -1, -1, -1, false});
-  open.push({0.0, 0});
+  open.push({0.0, 0, 0});
   // The tasks on the search path to a node.
   auto path_to = [&](std::int32_t at) {
     std::vector<PlannedTask> tasks;
@@ -473,16 +508,20 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     return tasks;
   };
   const auto completable = [&oracle](const State& s) { return oracle.can_complete(s); };
-  // The node's path completed greedily: a plan, so its cost bounds the optimum from above.
+  // The node's path completed greedily, each step the least cost plus bound on the rest: a plan,
+  // so its cost bounds the optimum from above.
+  const BoundLookahead<W> lookahead{heuristic, model};
   auto dive_from = [&](std::int32_t at, std::chrono::steady_clock::time_point until) {
     const Node node = nodes[at];
-    if (node.pose < 0)
-      return complete_from_empty(rules, model, completable, first_pieces(rules, options), until);
+    if (node.pose < 0) {
+      return complete_from_empty(rules, model, completable, first_pieces(rules, options), until,
+                                 lookahead);
+    }
     Completion c;
     c.tasks = path_to(at);
     const PieceId fixture = node.first >= 0 ? node.first : c.tasks.front().piece;
-    c.cost = node.g +
-             complete_greedily(rules, model, completable, node.state, node.pose, fixture, c.tasks);
+    c.cost = node.g + complete_greedily(rules, model, completable, node.state, node.pose, fixture,
+                                        c.tasks, lookahead);
     return c;
   };
 
@@ -497,8 +536,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 
   while (!open.empty()) {
     // Not a structured binding: clang 14 cannot capture one in the successor lambda below.
-    const double f = open.top().first;
-    const std::int32_t id = open.top().second;
+    const Entry top = open.top();
+    const double f = top.f;
+    const std::int32_t id = top.id;
     open.pop();
     Node& node = nodes[id];
     if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
@@ -527,7 +567,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
         // The node is not expanded: it stays open. f is the least f of the open list, a proven
         // lower bound on the optimum (every optimal path has an open node with f <= optimum).
         node.closed = false;
-        open.push({f, id});
+        open.push(top);
         result.lower_bound = f;
         break;
       }
@@ -573,7 +613,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
           reached.h = heuristic.lower_bound(next, q, next_inertia, missing);
         }
         if (child_g + reached.h >= incumbent.cost) continue;  // it cannot beat the incumbent
-        open.push({child_g + reached.h, child});
+        open.push({child_g + reached.h, next.count(), child});
       }
     });
   }
@@ -588,7 +628,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                            std::chrono::duration<double>(kCompletionSeconds));
     Completion best = std::move(incumbent);
     for (std::size_t tried = 0; tried < kCompletionNodes && !open.empty(); open.pop()) {
-      const std::int32_t id = open.top().second;
+      const std::int32_t id = open.top().id;
       if (nodes[id].closed) continue;
       nodes[id].closed = true;  // each node once
       if (tried++ > 0 && std::chrono::steady_clock::now() > until) break;
