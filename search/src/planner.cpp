@@ -8,8 +8,8 @@
 #include <queue>
 #include <unordered_map>
 
+#include "best_first_search.hpp"
 #include "cost_to_go.hpp"
-#include "node_table.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -143,8 +143,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
-// At most this many nodes are added by one expansion (every rule in each of six directions).
-constexpr std::size_t kMaxSuccessorNodes = 1 << 16;
 
 /// What the completion oracle holds while an engine runs, with the backward enumeration behind it
 /// (both are kept to the end).
@@ -171,11 +169,6 @@ RunStatus engine_status(const Budget& budget, const CompletionOracle<W>& oracle,
 // from which the truss can still be completed), so it never walks into a dead end; it can fail
 // only where the facility's travel limits leave no reachable pose. This is how a stopped engine
 // turns what it has into a feasible plan: its cost is an upper bound on the optimum.
-
-struct Completion {
-  std::vector<PlannedTask> tasks;
-  double cost = kInfinity;
-};
 
 /// The paper's preference: the cheapest next task from `s` after a task at `pose` (not the empty
 /// state) into a state `accept` takes, with `fixture` the first piece; rule -1 when there is none.
@@ -440,220 +433,144 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 
 // ---------------------------------------------------------------------------------------------
 // A*: nodes (state, pose of the last task, first piece when stability counts), successors only
-// into states that can still be completed, heuristic from heuristics.hpp.
+// into states that may still be completed, heuristic from heuristics.hpp, on the shared engine
+// (best_first_search.hpp).
+
+/// The assembly side of the search: a node's successors, the goal, dives.
+template <int W>
+class AssemblySearch {
+ public:
+  using State = Bits<W>;
+  using Search = BestFirstSearch<W>;
+  using Node = typename Search::Node;
+  using Id = typename Search::Id;
+
+  AssemblySearch(const RuleTables<W>& rules, CompletionOracle<W>& oracle, TaskCostModel<W>& model,
+                 const RemainingCostBound<W>& heuristic, const PlanOptions& options, Search& search)
+      : rules_(rules),
+        oracle_(oracle),
+        model_(model),
+        heuristic_(heuristic),
+        options_(options),
+        search_(search),
+        fixture_matters_(options.weights.uses(CostTerm::Stability)) {}
+
+  bool is_goal(const Node& n) const { return n.state == rules_.complete_state(); }
+  std::size_t memory_bytes() const { return oracle_bytes(oracle_) + model_.memo_bytes(); }
+  RunStatus status() const { return oracle_.status(); }
+
+  void expand(Id id, const Node& node) {
+    const State s = node.state;
+    const bool first_task = s.none();
+    const double inertia = first_task ? 0.0 : model_.inertia(s);
+    const std::vector<std::uint64_t> present = model_.present(s);
+    rules_.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+      const TaskRule<W>& r = rules_.rule(rule_index);
+      if (first_task && options_.first_piece && r.piece != *options_.first_piece) return;
+      if (!oracle_.may_complete(next)) return;
+      const std::int32_t first = fixture_matters_ ? (first_task ? r.piece : node.tag) : -1;
+      const double paid = first_task ? 0.0
+                                     : model_.install(model_.struts_added(present, rule_index)) +
+                                           model_.stability(next, first);
+      const int missing = model_.missing_after(present, rule_index);
+      const double next_inertia = model_.inertia(next);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (!(dirs & (1u << d))) continue;
+        const int q = model_.pose_of(rule_index, d);
+        if (!model_.reachable(q)) continue;
+        const double g = node.g + paid + (first_task ? 0.0 : model_.motion(node.pose, q, inertia));
+        search_.offer(next, q, first, g, id, rule_index, d, next.count(),
+                      [&] { return heuristic_.lower_bound(next, q, next_inertia, missing); });
+      }
+    });
+  }
+
+  /// The node's path completed greedily, each step the least cost plus bound on the rest (until:
+  /// from the empty state, the time after which no further first task is tried).
+  Completion dive(Id id, std::chrono::steady_clock::time_point until = {}) {
+    const Node& node = search_.node(id);
+    const auto completable = [this](const State& s) { return oracle_.can_complete(s); };
+    const BoundLookahead<W> lookahead{heuristic_, model_};
+    if (node.pose < 0) {
+      return complete_from_empty(rules_, model_, completable, first_pieces(rules_, options_), until,
+                                 lookahead);
+    }
+    Completion c;
+    c.tasks = tasks_to(id);
+    const PieceId fixture = node.tag >= 0 ? node.tag : c.tasks.front().piece;
+    c.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose, fixture,
+                                        c.tasks, lookahead);
+    return c;
+  }
+
+  std::vector<PlannedTask> tasks_to(Id id) const {
+    std::vector<PlannedTask> tasks;
+    for (Id at : search_.path_to(id)) {
+      const Node& n = search_.node(at);
+      tasks.push_back(planned_task(rules_.rule(n.rule), n.slot));
+    }
+    return tasks;
+  }
+
+ private:
+  const RuleTables<W>& rules_;
+  CompletionOracle<W>& oracle_;
+  TaskCostModel<W>& model_;
+  const RemainingCostBound<W>& heuristic_;
+  const PlanOptions& options_;
+  Search& search_;
+  bool fixture_matters_;
+};
 
 template <int W>
 PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                       const CostEvaluator& costs, const PlanOptions& options) {
-  using State = Bits<W>;
   PlanResult result;
   result.method = "astar";
-  TaskCostModel<W> model(rules, costs, options.weights);
-  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
-  const bool fixture_matters = options.weights.uses(CostTerm::Stability);
-
-  struct Node {
-    State state;
-    std::int32_t pose;   // -1 for the empty state
-    std::int32_t first;  // first piece when the fixture matters, else -1
-    double g;
-    double h;  // the heuristic, computed once per node
-    std::int32_t parent;
-    std::int32_t rule;
-    std::int32_t slot;
-    bool closed;
-  };
-  // Sized from the completable states up front where they are known: growing (rehashing,
-  // first-touch page faults) was a third of the search time on the NASA truss.
-  NodeTable<Node> nodes(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16);
-  auto find_or_add = [&](const State& state, std::int32_t pose, std::int32_t first,
-                         const Node& fresh) {
-    std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
-    h ^= static_cast<std::uint64_t>(first + 3) * 0xc2b2ae3d27d4eb4fULL;
-    return nodes.find_or_add(h ^ (h >> 29), fresh, [&](const Node& n) {
-      return n.pose == pose && n.first == first && n.state == state;
-    });
-  };
-  // Ties on f go to the node with more installed (its state's bit count grows along every path):
-  // on the wide plateaus of equal f that rotation has, a breadth-first order among them reached
-  // no goal and gave the dives shallow nodes to start from.
-  struct Entry {
-    double f;
-    std::int32_t installed;
-    std::int32_t id;
-    bool operator>(const Entry& o) const {
-      if (f != o.f) return f > o.f;
-      if (installed != o.installed) return installed < o.installed;
-      return id > o.id;
-    }
-  };
-  std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open;
-
-  const State empty{};
-  if (!oracle.can_complete(empty)) {
+  if (!oracle.can_complete(Bits<W>{})) {
     result.status = PlanStatus::Infeasible;
     result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
   }
-  find_or_add(empty, -1, -1, Node{empty, -1, -1, 0.0, 0.0, -1, -1, -1, false});
-  open.push({0.0, 0, 0});
-  // The tasks on the search path to a node.
-  auto path_to = [&](std::int32_t at) {
-    std::vector<PlannedTask> tasks;
-    for (; nodes[at].parent >= 0; at = nodes[at].parent) {
-      const Node& n = nodes[at];
-      tasks.push_back(planned_task(rules.rule(n.rule), n.slot));
-    }
-    std::reverse(tasks.begin(), tasks.end());
-    return tasks;
-  };
-  const auto completable = [&oracle](const State& s) { return oracle.can_complete(s); };
-  // The node's path completed greedily, each step the least cost plus bound on the rest: a plan,
-  // so its cost bounds the optimum from above.
-  const BoundLookahead<W> lookahead{heuristic, model};
-  auto dive_from = [&](std::int32_t at, std::chrono::steady_clock::time_point until) {
-    const Node node = nodes[at];
-    if (node.pose < 0) {
-      return complete_from_empty(rules, model, completable, first_pieces(rules, options), until,
-                                 lookahead);
-    }
-    Completion c;
-    c.tasks = path_to(at);
-    const PieceId fixture = node.first >= 0 ? node.first : c.tasks.front().piece;
-    c.cost = node.g + complete_greedily(rules, model, completable, node.state, node.pose, fixture,
-                                        c.tasks, lookahead);
-    return c;
-  };
-
-  const State goal = rules.complete_state();
-  std::int32_t found = -1;
-  std::uint64_t expansions = 0;
-  // Anytime: the best plan known (dives from the best open node after 1, 2, 4, ... expansions).
-  // Children with f >= its cost are not opened, and once the least f reaches it, it is optimal.
-  Completion incumbent;
-  std::uint64_t next_dive = 1;
-  bool incumbent_proven = false;
-
-  while (!open.empty()) {
-    // Not a structured binding: clang 14 cannot capture one in the successor lambda below.
-    const Entry top = open.top();
-    const double f = top.f;
-    const std::int32_t id = top.id;
-    open.pop();
-    Node& node = nodes[id];
-    if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
-    if (f >= incumbent.cost) {
-      incumbent_proven = true;
-      break;
-    }
-    node.closed = true;
-    if (node.state == goal) {
-      found = id;
-      break;
-    }
-    if (expansions + 1 == next_dive) {
-      next_dive *= 2;
-      Completion c = dive_from(id, std::chrono::steady_clock::now());
-      if (c.cost < incumbent.cost) incumbent = std::move(c);
-    }
-    // Node ids are 31-bit: a search that would need more stops as out of memory, never wraps.
-    const bool ids_left = nodes.size() + kMaxSuccessorNodes < NodeTable<Node>::kMaxNodes;
-    if (++expansions % kPollInterval == 0 || !ids_left) {
-      const std::size_t bytes = oracle_bytes(oracle) + nodes.memory_bytes() +
-                                open.size() * sizeof(Entry) + model.memo_bytes();
-      result.run_status =
-          ids_left ? engine_status(options.budget, oracle, bytes) : RunStatus::OutOfMemory;
-      if (result.run_status != RunStatus::Complete) {
-        // The node is not expanded: it stays open. f is the least f of the open list, a proven
-        // lower bound on the optimum (every optimal path has an open node with f <= optimum).
-        node.closed = false;
-        open.push(top);
-        result.lower_bound = f;
-        break;
-      }
-    }
-    const State s = node.state;
-    const std::int32_t pose = node.pose;
-    const std::int32_t first = node.first;
-    const double g = node.g;
-    const bool first_task = s.none();
-    const double inertia = first_task ? 0.0 : model.inertia(s);
-    const std::vector<std::uint64_t> present = model.present(s);
-    rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
-      const TaskRule<W>& r = rules.rule(rule_index);
-      if (first_task && options.first_piece && r.piece != *options.first_piece) return;
-      if (!oracle.may_complete(next)) return;
-      const std::int32_t child_first = fixture_matters ? (first_task ? r.piece : first) : -1;
-      const double paid = first_task ? 0.0
-                                     : model.install(model.struts_added(present, rule_index)) +
-                                           model.stability(next, child_first);
-      const int missing = model.missing_after(present, rule_index);
-      const double next_inertia = model.inertia(next);
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (!(dirs & (1u << d))) continue;
-        const int q = model.pose_of(rule_index, d);
-        if (!model.reachable(q)) continue;
-        const double child_g = g + paid + (first_task ? 0.0 : model.motion(pose, q, inertia));
-        const auto [child, inserted] =
-            find_or_add(next, q, child_first,
-                        Node{next, q, child_first, child_g, 0.0, id, rule_index, d, false});
-        Node& reached = nodes[child];
-        if (!inserted) {
-          Node& old = reached;
-          if (child_g >= old.g - 1e-12) continue;
-          // A better path to a known node (also re-opens closed ones: the bound need not be
-          // consistent, only admissible).
-          old.g = child_g;
-          old.parent = id;
-          old.rule = rule_index;
-          old.slot = d;
-          old.closed = false;
-        } else {
-          ++result.stats.states_generated;
-          reached.h = heuristic.lower_bound(next, q, next_inertia, missing);
-        }
-        if (child_g + reached.h >= incumbent.cost) continue;  // it cannot beat the incumbent
-        open.push({child_g + reached.h, next.count(), child});
-      }
-    });
-  }
-  result.stats.states_expanded = expansions;
-  result.stats.stability_analyses = model.analyses();
-  result.stats.memory_bytes = oracle_bytes(oracle) + nodes.memory_bytes() +
-                              open.size() * sizeof(Entry) + model.memo_bytes();
-  if (found < 0 && result.run_status != RunStatus::Complete) {
-    // The best plan so far: each of the best open nodes' paths, completed greedily.
+  TaskCostModel<W> model(rules, costs, options.weights);
+  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
+  // Sized from the completable states up front where they are known: growing (rehashing,
+  // first-touch page faults) was a third of the search time on the NASA truss.
+  BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16);
+  AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
+  search.offer(Bits<W>{}, -1, -1, 0.0, -1, -1, -1, 0, [] { return 0.0; });
+  const auto outcome = search.run(assembly, options.budget);
+  result.stats.states_expanded = search.expansions();
+  result.stats.states_generated = search.generated();
+  result.stats.memory_bytes = search.memory_bytes() + assembly.memory_bytes();
+  if (outcome.run_status != RunStatus::Complete) {
+    // The best plan so far: the incumbent, or a dive from one of the best open nodes.
+    result.run_status = outcome.run_status;
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(kCompletionSeconds));
-    Completion best = std::move(incumbent);
-    for (std::size_t tried = 0; tried < kCompletionNodes && !open.empty(); open.pop()) {
-      const std::int32_t id = open.top().id;
-      if (nodes[id].closed) continue;
-      nodes[id].closed = true;  // each node once
-      if (tried++ > 0 && std::chrono::steady_clock::now() > until) break;
-      Completion c = dive_from(id, until);
-      if (c.cost < best.cost) best = std::move(c);
+    for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
+      if (tried > 0 && std::chrono::steady_clock::now() > until) break;
+      const auto id = search.take_best_open();
+      if (id < 0) break;
+      search.offer_plan(assembly.dive(id, until));
     }
     result.stats.stability_analyses = model.analyses();
-    finish_incomplete(result, std::move(best), result.lower_bound);
+    finish_incomplete(result, std::move(search.incumbent()), outcome.lower_bound);
     return result;
   }
-  if (found < 0 && (incumbent_proven || incumbent.cost < kInfinity)) {
-    // Every node that could beat the incumbent was expanded (or the least f reached it).
-    result.tasks = std::move(incumbent.tasks);
-    result.status = PlanStatus::Optimal;
-    result.objective = result.lower_bound = result.upper_bound = incumbent.cost;
-    return result;
-  }
-  if (found < 0) {
+  result.stats.stability_analyses = model.analyses();
+  if (outcome.goal >= 0) {
+    result.tasks = assembly.tasks_to(outcome.goal);
+  } else if (search.incumbent().cost < kInfinity) {
+    result.tasks = std::move(search.incumbent().tasks);
+  } else {
     result.status = PlanStatus::Infeasible;
     result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
   }
-  result.tasks = path_to(found);
   result.status = PlanStatus::Optimal;
-  result.objective = result.lower_bound = result.upper_bound = nodes[found].g;
+  result.objective = result.lower_bound = result.upper_bound = outcome.lower_bound;
   return result;
 }
 

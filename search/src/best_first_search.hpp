@@ -1,0 +1,199 @@
+// The one best-first engine behind every optimal planner over (state, pose) nodes: assembly
+// (planner.cpp) and disassembly, repair and resumption (repair.cpp). The planners say what a
+// node's successors are, when a node is a goal and how to turn a node into a complete plan (a
+// dive); the engine owns the node table, the open list, the budget polls, the memory accounting
+// and the anytime behaviour, written once.
+//
+// A* with an admissible bound h that need not be consistent (a node reached again more cheaply
+// is re-opened). Anytime: after 1, 2, 4, ... expansions the planner dives from the node being
+// expanded; the best dive is the incumbent, children with g + h >= its cost are not opened, and
+// once the least f of the open list reaches it the incumbent is a proven optimum. Ties on f go to
+// the node with more progress, a measure the planner gives (the bits installed, for assembly):
+// rotation has wide plateaus of equal f, and a breadth-first order among them reached no goal
+// (and gave the dives shallow nodes to start from).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <queue>
+#include <vector>
+
+#include "cost_to_go.hpp"
+#include "node_table.hpp"
+#include "trussplan/search/budget.hpp"
+#include "trussplan/search/packed_state.hpp"
+#include "trussplan/search/planner.hpp"
+
+namespace trussplan::detail {
+
+/// A complete plan found along the way, and its cost (+infinity: none).
+struct Completion {
+  std::vector<PlannedTask> tasks;
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+template <int W>
+class BestFirstSearch {
+ public:
+  using State = Bits<W>;
+  using Id = std::int32_t;
+
+  struct Node {
+    State state;
+    std::int32_t pose;  // -1: no task before
+    std::int32_t tag;   // what else tells nodes apart: the first piece, the phase, or -1
+    double g;
+    double h;  // computed once, when the node is first reached
+    Id parent;
+    std::int32_t rule;      // the task that reached it; -1: an edge that is no task
+    std::int32_t progress;  // the planner's tie-breaker: more goes first among equal f
+    std::int8_t slot;       // the task's direction slot
+    bool closed;
+  };
+
+  /// How a run ended: a goal popped (goal >= 0), the incumbent proven optimal, the open list
+  /// exhausted (no plan, or the incumbent optimal), or a budget stop (lower_bound proven).
+  struct Outcome {
+    RunStatus run_status = RunStatus::Complete;
+    Id goal = -1;
+    double lower_bound = 0.0;
+  };
+
+  /// `expected`: the nodes the search is likely to reach, to size the table once.
+  explicit BestFirstSearch(std::size_t expected) : nodes_(expected) {}
+
+  /// Offers the node (state, pose, tag) reached from `parent` (-1: a start) at cost g through
+  /// `rule` in direction `slot`, with the given progress; bound() gives its h, asked only when
+  /// the node is new.
+  template <typename Bound>
+  void offer(const State& state, std::int32_t pose, std::int32_t tag, double g, Id parent,
+             std::int32_t rule, int slot, std::int32_t progress, Bound&& bound) {
+    std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
+    h ^= static_cast<std::uint64_t>(tag + 3) * 0xc2b2ae3d27d4eb4fULL;
+    const Node fresh{
+        state, pose, tag, g, 0.0, parent, rule, progress, static_cast<std::int8_t>(slot), false};
+    const auto [id, inserted] = nodes_.find_or_add(h ^ (h >> 29), fresh, [&](const Node& n) {
+      return n.pose == pose && n.tag == tag && n.state == state;
+    });
+    Node& node = nodes_[id];
+    if (inserted) {
+      ++generated_;
+      node.h = bound();
+    } else {
+      if (g >= node.g - 1e-12) return;
+      node.g = g;
+      node.parent = parent;
+      node.rule = rule;
+      node.slot = static_cast<std::int8_t>(slot);
+      node.progress = progress;
+      node.closed = false;
+    }
+    if (g + node.h >= incumbent_.cost) return;  // it cannot beat the incumbent
+    open_.push({g + node.h, node.progress, id});
+  }
+
+  /// Expands nodes until one of the ways Outcome lists. The planner:
+  ///   bool is_goal(const Node&);
+  ///   void expand(Id, const Node&): offers the node's successors;
+  ///   Completion dive(Id): a complete plan through the node, or none;
+  ///   std::size_t memory_bytes(): what it holds besides the engine's tables;
+  ///   RunStatus status(): Complete, or why its own work (the oracle's searches) stopped.
+  template <typename Planner>
+  Outcome run(Planner& planner, const Budget& budget) {
+    Outcome out;
+    std::uint64_t next_dive = 1;
+    while (!open_.empty()) {
+      const Entry top = open_.top();
+      open_.pop();
+      Node& node = nodes_[top.id];
+      if (node.closed) continue;  // a stale entry: the node was reached more cheaply since
+      if (top.f >= incumbent_.cost) {
+        out.lower_bound = incumbent_.cost;
+        return out;
+      }
+      node.closed = true;
+      if (planner.is_goal(node)) {
+        out.goal = top.id;
+        out.lower_bound = node.g;
+        return out;
+      }
+      // Ids are int32: a search that would need more stops as out of memory, never wraps.
+      const bool ids_left = nodes_.size() + kMaxSuccessors < NodeTable<Node>::kMaxNodes;
+      if (++expansions_ % kPollInterval == 0 || !ids_left) {
+        out.run_status = budget_status(budget, memory_bytes() + planner.memory_bytes());
+        if (out.run_status == RunStatus::Complete) out.run_status = planner.status();
+        if (!ids_left) out.run_status = RunStatus::OutOfMemory;
+        if (out.run_status != RunStatus::Complete) {
+          // Not expanded: it stays open, and its f, the least of the open list, is a proven
+          // lower bound (every optimal path has an open node with f <= the optimum).
+          node.closed = false;
+          open_.push(top);
+          out.lower_bound = top.f;
+          return out;
+        }
+      }
+      if (expansions_ == next_dive) {
+        next_dive *= 2;
+        offer_plan(planner.dive(top.id));
+      }
+      planner.expand(top.id, nodes_[top.id]);
+    }
+    out.lower_bound = incumbent_.cost;  // every node that could beat it was expanded
+    return out;
+  }
+
+  /// A complete plan found outside the search (a dive): the incumbent when it is cheaper.
+  void offer_plan(Completion c) {
+    if (c.cost < incumbent_.cost) incumbent_ = std::move(c);
+  }
+  Completion& incumbent() { return incumbent_; }
+
+  /// The best open node not yet taken, marked taken (-1 when none): for the plans a stopped
+  /// search completes from its frontier.
+  Id take_best_open() {
+    while (!open_.empty()) {
+      const Id id = open_.top().id;
+      open_.pop();
+      if (nodes_[id].closed) continue;
+      nodes_[id].closed = true;
+      return id;
+    }
+    return -1;
+  }
+
+  const Node& node(Id id) const { return nodes_[id]; }
+  /// The nodes from the start to `id`, the start excluded.
+  std::vector<Id> path_to(Id id) const {
+    std::vector<Id> path;
+    for (; nodes_[id].parent >= 0; id = nodes_[id].parent)
+      path.push_back(id);
+    return {path.rbegin(), path.rend()};
+  }
+
+  std::uint64_t expansions() const { return expansions_; }
+  std::uint64_t generated() const { return generated_; }
+  std::size_t memory_bytes() const { return nodes_.memory_bytes() + open_.size() * sizeof(Entry); }
+
+ private:
+  // At most this many nodes are offered by one expansion (every rule in each of six directions).
+  static constexpr std::size_t kMaxSuccessors = 1 << 16;
+
+  struct Entry {
+    double f;
+    std::int32_t progress;
+    Id id;
+    bool operator>(const Entry& o) const {
+      if (f != o.f) return f > o.f;
+      if (progress != o.progress) return progress < o.progress;
+      return id > o.id;
+    }
+  };
+
+  NodeTable<Node> nodes_;
+  std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open_;
+  Completion incumbent_;
+  std::uint64_t expansions_ = 0;
+  std::uint64_t generated_ = 0;
+};
+
+}  // namespace trussplan::detail
