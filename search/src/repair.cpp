@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "best_first_search.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -42,49 +43,28 @@ struct RestructurePlanner<W>::Impl {
     std::vector<PieceId> start_pieces;
   };
 
-  struct Node {
-    State state;
-    std::int32_t pose;  // -1: no task before
-    std::uint8_t installing;
-    bool closed;
-    std::int32_t rule;
-    std::int8_t slot;
-    std::int32_t parent;
-    double g;
-  };
+  using Search = detail::BestFirstSearch<W>;
+  using Node = typename Search::Node;
+  using Id = typename Search::Id;
+  // A node's tag is its phase: 0 removing, 1 installing.
+  static constexpr std::int32_t kRemoving = 0;
+  static constexpr std::int32_t kInstalling = 1;
 
-  struct Key {
-    State state;
-    std::int32_t pose;
-    std::uint8_t installing;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h =
-          k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 3) * 0x9e3779b97f4a7c15ULL);
-      h ^= static_cast<std::uint64_t>(k.installing) * 0xc2b2ae3d27d4eb4fULL;
-      return static_cast<std::size_t>(h ^ (h >> 31));
-    }
-  };
-
-  Impl(const RuleTables<W>& r, const LayeredStates<W>& backward, const CostEvaluator& c,
+  Impl(const RuleTables<W>& r, const LayeredStates<W>* backward, const CostEvaluator& c,
        const CostWeights& w)
       : rules(r),
-        backward_states(backward),
         costs(c),
         weights(w),
         model(r, c, w),
         heuristic(r, c, weights),
-        can_finish(detail::completable_states(backward)) {}
+        oracle(backward != nullptr ? CompletionOracle<W>(r, *backward) : CompletionOracle<W>(r)) {}
 
   const RuleTables<W>& rules;
-  const LayeredStates<W>& backward_states;
   const CostEvaluator& costs;
   CostWeights weights;
   detail::TaskCostModel<W> model;
   RemainingCostBound<W> heuristic;
-  FlatStateSet<W> can_finish;
+  CompletionOracle<W> oracle;
   int total_struts = static_cast<int>(rules.structure().struts().size());
   /// For each strut, the units whose struts include it.
   std::vector<std::vector<UnitId>> units_with_strut = [this] {
@@ -143,7 +123,7 @@ struct RestructurePlanner<W>::Impl {
   const FlatStateSet<W>& alive_set(PieceId fixture) {
     auto it = alive_from.find(fixture);
     if (it != alive_from.end()) return it->second;
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward_states, fixture);
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, fixture);
     FlatStateSet<W> set;
     set.reset(g.size());
     for (typename AliveGraph<W>::Id id = 0; id < g.size(); ++id)
@@ -156,7 +136,7 @@ struct RestructurePlanner<W>::Impl {
     return (present[static_cast<std::size_t>(strut) / 64] >> (strut % 64)) & 1u;
   }
 
-  bool may_switch(const Job& job, const State& s) const {
+  bool may_switch(const Job& job, const State& s) {
     switch (job.when) {
       case Switch::Never:
         return false;
@@ -165,7 +145,7 @@ struct RestructurePlanner<W>::Impl {
       case Switch::Empty:
         return s.none();
       case Switch::Completable:
-        return can_finish.contains(s);
+        return oracle.can_complete(s);
     }
     return false;
   }
@@ -220,6 +200,88 @@ struct RestructurePlanner<W>::Impl {
     return s.none() ? 0.0 : model.stability(s, fixture);
   }
 
+  /// The restructuring side of the search (best_first_search.hpp): removals until the job may
+  /// switch to installing, then installations into states that may still be completed.
+  struct Planner {
+    Impl& impl;
+    const Job& job;
+    Search& search;
+    const FlatStateSet<W>* alive;  // the removals stay in these states, when set
+    State fixture_mask;
+
+    bool is_goal(const Node& n) const {
+      return n.tag == kInstalling ? n.state == impl.rules.complete_state()
+                                  : job.when == Switch::Never && n.state.none();
+    }
+    detail::Completion dive(Id) const { return {}; }
+    std::size_t memory_bytes() const {
+      return impl.model.memo_bytes() + impl.oracle.memory_bytes();
+    }
+    RunStatus status() const { return impl.oracle.status(); }
+
+    void expand(Id id, const Node& node) {
+      const State s = node.state;
+      const bool has_before = node.pose >= 0;
+      const double inertia = has_before ? impl.model.inertia(s) : 0.0;
+      const std::int32_t depth = node.progress + 1;  // ties on f go to the deeper node
+      if (node.tag == kInstalling) {
+        install_from(id, node, inertia, depth);
+        return;
+      }
+      if (impl.may_switch(job, s)) {
+        const int missing = impl.total_struts - impl.struts_present(s);
+        search.offer(s, node.pose, kInstalling, node.g + impl.switch_cost(job), id, -1, -1, depth,
+                     [&] { return impl.heuristic.lower_bound(s, node.pose, inertia, missing); });
+      }
+      impl.rules.for_each_predecessor(s, [&](int rule_index, const State& before, unsigned dirs) {
+        const bool emptied = before.none();
+        // The fixture stays, unless it is the last piece: the truss is all off the fixture.
+        if (!emptied && (before & fixture_mask) != fixture_mask) return;
+        if (alive != nullptr && !emptied && !alive->contains(before)) return;
+        const TaskRule<W>& r = impl.rules.rule(rule_index);
+        const double paid = has_before ? impl.model.install(impl.model.struts_added(
+                                             impl.model.present(before), rule_index)) +
+                                             impl.stability_of(before, job.fixture)
+                                       : 0.0;
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (!(dirs & (1u << d))) continue;
+          const int q = impl.model.pose_of(rule_index, d);
+          if (!impl.model.reachable(q)) continue;
+          const double g =
+              node.g + paid + (has_before ? impl.model.motion(node.pose, q, inertia) : 0.0);
+          search.offer(before, q, kRemoving, g, id, rule_index, d, depth,
+                       [&] { return impl.removal_bound(job, before, q); });
+        }
+      });
+    }
+
+    void install_from(Id id, const Node& node, double inertia, std::int32_t depth) {
+      const State s = node.state;
+      const bool has_before = node.pose >= 0;
+      const std::vector<std::uint64_t> present = impl.model.present(s);
+      impl.rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+        const TaskRule<W>& r = impl.rules.rule(rule_index);
+        if (s.none() && job.fixture != kNone && r.piece != job.fixture) return;
+        if (!impl.oracle.may_complete(next)) return;
+        const double paid = has_before
+                                ? impl.model.install(impl.model.struts_added(present, rule_index)) +
+                                      impl.stability_of(next, job.fixture)
+                                : 0.0;
+        const int missing = impl.model.missing_after(present, rule_index);
+        const double next_inertia = impl.model.inertia(next);
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (!(dirs & (1u << d))) continue;
+          const int q = impl.model.pose_of(rule_index, d);
+          if (!impl.model.reachable(q)) continue;
+          const double g =
+              node.g + paid + (has_before ? impl.model.motion(node.pose, q, inertia) : 0.0);
+          search.offer(next, q, kInstalling, g, id, rule_index, d, depth,
+                       [&] { return impl.heuristic.lower_bound(next, q, next_inertia, missing); });
+        }
+      });
+    }
+  };
+
   PlanResult run(const Job& job, const Budget& budget) {
     if (job.fixture == kNone && weights.uses(CostTerm::Stability))
       throw std::invalid_argument("the stability term needs a fixture piece");
@@ -231,147 +293,46 @@ struct RestructurePlanner<W>::Impl {
     result.scenario.previous = job.previous;
     result.scenario.fixture = job.fixture;
     result.scenario.replaced_strut = job.strut;
-    const State fixture_mask = fixture_bits(job.fixture);
+    oracle.set_budget(budget);
     const FlatStateSet<W>* alive = job.stay_alive ? &alive_set(job.fixture) : nullptr;
     const std::uint64_t analyses_before = model.analyses();
 
-    std::vector<Node> nodes;
-    std::unordered_map<Key, std::int32_t, KeyHash> index;
-    using Entry = std::pair<double, std::int32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-    auto offer = [&](const State& state, std::int32_t pose, bool installing, double g,
-                     std::int32_t parent, std::int32_t rule, int slot, double h) {
-      const Key key{state, pose, static_cast<std::uint8_t>(installing)};
-      const auto [it, inserted] = index.try_emplace(key, static_cast<std::int32_t>(nodes.size()));
-      if (inserted) {
-        nodes.push_back(Node{state, pose, key.installing, false, rule,
-                             static_cast<std::int8_t>(slot), parent, g});
-        ++result.stats.states_generated;
-      } else {
-        Node& old = nodes[static_cast<std::size_t>(it->second)];
-        if (g >= old.g - 1e-12) return;
-        old.g = g;
-        old.parent = parent;
-        old.rule = rule;
-        old.slot = static_cast<std::int8_t>(slot);
-        old.closed = false;  // the bounds are admissible, not necessarily consistent
-      }
-      open.push({g + h, it->second});
-    };
+    Search search(1 << 16);
+    Planner planner{*this, job, search, alive, fixture_bits(job.fixture)};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
                                : -1;
-    offer(job.start, start_pose, false, 0.0, -1, -1, -1, 0.0);
-
-    const State complete = rules.complete_state();
-    std::int32_t found = -1;
-    std::uint64_t expansions = 0;
-    auto memory = [&] {
-      return nodes.capacity() * sizeof(Node) +
-             index.size() * (sizeof(Key) + sizeof(std::int32_t) + 2 * sizeof(void*)) +
-             open.size() * sizeof(Entry) + model.memo_bytes();
-    };
-    while (!open.empty()) {
-      // Not a structured binding: the lambdas below capture `id` (clang 14 cannot).
-      const double f = open.top().first;
-      const std::int32_t id = open.top().second;
-      open.pop();
-      if (nodes[static_cast<std::size_t>(id)].closed) continue;
-      nodes[static_cast<std::size_t>(id)].closed = true;
-      const Node node = nodes[static_cast<std::size_t>(id)];
-      const bool done =
-          node.installing ? node.state == complete : job.when == Switch::Never && node.state.none();
-      if (done) {
-        found = id;
-        break;
-      }
-      if ((++expansions & 255) == 0) {
-        const RunStatus status = budget.check_time();
-        if (status != RunStatus::Complete || budget.memory_exceeded(memory())) {
-          result.run_status = status != RunStatus::Complete ? status : RunStatus::OutOfMemory;
-          result.lower_bound = f;
-          break;
-        }
-      }
-      const State s = node.state;
-      const bool has_before = node.pose >= 0;
-      const double inertia = has_before ? model.inertia(s) : 0.0;
-      if (!node.installing) {
-        if (may_switch(job, s)) {
-          const int missing = total_struts - struts_present(s);
-          offer(s, node.pose, true, node.g + switch_cost(job), id, -1, -1,
-                heuristic.lower_bound(s, node.pose, inertia, missing));
-        }
-        rules.for_each_predecessor(s, [&](int rule_index, const State& before, unsigned dirs) {
-          const bool emptied = before.none();
-          // The fixture stays, unless it is the last piece: the truss is all off the fixture.
-          if (!emptied && (before & fixture_mask) != fixture_mask) return;
-          if (alive != nullptr && !emptied && !alive->contains(before)) return;
-          const TaskRule<W>& r = rules.rule(rule_index);
-          const double paid =
-              has_before ? model.install(model.struts_added(model.present(before), rule_index)) +
-                               stability_of(before, job.fixture)
-                         : 0.0;
-          for (int d = 0; d < r.direction_count; ++d) {
-            if (!(dirs & (1u << d))) continue;
-            const int q = model.pose_of(rule_index, d);
-            if (!model.reachable(q)) continue;
-            const double g =
-                node.g + paid + (has_before ? model.motion(node.pose, q, inertia) : 0.0);
-            offer(before, q, false, g, id, rule_index, d, removal_bound(job, before, q));
-          }
-        });
-        continue;
-      }
-      const std::vector<std::uint64_t> present = model.present(s);
-      rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
-        if (!can_finish.contains(next)) return;
-        const TaskRule<W>& r = rules.rule(rule_index);
-        if (s.none() && job.fixture != kNone && r.piece != job.fixture) return;
-        const double paid = has_before ? model.install(model.struts_added(present, rule_index)) +
-                                             stability_of(next, job.fixture)
-                                       : 0.0;
-        const int missing = model.missing_after(present, rule_index);
-        const double next_inertia = model.inertia(next);
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (!(dirs & (1u << d))) continue;
-          const int q = model.pose_of(rule_index, d);
-          if (!model.reachable(q)) continue;
-          const double g = node.g + paid + (has_before ? model.motion(node.pose, q, inertia) : 0.0);
-          offer(next, q, true, g, id, rule_index, d,
-                heuristic.lower_bound(next, q, next_inertia, missing));
-        }
-      });
-    }
-    result.stats.states_expanded = expansions;
+    search.offer(job.start, start_pose, kRemoving, 0.0, -1, -1, -1, 0, [] { return 0.0; });
+    const auto outcome = search.run(planner, budget);
+    result.run_status = outcome.run_status;
+    result.stats.states_expanded = search.expansions();
+    result.stats.states_generated = search.generated();
     result.stats.stability_analyses = model.analyses() - analyses_before;
-    result.stats.memory_bytes = memory();
+    result.stats.memory_bytes = search.memory_bytes() + planner.memory_bytes();
     result.stats.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (found < 0) {
+    if (outcome.goal < 0) {
       result.objective = result.upper_bound = kInfinity;
       if (result.run_status == RunStatus::Complete) {
         result.status = PlanStatus::Infeasible;
         result.lower_bound = kInfinity;
       } else {
         result.status = PlanStatus::Incomplete;
+        result.lower_bound = outcome.lower_bound;
       }
       return result;
     }
-    // Walk back; a phase switch has no rule and is no task.
-    for (std::int32_t at = found; nodes[static_cast<std::size_t>(at)].parent >= 0;
-         at = nodes[static_cast<std::size_t>(at)].parent) {
-      const Node& n = nodes[static_cast<std::size_t>(at)];
+    // A phase switch has no rule and is no task.
+    for (Id at : search.path_to(outcome.goal)) {
+      const Node& n = search.node(at);
       if (n.rule < 0) continue;
       PlannedTask t = detail::planned_task(rules.rule(n.rule), n.slot);
-      t.action = n.installing ? TaskAction::Install : TaskAction::Remove;
+      t.action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
       result.tasks.push_back(t);
     }
-    std::reverse(result.tasks.begin(), result.tasks.end());
     result.status = PlanStatus::Optimal;
-    result.objective = result.lower_bound = result.upper_bound =
-        nodes[static_cast<std::size_t>(found)].g;
+    result.objective = result.lower_bound = result.upper_bound = search.node(outcome.goal).g;
     return result;
   }
 };
@@ -380,7 +341,12 @@ template <int W>
 RestructurePlanner<W>::RestructurePlanner(const RuleTables<W>& rules,
                                           const LayeredStates<W>& backward,
                                           const CostEvaluator& costs, const CostWeights& weights)
-    : impl_(std::make_unique<Impl>(rules, backward, costs, weights)) {}
+    : impl_(std::make_unique<Impl>(rules, &backward, costs, weights)) {}
+
+template <int W>
+RestructurePlanner<W>::RestructurePlanner(const RuleTables<W>& rules, const CostEvaluator& costs,
+                                          const CostWeights& weights)
+    : impl_(std::make_unique<Impl>(rules, nullptr, costs, weights)) {}
 
 template <int W>
 RestructurePlanner<W>::~RestructurePlanner() = default;
@@ -389,7 +355,7 @@ template <int W>
 bool RestructurePlanner<W>::can_start_assembly(PieceId piece) const {
   for (const TaskRule<W>& r : impl_->rules.rules()) {
     if (r.piece == piece && r.role != TaskRole::SecondHalf)
-      return impl_->can_finish.contains(r.adds);
+      return impl_->oracle.can_complete(r.adds);
   }
   return false;
 }
@@ -414,7 +380,7 @@ PieceId RestructurePlanner<W>::default_fixture() const {
 
 template <int W>
 bool RestructurePlanner<W>::completable(const std::vector<PieceId>& installed) const {
-  return impl_->can_finish.contains(impl_->state_of(installed));
+  return impl_->oracle.can_complete(impl_->state_of(installed));
 }
 
 template <int W>

@@ -34,6 +34,10 @@ class RestructurePlanner {
   /// `backward` must be the complete backward enumeration of `rules`; both must outlive this.
   RestructurePlanner(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                      const CostEvaluator& costs, const CostWeights& weights);
+  /// The same with dead ends recognised lazily (completion_oracle.hpp), for trusses whose
+  /// completable states do not fit; `rules` must outlive this.
+  RestructurePlanner(const RuleTables<W>& rules, const CostEvaluator& costs,
+                     const CostWeights& weights);
   ~RestructurePlanner();
   RestructurePlanner(const RestructurePlanner&) = delete;
   RestructurePlanner& operator=(const RestructurePlanner&) = delete;
