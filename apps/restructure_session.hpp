@@ -67,20 +67,19 @@ ExitCode with_restructure_session(const RestructureOptions& options, const Struc
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   PieceId named = kNone;
   if (!options.fixture.empty()) named = parse_piece_spec(s, "--fixture", options.fixture);
-  return with_completable_states(
-      options.control, s, budget, progress.get(),
-      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
-        constexpr int W = decltype(words)::value;
-        RestructurePlanner<W> planner(rules, backward, costs, weights);
-        PieceId fixture = named != kNone ? named : fixture_default;
-        if (fixture == kNone) fixture = planner.default_fixture();
-        if (fixture == kNone) {
-          throw CommandFailure(ExitCode::kInfeasible,
-                               "no complete assembly of the truss exists, from any first piece");
-        }
-        RestructureSession<W> session{s, costs, weights, rules, planner, fixture, budget};
-        return body(session);
-      });
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
+    constexpr int W = decltype(words)::value;
+    const RuleTables<W> rules(s);
+    RestructurePlanner<W> planner(rules, costs, weights);
+    PieceId fixture = named != kNone ? named : fixture_default;
+    if (fixture == kNone) fixture = planner.default_fixture();
+    if (fixture == kNone) {
+      throw CommandFailure(ExitCode::kInfeasible,
+                           "no complete assembly of the truss exists, from any first piece");
+    }
+    RestructureSession<W> session{s, costs, weights, rules, planner, fixture, budget};
+    return body(session);
+  });
 }
 
 }  // namespace trussplan::apps

@@ -294,7 +294,10 @@ struct RestructurePlanner<W>::Impl {
     result.scenario.fixture = job.fixture;
     result.scenario.replaced_strut = job.strut;
     oracle.set_budget(budget);
-    const FlatStateSet<W>* alive = job.stay_alive ? &alive_set(job.fixture) : nullptr;
+    // The alive states only prune; the lazy oracle's engines do without them on trusses past one
+    // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring).
+    const bool filter = job.stay_alive && (!oracle.lazy() || rules.layout().word_count() == 1);
+    const FlatStateSet<W>* alive = filter ? &alive_set(job.fixture) : nullptr;
     const std::uint64_t analyses_before = model.analyses();
 
     Search search(1 << 16);
