@@ -9,6 +9,7 @@
 #include "exit_codes.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/errors.hpp"
+#include "trussplan/search/packed_state.hpp"
 
 namespace trussplan::apps {
 namespace {
@@ -73,6 +74,8 @@ int main(int argc, char** argv) {
     return fail(ExitCode::kOutput, e.what());
   } catch (const trussplan::apps::CommandFailure& e) {
     return fail(e.code(), e.what());
+  } catch (const trussplan::StateTooWide& e) {
+    return fail(ExitCode::kInput, e.what());
   } catch (const std::exception& e) {
     return fail(ExitCode::kInternal, std::string("internal error: ") + e.what());
   } catch (...) {

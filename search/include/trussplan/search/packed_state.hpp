@@ -117,6 +117,16 @@ inline constexpr int kMaxStateWords = 32;
 /// the engines. dispatch_word_count below picks among exactly these.
 #define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32)
 
+/// A structure whose packed state is wider than kMaxStateWords words: an input limit, not a bug.
+class StateTooWide : public std::length_error {
+ public:
+  explicit StateTooWide(int words)
+      : std::length_error("the truss is too large: its assembly state needs " +
+                          std::to_string(words * 64) + " bits, more than the supported " +
+                          std::to_string(kMaxStateWords * 64) +
+                          " (one bit per tetrahedron and pentahedron, six per octahedron)") {}
+};
+
 /// Calls f(std::integral_constant<int, W>{}) with the smallest supported W >= words.
 template <typename F>
 decltype(auto) dispatch_word_count(int words, F&& f) {
@@ -126,8 +136,7 @@ decltype(auto) dispatch_word_count(int words, F&& f) {
   if (words <= 8) return f(std::integral_constant<int, 8>{});
   if (words <= 16) return f(std::integral_constant<int, 16>{});
   if (words <= kMaxStateWords) return f(std::integral_constant<int, kMaxStateWords>{});
-  throw std::length_error("structure too large: its state needs " + std::to_string(words * 64) +
-                          " bits, more than the supported " + std::to_string(kMaxStateWords * 64));
+  throw StateTooWide(words);
 }
 
 }  // namespace trussplan
