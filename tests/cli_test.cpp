@@ -419,6 +419,43 @@ TEST_F(CliTest, ATrussPastTheStateWidthIsAnInputErrorNamingTheLimit) {
   }
 }
 
+TEST_F(CliTest, PlansTheThreeAndFourRingHexagonsUnderRotationToProvenOptima) {
+  // Past the NASA truss no set of completable states is enumerated (3-ring: about 6 x 10^8).
+  for (const std::string shape : {"--hexagon 3", "--hexagon 4"}) {
+    const fs::path file = scratch_ / "plan.json";
+    const Result r = run("plan " + shape + " --cost rotation -q --json");
+    ASSERT_EQ(r.exit_code, 0) << shape << "\n" << r.err;
+    const nlohmann::json plan = nlohmann::json::parse(r.out);
+    EXPECT_EQ(plan["status"], "optimal") << shape;
+    EXPECT_EQ(plan["lower_bound"], plan["upper_bound"]) << shape;
+    {
+      std::ofstream out(file);
+      out << r.out;
+    }
+    const Result checked = run("check " + quoted(file.string()));
+    // The checker recomputes every cost and the objective from the tasks alone.
+    EXPECT_EQ(checked.exit_code, 0) << shape << "\n" << checked.err;
+  }
+}
+
+TEST_F(CliTest, AnytimePlanOnTheFourRingReturnsWithinItsTimeLimitWithAPlanAndABound) {
+  const fs::path file = scratch_ / "plan.json";
+  const auto start = std::chrono::steady_clock::now();
+  const Result r =
+      run("plan --hexagon 4 --cost translation --time-limit 2 -q -o " + quoted(file.string()));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  EXPECT_LT(seconds, 2.0 + 1.5);  // the limit, the last dives and the process's start and end
+  const nlohmann::json plan = nlohmann::json::parse(read_text(file));
+  EXPECT_EQ(plan["status"], "incomplete");
+  EXPECT_EQ(plan["tasks"].size(), 169u);
+  EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);
+  EXPECT_LE(plan["lower_bound"].get<double>(), plan["upper_bound"].get<double>());
+  const Result checked = run("check " + quoted(file.string()));
+  EXPECT_EQ(checked.exit_code, 0) << checked.err;
+}
+
 TEST_F(CliTest, GreedyDeadEndExitsWithElevenAndItsPlanIsIncomplete) {
   const std::string plan = quoted((scratch_ / "plan.json").string());
   const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +

@@ -10,6 +10,7 @@
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/dead_ends.hpp"
 #include "trussplan/search/planner.hpp"
+#include "trussplan/search/repair.hpp"
 #include "trussplan/search/state_graph.hpp"
 
 namespace trussplan {
@@ -134,6 +135,52 @@ TEST(CompletionOracle, PlansOnTheLazyOracleEqualPlansOnTheFullSet) {
       }
     }
   });
+}
+
+}  // namespace
+}  // namespace trussplan
+
+namespace trussplan {
+namespace {
+
+TEST(CompletionOracle, RestructuringOnTheLazyOracleEqualsTheFullSet) {
+  const std::vector<Structure> shapes = {generate::hexagon(1), generate::parallelogram(3, 3),
+                                         generate::triangle(4), generate::triangle(5)};
+  for (const Structure& s : shapes) {
+    SCOPED_TRACE(s.name());
+    const RuleTables<1> rules(s);
+    const LayeredStates<1> backward = enumerate_backward(rules, EnumerationOptions{});
+    const CostEvaluator costs(s, default_facility());
+    for (CostTerm term : {CostTerm::Rotation, CostTerm::Translation}) {
+      SCOPED_TRACE(to_string(term));
+      const CostWeights weights = single_term_weights(term);
+      RestructurePlanner<1> full(rules, backward, costs, weights);
+      RestructurePlanner<1> lazy(rules, costs, weights);
+      const PieceId fixture = full.default_fixture();
+      ASSERT_EQ(lazy.default_fixture(), fixture);
+      EXPECT_EQ(full.disassemble(fixture, {}).objective, lazy.disassemble(fixture, {}).objective);
+      // A few struts, the fixture's own among them (a teardown and rebuild).
+      for (StrutId strut : {StrutId{0}, static_cast<StrutId>(s.struts().size() / 2),
+                            s.piece(fixture).struts.front()}) {
+        const PlanResult a = full.repair(strut, fixture, {});
+        const PlanResult b = lazy.repair(strut, fixture, {});
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_NEAR(a.objective, b.objective, 1e-9);
+        PlanScenario scenario = b.scenario;
+        const auto violation = find_violation(s, b.tasks, scenario);
+        EXPECT_FALSE(violation.has_value()) << violation->problem;
+      }
+      // Resuming halfway through the reverse of the full set's own disassembly (an assembly
+      // from the fixture), so the pieces come in an order that installs them.
+      const PlanResult d = full.disassemble(fixture, {});
+      std::vector<PieceId> kept;
+      for (std::size_t k = d.tasks.size(); k-- > d.tasks.size() / 2;)
+        kept.push_back(d.tasks[k].piece);
+      ASSERT_TRUE(full.completable(kept));
+      EXPECT_NEAR(full.resume(kept, std::nullopt, fixture, {}).objective,
+                  lazy.resume(kept, std::nullopt, fixture, {}).objective, 1e-9);
+    }
+  }
 }
 
 }  // namespace
