@@ -23,15 +23,18 @@ struct PlanCommandOptions {
   bool json = false;
 };
 
-/// A* where its bounds are informative (rotation and translation alone), DP otherwise: both are
-/// exact; docs/performance.md has the measurements behind the choice.
-PlanMethod choose_method(const std::string& name, const CostWeights& weights) {
+/// A* where its bounds are informative (rotation and translation alone), DP otherwise, but only
+/// where DP's alive graph fits: trusses of one state word (the NASA truss: 239,958 alive states);
+/// past that (the 3-ring: some 10^8) A*, which at a budget stop still has a plan and a bound.
+/// Both are exact; docs/performance.md has the measurements behind the choice.
+PlanMethod choose_method(const std::string& name, const CostWeights& weights, const Structure& s) {
   if (name == "dp") return PlanMethod::DynamicProgramming;
   if (name == "astar") return PlanMethod::AStar;
   if (name == "greedy") return PlanMethod::Greedy;
   const bool motion_only = !weights.uses(CostTerm::Time) && !weights.uses(CostTerm::Energy) &&
                            !weights.uses(CostTerm::Stability);
-  return motion_only ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
+  const bool alive_graph_fits = StateLayout(s).word_count() == 1;
+  return motion_only || !alive_graph_fits ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
 }
 
 ExitCode run_plan(const PlanCommandOptions& options) {
@@ -39,7 +42,7 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   const CostWeights weights = options.cost.weights();
   const CostEvaluator costs(s, options.cost.facility());
   PlanOptions plan_options;
-  plan_options.method = choose_method(options.method, weights);
+  plan_options.method = choose_method(options.method, weights, s);
   plan_options.weights = weights;
   if (!options.first.empty())
     plan_options.first_piece = parse_piece_spec(s, "--first", options.first);

@@ -310,6 +310,19 @@ double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& c
   return bound == kInfinity ? 0.0 : bound;
 }
 
+/// What a stopped engine's last completions may spend: kCompletionSeconds from now, whatever
+/// stopped it (an interrupt included), so that the oracle answers them exactly again.
+template <int W>
+std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& oracle) {
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(kCompletionSeconds));
+  Budget budget;
+  budget.deadline = until;
+  oracle.set_budget(budget);
+  return until;
+}
+
 /// Fills in an Incomplete result from the best plan found (`plan`, possibly none) and the proven
 /// lower bound.
 void finish_incomplete(PlanResult& result, Completion plan, double lower_bound) {
@@ -390,27 +403,28 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   double best = kInfinity;
   Completion partial;  // on a budget stop: the best plan found
   for (const auto& first : runs) {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first);
+    const AliveGraph<W> g =
+        AliveGraph<W>::build(rules, oracle, first, options.budget, model.memo_bytes());
     const std::size_t held = oracle_bytes(oracle);
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
-    RunStatus status = RunStatus::Complete;
+    RunStatus status = g.status();
     // Without stability the fixture never matters; with it, `first` is set.
     const PieceId fixture = first.value_or(kNone);
-    const DpOutcome<W> o =
-        dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, held, status);
+    DpOutcome<W> o;
+    if (status == RunStatus::Complete)
+      o = dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, held,
+                      status);
     result.stats.states_expanded += o.values;
-    result.stats.memory_bytes = std::max(result.stats.memory_bytes, o.bytes);
+    result.stats.memory_bytes = std::max(result.stats.memory_bytes, std::max(o.bytes, held));
     if (status != RunStatus::Complete) {
       result.run_status = status;
-      // The plans of the first pieces done so far, or the greedy completion over this graph.
+      // The plans of the first pieces done so far, or a greedy completion.
       partial = {result.tasks, best};
-      const auto until = std::chrono::steady_clock::now() +
-                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(kCompletionSeconds));
-      const auto alive = [&g](const Bits<W>& s) { return g.find(s) != AliveGraph<W>::kAbsent; };
+      const auto until = start_completions(oracle);
+      const auto completable = [&oracle](const Bits<W>& s) { return oracle.can_complete(s); };
       Completion c = complete_from_empty(
-          rules, model, alive, first ? std::vector<PieceId>{*first} : first_pieces(rules, options),
-          until);
+          rules, model, completable,
+          first ? std::vector<PieceId>{*first} : first_pieces(rules, options), until);
       if (c.cost < partial.cost) partial = std::move(c);
       break;
     }
@@ -546,9 +560,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   if (outcome.run_status != RunStatus::Complete) {
     // The best plan so far: the incumbent, or a dive from one of the best open nodes.
     result.run_status = outcome.run_status;
-    const auto until = std::chrono::steady_clock::now() +
-                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                           std::chrono::duration<double>(kCompletionSeconds));
+    const auto until = start_completions(oracle);
     for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
       if (tried > 0 && std::chrono::steady_clock::now() > until) break;
       const auto id = search.take_best_open();

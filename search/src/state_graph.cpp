@@ -14,7 +14,9 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStat
 
 template <int W>
 AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
-                                   std::optional<PieceId> first_piece) {
+                                   std::optional<PieceId> first_piece, const Budget& budget,
+                                   std::size_t held_bytes) {
+  constexpr Id kPollInterval = 4096;
   AliveGraph g;
   const int tasks = rules.task_count();
   g.layer_begin_.push_back(0);
@@ -36,6 +38,18 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
     g.layer_begin_.push_back(end);
     if (begin == end) break;
     for (Id id = begin; id < end; ++id) {
+      if (id % kPollInterval == 0) {
+        g.status_ = budget.check_time();
+        if (g.status_ == RunStatus::Complete &&
+            budget.memory_exceeded(g.memory_bytes() + oracle.memory_bytes() + held_bytes))
+          g.status_ = RunStatus::OutOfMemory;
+        if (g.status_ == RunStatus::Complete) g.status_ = oracle.status();
+        if (g.status_ != RunStatus::Complete) {
+          AliveGraph stopped = no_states();
+          stopped.status_ = g.status_;
+          return stopped;
+        }
+      }
       const State s = g.registry_.state(id);
       if (k < tasks) {
         rules.for_each_successor(s, [&](int rule, const State& next, unsigned dirs) {

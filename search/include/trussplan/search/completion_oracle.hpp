@@ -5,9 +5,10 @@
 //   when it has been built: one hash probe. DP and the counts need that set anyway.
 // - Lazily, for trusses whose backward set does not fit: the monotone dead-end test
 //   (dead_ends.hpp) rejects most dead ends at once, and a depth-first search for a completion
-//   settles the rest, memoising every state it proves completable or dead. On the NASA truss the
-//   test alone leaves 19 of the 22.1 million reachable dead ends (docs/performance.md), so the
-//   search almost never backtracks and a query costs about one successor walk per task left.
+//   settles the rest, memoising every state it proves completable or dead. On the NASA truss a
+//   forward walk through the states the test passes meets only 19 of the 21.9 million dead ends
+//   (docs/search.md), so the search almost never backtracks and a query costs about one
+//   successor walk per task left.
 //
 // The lazy search obeys a budget: when it runs out it answers "completable" (so an engine that
 // prunes on "no" stays exact) and reports the stop through status(); engines check it with their
@@ -45,8 +46,11 @@ class CompletionOracle {
       completable_.insert_all(layer, [](const State&) {});
   }
 
-  /// Budget for the lazy searches (none by default).
-  void set_budget(const Budget& budget) { budget_ = budget; }
+  /// Budget for the lazy searches (none by default); clears an earlier stop.
+  void set_budget(const Budget& budget) {
+    budget_ = budget;
+    status_ = RunStatus::Complete;
+  }
 
   bool can_complete(const State& s) {
     if (backward_ != nullptr) return completable_.contains(s);
@@ -61,7 +65,7 @@ class CompletionOracle {
   /// False only for states that cannot be completed; with the backward set exactly
   /// can_complete, lazily the dead-end test and what earlier searches proved, with no search.
   /// A* prunes on this: it needs no proof that a state can be completed, only that it cannot,
-  /// and the test alone misses few dead ends (19 of 22.1 million on the NASA truss).
+  /// and the test alone lets few dead ends through (19 on the NASA truss).
   bool may_complete(const State& s) const {
     if (backward_ != nullptr) return completable_.contains(s);
     return !test_.dead(s) && !dead_.contains(s);

@@ -12,7 +12,7 @@
 // - a half octahedron: the completing half's direction.
 // A unit with none of these can never be finished, so the state is a dead end. The converse does
 // not hold (units can block each other in turn), which is why the engines pair this test with
-// an exact answer (completion_oracle.hpp); docs/performance.md measures how many dead ends it
+// an exact answer (completion_oracle.hpp); docs/search.md measures how many dead ends it
 // catches alone.
 #pragma once
 
@@ -28,18 +28,16 @@ class DeadEndTest {
  public:
   using State = Bits<W>;
 
-  explicit DeadEndTest(const RuleTables<W>& rules) : rules_(rules) {
+  explicit DeadEndTest(const RuleTables<W>& rules) {
     const Structure& s = rules.structure();
     for (std::size_t u = 0; u < s.units().size(); ++u) {
       UnitWays ways;
-      ways.unit_mask = Bits<W>{};
       ways.octahedron = s.units()[u].kind == UnitKind::Octahedron;
       ways.offset = rules.layout().offset(static_cast<UnitId>(u));
       units_.push_back(ways);
     }
     for (const TaskRule<W>& r : rules.rules()) {
       UnitWays& ways = units_[static_cast<std::size_t>(r.unit)];
-      ways.unit_mask = r.unit_mask;
       if (r.role == TaskRole::SecondHalf) {
         // Indexed by the code of the half it completes.
         ways.completing[kApexSlotOfHalfCode[(r.required.field6(ways.offset))]] = r.blocked[0];
@@ -85,7 +83,6 @@ class DeadEndTest {
   struct UnitWays {
     bool octahedron = false;
     int offset = 0;
-    Bits<W> unit_mask;
     std::vector<Bits<W>> clear_any;  // the blocked masks of its ways to be (begun and) finished
     std::array<Bits<W>, 6> completing{};  // a half octahedron: its completing half's blocked mask
   };
@@ -97,7 +94,6 @@ class DeadEndTest {
     return false;
   }
 
-  const RuleTables<W>& rules_;
   std::vector<UnitWays> units_;
 };
 

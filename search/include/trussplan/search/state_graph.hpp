@@ -36,9 +36,14 @@ class AliveGraph {
   static AliveGraph build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                           std::optional<PieceId> first_piece = std::nullopt);
   /// The same from any completion oracle of the same rules: the forward pass enters the states
-  /// it accepts.
+  /// it accepts. Under `budget` (its memory counts the graph, the oracle and `held_bytes`) the
+  /// build can stop: status() says why, and the partial graph is not feasible().
   static AliveGraph build(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
-                          std::optional<PieceId> first_piece = std::nullopt);
+                          std::optional<PieceId> first_piece = std::nullopt,
+                          const Budget& budget = {}, std::size_t held_bytes = 0);
+
+  /// Complete, or why the build stopped.
+  RunStatus status() const { return status_; }
 
   /// False when no complete assembly exists (under the first-piece restriction, if any).
   bool feasible() const { return goal_ != kAbsent; }
@@ -69,6 +74,7 @@ class AliveGraph {
   std::vector<std::uint64_t> edge_begin_;
   std::vector<Edge> edges_;
   Id goal_ = kAbsent;
+  RunStatus status_ = RunStatus::Complete;
 };
 
 #define TRUSSPLAN_DECLARE_ALIVEGRAPH(W) extern template class AliveGraph<W>;
