@@ -1,7 +1,11 @@
-// Optimal plans of the NASA 102-strut truss, end to end: read the truss file, enumerate what can
-// still be completed, plan, write the plan file. One core. Run: build/bench/plan_bench
+// Optimal plans of the NASA 102-strut truss, end to end: read the truss file, plan (dead ends
+// recognised by the lazy completion oracle, as `trussplan plan` does), write the plan file; then
+// the 3- and 4-ring hexagons: their rotation optima, and anytime plans under translation within a
+// time limit (the bounds reached are the counters). One core. Run: build/bench/plan_bench
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "trussplan/costs/cost_model.hpp"
@@ -24,11 +28,11 @@ void plan_end_to_end(benchmark::State& state, const char* cost, PlanMethod metho
     const Structure s = io::read_truss_file(input);
     const CostEvaluator costs(s, default_facility());
     const RuleTables<1> rules(s);
-    const LayeredStates<1> backward = enumerate_backward(rules, EnumerationOptions{});
+    CompletionOracle<1> oracle(rules);
     PlanOptions options;
     options.method = method;
     options.weights = weights;
-    last = plan_assembly(rules, backward, costs, options);
+    last = plan_assembly(rules, oracle, costs, options);
     if (last.status != PlanStatus::Optimal ||
         std::abs(last.objective - expected) > 1e-6 * (1 + expected)) {
       state.SkipWithError("wrong optimum");
@@ -55,6 +59,51 @@ BENCHMARK_CAPTURE(plan_end_to_end, time_dp, "time", PlanMethod::DynamicProgrammi
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(plan_end_to_end, energy_dp, "energy", PlanMethod::DynamicProgramming, 1969.094524)
     ->Unit(benchmark::kMillisecond);
+
+/// A generated hexagon of `rings` rings under `cost`, stopped after `seconds` (0: none); an
+/// expected optimum > 0 must be proven.
+void plan_hexagon(benchmark::State& state, int rings, const char* cost, double seconds,
+                  double expected) {
+  const Structure s = generate::hexagon(rings);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights weights = parse_cost_expression(cost);
+  PlanResult last;
+  for (auto _ : state) {
+    last = dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+      constexpr int W = decltype(words)::value;
+      const RuleTables<W> rules(s);
+      CompletionOracle<W> oracle(rules);
+      PlanOptions options;
+      options.weights = weights;
+      if (seconds > 0) {
+        options.budget.deadline = std::chrono::steady_clock::now() +
+                                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(seconds));
+      }
+      return plan_assembly(rules, oracle, costs, options);
+    });
+    if (expected > 0 && (last.status != PlanStatus::Optimal ||
+                         std::abs(last.objective - expected) > 1e-6 * (1 + expected))) {
+      state.SkipWithError("wrong optimum");
+    }
+    if (last.tasks.empty()) state.SkipWithError("no plan");
+  }
+  state.counters["lower_bound"] = last.lower_bound;
+  state.counters["upper_bound"] = last.upper_bound;
+  state.counters["expanded"] = static_cast<double>(last.stats.states_expanded);
+}
+
+BENCHMARK_CAPTURE(plan_hexagon, ring3_rotation, 3, "rotation", 0.0, 240.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_hexagon, ring4_rotation, 4, "rotation", 0.0, 240.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(plan_hexagon, ring3_translation_60s, 3, "translation", 60.0, 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(plan_hexagon, ring4_translation_60s, 4, "translation", 60.0, 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace trussplan
