@@ -20,6 +20,7 @@ target_compile_definitions(cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trusspl
 add_dependencies(cli_test trussplan)
 trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search)
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
+trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
 trussplan_add_test(advisor_test advisor_test.cpp LIBS trussplan::search)
 trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen)

@@ -162,7 +162,7 @@ RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), 
 
 template <int W>
 void RuleTables<W>::build_kernel() {
-  if constexpr (W == 1) {
+  if constexpr (W <= kKernelWords) {
     constexpr std::uint64_t kAll = ~std::uint64_t{0};
     std::vector<int> tetrahedra;
     std::vector<int> pentahedra;
@@ -173,43 +173,48 @@ void RuleTables<W>::build_kernel() {
     tetrahedron_blocks_.assign((tetrahedra.size() + kLanes - 1) / kLanes, TetrahedronBlock{});
     pentahedron_blocks_.assign((pentahedra.size() + kLanes - 1) / kLanes, PentahedronBlock{});
     if (tetrahedron_blocks_.size() + pentahedron_blocks_.size() > kMaxBlocks) {
-      throw std::length_error("RuleTables: too many rules for the one-word kernel");
+      throw std::length_error("RuleTables: too many rules for the kernel");
     }
     kernel_rule_.assign((tetrahedron_blocks_.size() + pentahedron_blocks_.size()) * kLanes, -1);
-    kernel_adds_.assign(kernel_rule_.size(), 0);
+    kernel_adds_.assign(kernel_rule_.size(), State{});
     for (std::size_t k = 0; k < tetrahedron_blocks_.size() * kLanes; ++k) {
       TetrahedronBlock& b = tetrahedron_blocks_[k / kLanes];
       const int lane = static_cast<int>(k % kLanes);
       if (k >= tetrahedra.size()) {
-        b.unit_mask[lane] = kAll;  // never vacant
+        for (int w = 0; w < W; ++w)
+          b.unit_mask[w][lane] = kAll;  // never vacant
         continue;
       }
       const TaskRule<W>& rule = rules_[static_cast<std::size_t>(tetrahedra[k])];
       kernel_rule_[k] = tetrahedra[k];
-      kernel_adds_[k] = rule.adds.w[0];
-      b.unit_mask[lane] = rule.unit_mask.w[0];
-      b.attach[lane] = rule.attach_any.w[0];
-      for (int d = 0; d < 6; ++d)
-        b.blocked[d][lane] = rule.blocked[static_cast<std::size_t>(d)].w[0];
+      kernel_adds_[k] = rule.adds;
+      for (int w = 0; w < W; ++w) {
+        b.unit_mask[w][lane] = rule.unit_mask.w[w];
+        b.attach[w][lane] = rule.attach_any.w[w];
+        for (int d = 0; d < 6; ++d)
+          b.blocked[d][w][lane] = rule.blocked[static_cast<std::size_t>(d)].w[w];
+      }
     }
     const std::size_t first_pentahedron_lane = tetrahedron_blocks_.size() * kLanes;
     for (std::size_t k = 0; k < pentahedron_blocks_.size() * kLanes; ++k) {
       PentahedronBlock& b = pentahedron_blocks_[k / kLanes];
       const int lane = static_cast<int>(k % kLanes);
       if (k >= pentahedra.size()) {
-        b.required[lane] = kAll;  // never matches
-        b.required_after[lane] = kAll;
+        b.required[0][lane] = kAll;  // never matches
+        b.required_after[0][lane] = kAll;
         continue;
       }
       const TaskRule<W>& rule = rules_[static_cast<std::size_t>(pentahedra[k])];
       kernel_rule_[first_pentahedron_lane + k] = pentahedra[k];
-      kernel_adds_[first_pentahedron_lane + k] = rule.adds.w[0];
-      b.unit_mask[lane] = rule.unit_mask.w[0];
-      b.required[lane] = rule.required.w[0];
-      b.required_after[lane] = (rule.required | rule.adds).w[0];
-      b.support[lane] = rule.support.w[0];
+      kernel_adds_[first_pentahedron_lane + k] = rule.adds;
+      for (int w = 0; w < W; ++w) {
+        b.unit_mask[w][lane] = rule.unit_mask.w[w];
+        b.required[w][lane] = rule.required.w[w];
+        b.required_after[w][lane] = (rule.required | rule.adds).w[w];
+        b.support[w][lane] = rule.support.w[w];
+        b.blocked[w][lane] = rule.blocked[0].w[w];
+      }
       b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
-      b.blocked[lane] = rule.blocked[0].w[0];
     }
   }
 }

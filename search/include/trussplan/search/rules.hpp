@@ -102,9 +102,9 @@ class RuleTables {
 
   /// Calls f(rule_index, successor, direction_mask) for every task that applies in `s`.
   ///
-  /// The hot loop of every engine. For one-word states every rule is evaluated branch-free,
-  /// eight at a time, over structure-of-arrays masks (see evaluate_block); wider states walk the
-  /// units and test only the rules a unit's state allows.
+  /// The hot loop of every engine. For states of up to kKernelWords words every rule is
+  /// evaluated branch-free, eight at a time, over structure-of-arrays masks (see evaluate); wider
+  /// states walk the units and test only the rules a unit's state allows.
   template <typename F>
   void for_each_successor(const State& s, F&& f) const {
     if (s.none()) {
@@ -114,7 +114,7 @@ class RuleTables {
       }
       return;
     }
-    if constexpr (W == 1) {
+    if constexpr (W <= kKernelWords) {
       walk_kernel<false>(s, f);
     } else {
       for (const UnitRules& u : units_) {
@@ -140,7 +140,7 @@ class RuleTables {
   void for_each_predecessor(const State& s, F&& f) const {
     // The kernel tests rules against `s` itself, which is right for a removal only when what
     // remains is not empty (the empty state waives attachment and clearance).
-    if constexpr (W == 1) {
+    if constexpr (W <= kKernelWords) {
       if (!is_single_piece(s)) {
         walk_kernel<true>(s, f);
         return;
@@ -176,20 +176,28 @@ class RuleTables {
 
   unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
 
-  /// Eight rules side by side for the one-word kernel: tetrahedra (attachment by a face, six
+  /// Eight rules side by side for the kernel: tetrahedra (attachment by a face, six
   /// directions) and P_m rules (support by two tetrahedra or none, one direction) apart, so
-  /// that neither pays for the other's tests. Padding lanes never match (unit_mask 0, required
-  /// all ones).
+  /// that neither pays for the other's tests. Each mask has one vector per state word. Padding
+  /// lanes never match (unit_mask 0, required all ones).
+ public:
+  /// The widest states the kernel serves (the 3-ring hexagon's 167 bits: 2.1 times faster than
+  /// the walk); at 8 words (the 4-ring's 313 bits) it was no faster than the walk, whose cost
+  /// follows the units rather than the words.
+  static constexpr int kKernelWords = 4;
+
+ private:
   static constexpr int kLanes = 8;
   using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
-  /// One-word states have at most 64 units, so at most 64 * 12 rules.
-  static constexpr std::size_t kMaxBlocks = 64 * 12 / kLanes;
+  /// W-word states have at most 64 * W units, so at most 64 * W * 12 rules.
+  static constexpr std::size_t kMaxBlocks = 64 * W * 12 / kLanes;
   struct TetrahedronBlock {
-    Lanes unit_mask, attach;
-    Lanes blocked[6];
+    Lanes unit_mask[W], attach[W];
+    Lanes blocked[6][W];
   };
   struct PentahedronBlock {
-    Lanes unit_mask, required, required_after, support, needs_support, blocked;
+    Lanes unit_mask[W], required[W], required_after[W], support[W], blocked[W];
+    Lanes needs_support;
   };
 
   /// Bit k set when lane k is non-zero: one instruction with AVX-512, a short loop otherwise.
@@ -206,32 +214,64 @@ class RuleTables {
   // Comparisons give all-ones lanes for true. With kRemoval the block asks whether the rule
   // installed its piece last: the unit must hold what the rule adds, and attachment, support
   // and clearance are tested in `s` itself, which is the same as testing them in the state
-  // before (none of those masks contains the rule's own unit).
+  // before (none of those masks contains the rule's own unit). `s` holds each state word
+  // broadcast to every lane; each test ORs its words together before comparing.
   template <bool kRemoval>
-  static Lanes evaluate(const TetrahedronBlock& b, const Lanes& s) {
+  static Lanes evaluate(const TetrahedronBlock& b, const Lanes (&s)[W]) {
     const Lanes zero{};
     const Lanes one = zero + 1;
-    const Lanes own = s & b.unit_mask;
-    const Lanes ok = (kRemoval ? own != 0 : own == 0) & ((s & b.attach) != 0);
+    if constexpr (W == 1) {  // one word: compare directly (the general form cost 25 % here)
+      const Lanes own = s[0] & b.unit_mask[0];
+      const Lanes ok = (kRemoval ? own != 0 : own == 0) & ((s[0] & b.attach[0]) != 0);
+      Lanes dirs = zero;
+      for (int d = 0; d < 6; ++d)
+        dirs |= ((s[0] & b.blocked[d][0]) == 0) & (one << d);
+      return dirs & ok;
+    }
+    Lanes own = zero, attach = zero;
+    Lanes blocked[6] = {};
+    for (int k = 0; k < W; ++k) {
+      own |= s[k] & b.unit_mask[k];
+      attach |= s[k] & b.attach[k];
+      for (int d = 0; d < 6; ++d)
+        blocked[d] |= s[k] & b.blocked[d][k];
+    }
+    const Lanes ok = (kRemoval ? own != 0 : own == 0) & (attach != 0);
     Lanes dirs = zero;
     for (int d = 0; d < 6; ++d)
-      dirs |= ((s & b.blocked[d]) == 0) & (one << d);
+      dirs |= (blocked[d] == 0) & (one << d);
     return dirs & ok;
   }
   template <bool kRemoval>
-  static Lanes evaluate(const PentahedronBlock& b, const Lanes& s) {
-    const Lanes x = s & b.support;
-    const Lanes supported = ((x & (x - 1)) != 0) | ~b.needs_support;
-    const Lanes applies = ((s & b.unit_mask) ^ (kRemoval ? b.required_after : b.required)) == 0;
-    const Lanes clear = (s & b.blocked) == 0;
-    return applies & supported & clear & 1;
+  static Lanes evaluate(const PentahedronBlock& b, const Lanes (&s)[W]) {
+    const Lanes zero{};
+    if constexpr (W == 1) {
+      const Lanes x = s[0] & b.support[0];
+      const Lanes supported = ((x & (x - 1)) != 0) | ~b.needs_support;
+      const Lanes applies =
+          ((s[0] & b.unit_mask[0]) ^ (kRemoval ? b.required_after[0] : b.required[0])) == 0;
+      return applies & supported & ((s[0] & b.blocked[0]) == 0) & 1;
+    }
+    // Two support bits or more: two in one word, or one in each of two words.
+    Lanes any = zero, two = zero, mismatch = zero, blocked = zero;
+    for (int k = 0; k < W; ++k) {
+      const Lanes x = s[k] & b.support[k];
+      two |= ((x & (x - 1)) != 0) | (any & (x != 0));
+      any |= x != 0;
+      mismatch |= (s[k] & b.unit_mask[k]) ^ (kRemoval ? b.required_after[k] : b.required[k]);
+      blocked |= s[k] & b.blocked[k];
+    }
+    const Lanes supported = two | ~b.needs_support;
+    return (mismatch == 0) & supported & (blocked == 0) & 1;
   }
 
   /// Evaluates every block, collects the live lanes in one bit set (so that the only
   /// data-dependent branches are the few taken for rules that apply), then calls f for each.
   template <bool kRemoval, typename F>
   void walk_kernel(const State& s, F& f) const {
-    const Lanes state = Lanes{} + s.w[0];
+    Lanes state[W];
+    for (int k = 0; k < W; ++k)
+      state[k] = Lanes{} + s.w[k];
     alignas(64) Lanes dirs[kMaxBlocks];
     std::uint64_t live[kMaxBlocks / 8] = {};
     std::size_t block = 0;
@@ -250,8 +290,7 @@ class RuleTables {
         const int lane = std::countr_zero(bits);
         const std::size_t at = word * 8 + static_cast<std::size_t>(lane / 8);
         const std::size_t slot = at * kLanes + static_cast<std::size_t>(lane % 8);
-        State next;
-        next.w[0] = kRemoval ? s.w[0] ^ kernel_adds_[slot] : s.w[0] | kernel_adds_[slot];
+        const State next = kRemoval ? s ^ kernel_adds_[slot] : s | kernel_adds_[slot];
         f(kernel_rule_[slot], next, static_cast<unsigned>(dirs[at][lane % 8]));
       }
     }
@@ -291,10 +330,10 @@ class RuleTables {
   State complete_;
   int task_count_ = 0;
 
-  std::vector<TetrahedronBlock> tetrahedron_blocks_;  // one-word states only
+  std::vector<TetrahedronBlock> tetrahedron_blocks_;  // states of up to kKernelWords words
   std::vector<PentahedronBlock> pentahedron_blocks_;
-  std::vector<int> kernel_rule_;            // rule index of each lane, tetrahedron blocks first
-  std::vector<std::uint64_t> kernel_adds_;  // what each lane's rule adds
+  std::vector<int> kernel_rule_;    // rule index of each lane, tetrahedron blocks first
+  std::vector<State> kernel_adds_;  // what each lane's rule adds
 };
 
 template <int W>

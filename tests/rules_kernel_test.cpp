@@ -1,0 +1,94 @@
+// The vector rule kernel against the per-unit walk: the same successors and predecessors, with
+// the same direction masks, at random reachable states of trusses of one to four state words.
+// States up to RuleTables::kKernelWords words run the kernel; the same structure's tables at 16
+// words run the walk.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <tuple>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/search/rules.hpp"
+
+namespace trussplan {
+namespace {
+
+constexpr int kWalkWords = 16;
+static_assert(kWalkWords > RuleTables<kWalkWords>::kKernelWords);
+
+template <int W>
+Bits<kWalkWords> widen(const Bits<W>& s) {
+  Bits<kWalkWords> out;
+  for (int k = 0; k < W; ++k)
+    out.w[static_cast<std::size_t>(k)] = s.w[static_cast<std::size_t>(k)];
+  return out;
+}
+
+using Moves = std::vector<std::tuple<int, Bits<kWalkWords>, unsigned>>;
+
+template <int W>
+void expect_kernel_equals_walk(const Structure& s) {
+  SCOPED_TRACE(s.name());
+  const RuleTables<W> kernel(s);
+  const RuleTables<kWalkWords> walk(s);
+  std::mt19937_64 random(7);
+  int states = 0;
+  for (int run = 0; run < 60; ++run) {
+    Bits<W> state{};
+    while (true) {
+      Moves a, b, c, d;
+      kernel.for_each_successor(state, [&](int r, const Bits<W>& n, unsigned dirs) {
+        a.emplace_back(r, widen(n), dirs);
+      });
+      walk.for_each_successor(widen(state), [&](int r, const Bits<kWalkWords>& n, unsigned dirs) {
+        b.emplace_back(r, n, dirs);
+      });
+      kernel.for_each_predecessor(state, [&](int r, const Bits<W>& n, unsigned dirs) {
+        c.emplace_back(r, widen(n), dirs);
+      });
+      walk.for_each_predecessor(widen(state), [&](int r, const Bits<kWalkWords>& n, unsigned dirs) {
+        d.emplace_back(r, n, dirs);
+      });
+      const auto by_rule = [](const auto& x, const auto& y) {
+        return std::get<0>(x) < std::get<0>(y);
+      };
+      for (Moves* m : {&a, &b, &c, &d})
+        std::sort(m->begin(), m->end(), by_rule);
+      ASSERT_EQ(a, b);
+      ASSERT_EQ(c, d);
+      ++states;
+      if (a.empty()) break;
+      // Mostly forward, sometimes a removal, so that states off the usual paths are met too.
+      if (!c.empty() && random() % 8 == 0) {
+        const auto& back = c[random() % c.size()];
+        for (int k = 0; k < W; ++k)
+          state.w[k] = std::get<1>(back).w[k];
+        continue;
+      }
+      const auto& next = a[random() % a.size()];
+      for (int k = 0; k < W; ++k)
+        state.w[k] = std::get<1>(next).w[k];
+      if (state == kernel.complete_state()) break;
+    }
+  }
+  EXPECT_GT(states, 1000);
+}
+
+TEST(RuleKernel, EqualsTheWalkOnOneToFourWordStates) {
+  std::vector<int> widths;
+  for (const Structure& s :
+       {generate::hexagon(2), generate::parallelogram(4, 4), generate::parallelogram(5, 5),
+        generate::hexagon(3), generate::hexagon(3, LargeFace::Bottom)}) {
+    dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+      constexpr int W = decltype(words)::value;
+      expect_kernel_equals_walk<W>(s);
+      widths.push_back(W);
+    });
+  }
+  for (int w : {1, 2, 4})
+    EXPECT_NE(std::find(widths.begin(), widths.end(), w), widths.end()) << w << " words untested";
+}
+
+}  // namespace
+}  // namespace trussplan
