@@ -20,6 +20,7 @@
 
 #include "cost_to_go.hpp"
 #include "node_table.hpp"
+#include "task_cost_model.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/packed_state.hpp"
 #include "trussplan/search/planner.hpp"
@@ -195,5 +196,24 @@ class BestFirstSearch {
   std::uint64_t expansions_ = 0;
   std::uint64_t generated_ = 0;
 };
+
+/// Offers `to`, what rule `rule_index` makes of node `from_id`'s state, once for each direction in
+/// `dirs` whose pose the facility reaches: at g = from's g + `paid` + the motion from from's pose
+/// (none when from has no pose: the first task pays nothing), with h = bound(pose).
+template <int W, typename Bound>
+void offer_task(BestFirstSearch<W>& search, TaskCostModel<W>& model, const TaskRule<W>& rule,
+                int rule_index, typename BestFirstSearch<W>::Id from_id,
+                const typename BestFirstSearch<W>::Node& from, const Bits<W>& to, unsigned dirs,
+                double paid, double inertia, std::int32_t tag, std::int32_t progress,
+                Bound&& bound) {
+  for (int d = 0; d < rule.direction_count; ++d) {
+    if (!(dirs & (1u << d))) continue;
+    const int q = model.pose_of(rule_index, d);
+    if (!model.reachable(q)) continue;
+    const double motion = from.pose >= 0 ? model.motion(from.pose, q, inertia) : 0.0;
+    search.offer(to, q, tag, from.g + paid + motion, from_id, rule_index, d, progress,
+                 [&] { return bound(q); });
+  }
+}
 
 }  // namespace trussplan::detail

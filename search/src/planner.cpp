@@ -488,14 +488,9 @@ class AssemblySearch {
                                            model_.stability(next, first);
       const int missing = model_.missing_after(present, rule_index);
       const double next_inertia = model_.inertia(next);
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (!(dirs & (1u << d))) continue;
-        const int q = model_.pose_of(rule_index, d);
-        if (!model_.reachable(q)) continue;
-        const double g = node.g + paid + (first_task ? 0.0 : model_.motion(node.pose, q, inertia));
-        search_.offer(next, q, first, g, id, rule_index, d, next.count(),
-                      [&] { return heuristic_.lower_bound(next, q, next_inertia, missing); });
-      }
+      offer_task(search_, model_, r, rule_index, id, node, next, dirs, paid, inertia, first,
+                 next.count(),
+                 [&](int q) { return heuristic_.lower_bound(next, q, next_inertia, missing); });
     });
   }
 

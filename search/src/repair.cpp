@@ -243,15 +243,9 @@ struct RestructurePlanner<W>::Impl {
                                              impl.model.present(before), rule_index)) +
                                              impl.stability_of(before, job.fixture)
                                        : 0.0;
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (!(dirs & (1u << d))) continue;
-          const int q = impl.model.pose_of(rule_index, d);
-          if (!impl.model.reachable(q)) continue;
-          const double g =
-              node.g + paid + (has_before ? impl.model.motion(node.pose, q, inertia) : 0.0);
-          search.offer(before, q, kRemoving, g, id, rule_index, d, depth,
-                       [&] { return impl.removal_bound(job, before, q); });
-        }
+        detail::offer_task(search, impl.model, r, rule_index, id, node, before, dirs, paid, inertia,
+                           kRemoving, depth,
+                           [&](int q) { return impl.removal_bound(job, before, q); });
       });
     }
 
@@ -269,15 +263,10 @@ struct RestructurePlanner<W>::Impl {
                                 : 0.0;
         const int missing = impl.model.missing_after(present, rule_index);
         const double next_inertia = impl.model.inertia(next);
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (!(dirs & (1u << d))) continue;
-          const int q = impl.model.pose_of(rule_index, d);
-          if (!impl.model.reachable(q)) continue;
-          const double g =
-              node.g + paid + (has_before ? impl.model.motion(node.pose, q, inertia) : 0.0);
-          search.offer(next, q, kInstalling, g, id, rule_index, d, depth,
-                       [&] { return impl.heuristic.lower_bound(next, q, next_inertia, missing); });
-        }
+        detail::offer_task(search, impl.model, r, rule_index, id, node, next, dirs, paid, inertia,
+                           kInstalling, depth, [&](int q) {
+                             return impl.heuristic.lower_bound(next, q, next_inertia, missing);
+                           });
       });
     }
   };
