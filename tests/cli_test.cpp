@@ -446,7 +446,9 @@ TEST_F(CliTest, AnytimePlanOnTheFourRingReturnsWithinItsTimeLimitWithAPlanAndABo
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.exit_code, 21) << r.err;
-  EXPECT_LT(seconds, 2.0 + 1.5);  // the limit, the last dives and the process's start and end
+  // The limit, the last dives (0.25 s, but the first always runs) and the process's start and
+  // end; generous for the sanitizer build, which runs about three times slower.
+  EXPECT_LT(seconds, 2.0 + 3.0);
   const nlohmann::json plan = nlohmann::json::parse(read_text(file));
   EXPECT_EQ(plan["status"], "incomplete");
   EXPECT_EQ(plan["tasks"].size(), 169u);
