@@ -31,6 +31,12 @@ struct Report {
   RunStatus status = RunStatus::Complete;
   std::string stopped_in;  // which pass and layer a budget stopped
   EnumerationSummary forward;
+  /// Completable states per layer, for the layers the backward pass finished (it goes from the
+  /// complete truss down); nullopt for the others.
+  std::vector<std::optional<std::uint64_t>> completable_per_layer;
+  /// False when a stop came before the alive graph: alive states, their edges, the sequences and
+  /// the dead ends were not counted (and are reported as such, never as 0).
+  bool alive_counted = false;
   std::vector<std::uint64_t> alive_per_layer;
   std::uint64_t alive_states = 0;
   std::uint64_t alive_edges = 0;
@@ -53,6 +59,15 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options, Repor
   // forward pass later runs out of budget.
   const LayeredStates<W> backward = enumerate_backward(rules, options);
   report.backward_seconds = backward.summary.seconds;
+  report.completable_per_layer.assign(backward.summary.layers.size(), std::nullopt);
+  // The pass counts layer k before expanding it, from the top down; a stopped pass leaves the
+  // layers below the one it stopped in uncounted (0).
+  for (std::size_t k = backward.summary.layers.size(); k-- > 0;) {
+    const std::uint64_t n = backward.summary.layers[k].states;
+    if (n == 0 && backward.summary.status != RunStatus::Complete) break;
+    report.completable_per_layer[k] = n;
+  }
+  report.peak_bytes = backward.summary.peak_bytes;
   if (backward.summary.status != RunStatus::Complete) {
     report.status = backward.summary.status;
     report.stopped_in = "the backward pass";
@@ -61,6 +76,7 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options, Repor
   const auto alive_start = std::chrono::steady_clock::now();
   const AliveGraph<W> alive = AliveGraph<W>::build(rules, backward, options.first_piece);
   report.alive_seconds = seconds_since(alive_start);
+  report.alive_counted = true;
   report.alive_states = alive.size();
   report.alive_edges = alive.edge_count();
   report.sequences = alive.count_sequences().str();
@@ -89,6 +105,10 @@ std::string percent(double fraction) {
   return buffer;
 }
 
+std::string count_or_not(bool counted, std::uint64_t n) {
+  return counted ? std::to_string(n) : "not counted";
+}
+
 void print_text(const Report& r) {
   std::printf("%s: %d tasks, first piece %s\n", r.structure.c_str(), r.tasks,
               r.first_piece.empty() ? "free" : r.first_piece.c_str());
@@ -102,26 +122,44 @@ void print_text(const Report& r) {
                 static_cast<unsigned long long>(c.edges), static_cast<unsigned long long>(alive),
                 static_cast<unsigned long long>(c.states - alive));
   }
+  const bool forward_complete = r.alive_counted && r.status == RunStatus::Complete;
   const std::uint64_t reachable = r.forward.total_states();
-  std::printf(
-      "%5s %14llu %14llu %12llu %14llu\n", "total", static_cast<unsigned long long>(reachable),
-      static_cast<unsigned long long>(r.forward.total_edges()),
-      static_cast<unsigned long long>(r.alive_states), static_cast<unsigned long long>(dead));
+  std::printf("%5s %14s %14s %12s %14s\n", "total",
+              count_or_not(forward_complete, reachable).c_str(),
+              count_or_not(forward_complete, r.forward.total_edges()).c_str(),
+              count_or_not(r.alive_counted, r.alive_states).c_str(),
+              count_or_not(forward_complete, dead).c_str());
   if (r.status == RunStatus::Complete) {
     std::printf(
         "dead-end fraction: %s of reachable states\n",
         percent(reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable))
             .c_str());
-  } else {
+  } else if (r.alive_counted) {
     std::printf(
         "stopped: %s in %s (budget %s); the rows above are complete layers, the alive states "
         "and sequences below are exact\n",
         to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
+  } else {
+    std::printf(
+        "stopped: %s in %s (budget %s): no forward layer, alive state, sequence or dead end was "
+        "counted\n",
+        to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
+    std::printf("completable states in the layers the backward pass finished:");
+    for (std::size_t k = r.completable_per_layer.size(); k-- > 0;) {
+      if (r.completable_per_layer[k])
+        std::printf(" %zu: %llu", k, static_cast<unsigned long long>(*r.completable_per_layer[k]));
+    }
+    std::printf("\n");
   }
-  std::printf("alive states: %llu (%llu task-direction edges among them)\n",
-              static_cast<unsigned long long>(r.alive_states),
-              static_cast<unsigned long long>(r.alive_edges));
-  std::printf("complete sequences: %s\n", r.sequences.empty() ? "unknown" : r.sequences.c_str());
+  if (r.alive_counted) {
+    std::printf("alive states: %llu (%llu task-direction edges among them)\n",
+                static_cast<unsigned long long>(r.alive_states),
+                static_cast<unsigned long long>(r.alive_edges));
+  } else {
+    std::printf("alive states: not counted\n");
+  }
+  std::printf("complete sequences: %s\n",
+              r.sequences.empty() ? "not counted" : r.sequences.c_str());
   std::printf(
       "wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s: expanding %.3f s, "
       "deduplicating %.3f s); peak memory %s (engine data %s)\n",
@@ -150,15 +188,25 @@ void print_json(const Report& r) {
                       {"alive", alive},
                       {"dead_ends", c.states - alive}});
   }
+  // What a stop left uncounted is null, never 0.
+  const auto counted = [](bool yes, const auto& value) {
+    return yes ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
+  };
+  const bool forward_complete = r.alive_counted && r.status == RunStatus::Complete;
   const std::uint64_t reachable = r.forward.total_states();
-  j["reachable_states"] = reachable;
-  j["edges"] = r.forward.total_edges();
-  j["alive_states"] = r.alive_states;
-  j["alive_edges"] = r.alive_edges;
-  j["dead_ends"] = dead;
+  auto& completable = j["completable_by_layer"] = nlohmann::ordered_json::array();
+  for (const auto& n : r.completable_per_layer)
+    completable.push_back(counted(n.has_value(), n.value_or(0)));
+  j["reachable_states"] = counted(forward_complete, reachable);
+  j["edges"] = counted(forward_complete, r.forward.total_edges());
+  j["alive_states"] = counted(r.alive_counted, r.alive_states);
+  j["alive_edges"] = counted(r.alive_counted, r.alive_edges);
+  j["dead_ends"] = counted(forward_complete, dead);
   j["dead_end_fraction"] =
-      reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable);
-  j["complete_sequences"] = r.sequences;  // a decimal string: it passes 2^64
+      counted(forward_complete,
+              reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable));
+  // A decimal string: it passes 2^64.
+  j["complete_sequences"] = counted(r.alive_counted, r.sequences);
   j["seconds"] = {{"total", r.total_seconds},
                   {"backward", r.backward_seconds},
                   {"alive_graph", r.alive_seconds},

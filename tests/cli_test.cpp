@@ -100,6 +100,29 @@ TEST_F(CliTest, EnumerateStopsCleanlyAtTheTimeLimit) {
   EXPECT_NE(r.out.find("stopped: out of time"), std::string::npos) << r.out;
 }
 
+TEST_F(CliTest, EnumerateStoppedInTheBackwardPassClaimsNoCountItDidNotMake) {
+  const Result r = run("enumerate --hexagon 3 --time-limit 1 --json -q");
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stopped_in"], "the backward pass");
+  for (const char* key : {"reachable_states", "edges", "alive_states", "alive_edges", "dead_ends",
+                          "dead_end_fraction", "complete_sequences"})
+    EXPECT_TRUE(j[key].is_null()) << key << ": " << j[key];
+  // The layers the pass finished, from the complete truss down: the complete state, then the 18
+  // states one removal below it.
+  const nlohmann::json& layers = j["completable_by_layer"];
+  ASSERT_EQ(layers.size(), 92u);
+  EXPECT_EQ(layers[91], 1);
+  EXPECT_EQ(layers[90], 18);
+  EXPECT_TRUE(layers[0].is_null());
+  EXPECT_GT(j["engine_peak_bytes"].get<std::uint64_t>(), 0u);
+  const Result text = run("enumerate --hexagon 3 --time-limit 1 -q");
+  EXPECT_NE(text.out.find("no forward layer, alive state, sequence or dead end was counted"),
+            std::string::npos)
+      << text.out;
+  EXPECT_EQ(text.out.find("are exact"), std::string::npos) << text.out;
+}
+
 TEST_F(CliTest, EnumerateStopsCleanlyOnSigint) {
   // timeout sends SIGINT after 0.4 s and, with --preserve-status, exits as the program does.
   const std::string command = "timeout --preserve-status -s INT 0.4 " + quoted(TRUSSPLAN_EXE) +
