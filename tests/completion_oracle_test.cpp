@@ -3,6 +3,7 @@
 // and sequence counts, the same optima and the same plans.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "trussplan/core/structure.hpp"
@@ -117,7 +118,9 @@ TEST(CompletionOracle, PlansOnTheLazyOracleEqualPlansOnTheFullSet) {
         const PlanResult a = plan_assembly(rules, backward, costs, options);
         const PlanResult b = plan_assembly(rules, lazy, costs, options);
         EXPECT_EQ(a.status, b.status);
-        EXPECT_EQ(a.objective, b.objective);
+        // Tied optimal plans can sum their costs in another order; no plan is +infinity.
+        if (a.objective != b.objective)
+          EXPECT_NEAR(a.objective, b.objective, 1e-9 * (1 + std::abs(a.objective)));
         EXPECT_EQ(a.dead_end_after, b.dead_end_after);
         ASSERT_EQ(a.tasks.size(), b.tasks.size());
         // A* on the lazy oracle may also open the few dead ends the test misses, which can

@@ -19,6 +19,8 @@
 //   first and then the other, so it is at least min(d(here, u), d(here, v)) + d(u, v), with d
 //   between units the distance of their nearest poses over all directions (a lower bound of the
 //   poses actually allowed); the bound is the larger of the two over all units and pairs.
+//   While the rest of a plan only installs, a tetrahedron's nearest pose is taken over the
+//   directions still clear: occupancy only grows, so a direction blocked now stays blocked.
 //   Best, the rest of the plan is a path from here through an actual pose of every remaining
 //   unit; keeping only the poses of a subset of the units shortens it (L1 distances obey the
 //   triangle inequality), and the shortened path is a spanning tree of here and the subset
@@ -86,6 +88,16 @@ class RemainingCostBound {
       }
     }
     install_per_strut_ = costs.install_time(1);
+    tetrahedron_blocked_.assign(poses_, Bits<W>{});
+    for (const TaskRule<W>& r : rules.rules()) {
+      if (r.role != TaskRole::Tetrahedron) continue;
+      for (int d = 0; d < r.direction_count; ++d) {
+        tetrahedron_blocked_[static_cast<std::size_t>(r.unit) * 6 +
+                             static_cast<std::size_t>(
+                                 r.directions[static_cast<std::size_t>(d)].index())] =
+            r.blocked[static_cast<std::size_t>(d)];
+      }
+    }
     // The nearest poses of two units, over every reachable direction of each.
     unit_distance_.assign(units_ * units_, kInf);
     for (std::size_t p = 0; p < poses_; ++p) {
@@ -116,7 +128,7 @@ class RemainingCostBound {
   /// bound 0), with turntable inertia `inertia` of the structure in `s` and `missing_struts`
   /// struts not yet installed.
   double lower_bound(const Bits<W>& s, int pose, double inertia, int missing_struts) const {
-    return lower_bound(s, pose, inertia, missing_struts, Visits::Incomplete);
+    return bound(s, pose, inertia, missing_struts, Visits::Incomplete, {}, true);
   }
 
   /// The same for a plan whose rest visits `visits` of `s`'s units and the installed units
@@ -124,6 +136,14 @@ class RemainingCostBound {
   /// installed or removed. With removals, pass inertia 0.
   double lower_bound(const Bits<W>& s, int pose, double inertia, int struts_to_move, Visits visits,
                      std::span<const UnitId> also_removed = {}) const {
+    return bound(s, pose, inertia, struts_to_move, visits, also_removed, false);
+  }
+
+ private:
+  /// `installs_only`: the rest of the plan only installs, so occupancy only grows and a
+  /// tetrahedron's blocked directions stay blocked.
+  double bound(const Bits<W>& s, int pose, double inertia, int struts_to_move, Visits visits,
+               std::span<const UnitId> also_removed, bool installs_only) const {
     if (pose < 0) return 0.0;
     const Structure& st = rules_.structure();
     unsigned headings = 0;
@@ -166,10 +186,21 @@ class RemainingCostBound {
         energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
         continue;
       }
-      translation = std::max(translation, nearest_translation_[from * units_ + u]);
+      // A tetrahedron not yet installed will be approached from a direction clear now: occupancy
+      // only grows, so a blocked direction stays blocked.
+      double near_u = nearest_translation_[from * units_ + u];
+      if (installs_only && unit.is_tetrahedron() && !s.test(offset)) {
+        near_u = kInf;
+        for (int d = 0; d < 6; ++d) {
+          const std::size_t q = u * 6 + static_cast<std::size_t>(d);
+          if (reachable_[q] && !s.intersects(tetrahedron_blocked_[q]))
+            near_u = std::min(near_u, translation_[from * poses_ + q]);
+        }
+      }
+      translation = std::max(translation, near_u);
       if (remaining_count < remaining.size()) {
         remaining[remaining_count] = static_cast<std::uint16_t>(u);
-        near[remaining_count++] = nearest_translation_[from * units_ + u];
+        near[remaining_count++] = near_u;
       }
       time = std::max(time, nearest_time_[from * units_ + u]);
       if (!weights_.uses(CostTerm::Energy)) continue;
@@ -224,7 +255,6 @@ class RemainingCostBound {
     return weights_.combine(bound);
   }
 
- private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr std::size_t kPairUnits = 8;
 
@@ -285,6 +315,7 @@ class RemainingCostBound {
   std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
   std::vector<double> unit_distance_;                           // [unit][unit]
   std::vector<char> reachable_;
+  std::vector<Bits<W>> tetrahedron_blocked_;  // [pose of a tetrahedron]: its clearance mask
   double install_per_strut_ = 0.0;
 };
 
