@@ -504,12 +504,18 @@ class AssemblySearch {
       return complete_from_empty(rules_, model_, completable, first_pieces(rules_, options_), until,
                                  lookahead);
     }
-    Completion c;
-    c.tasks = tasks_to(id);
-    const PieceId fixture = node.tag >= 0 ? node.tag : c.tasks.front().piece;
-    c.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose, fixture,
-                                        c.tasks, lookahead);
-    return c;
+    // Both rankings, the better kept: with the bound's look-ahead the dives found the rotation
+    // optima; adding the plain cheapest next task cut the 3-ring's translation plan after 20 s
+    // from 46.2 to 38.2 m, where the bound is weak. Dives are few (after 1, 2, 4, ... expansions).
+    Completion ahead;
+    ahead.tasks = tasks_to(id);
+    Completion plain = ahead;
+    const PieceId fixture = node.tag >= 0 ? node.tag : ahead.tasks.front().piece;
+    ahead.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
+                                            fixture, ahead.tasks, lookahead);
+    plain.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
+                                            fixture, plain.tasks);
+    return plain.cost < ahead.cost ? plain : ahead;
   }
 
   std::vector<PlannedTask> tasks_to(Id id) const {
