@@ -186,6 +186,7 @@ ExitCode run_compare(const CompareOptions& options) {
                 << to_string(backward.summary.status) << "\n";
       return RunControl::exit_code(backward.summary.status);
     }
+    CompletionOracle<W> oracle(rules, backward);  // one completable set for every term's plan
     ordered_json j;
     j["structure"] = s.name();
     j["tasks"] = s.task_count();
@@ -206,7 +207,7 @@ ExitCode run_compare(const CompareOptions& options) {
       plan.first_piece = first;
       plan.budget = budget;
       plan.progress = progress.get();
-      OptimalPlan p{term, plan_assembly(rules, backward, costs, plan), {}};
+      OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
       if (p.result.status == PlanStatus::Infeasible) {
         progress.reset();
         std::cout << text.str() << "no complete assembly exists\n";

@@ -31,11 +31,7 @@ struct TaskAdvisor<W>::Impl {
 
   Impl(const RuleTables<W>& r, const LayeredStates<W>& b, const CostEvaluator& c,
        const CostWeights& w)
-      : rules(r),
-        backward(b),
-        weights(w),
-        model(r, c, weights),
-        completable(completable_states(b)) {
+      : rules(r), backward(b), weights(w), model(r, c, weights), completable(r, b) {
     for (const auto& layer : backward.layers)
       held_bytes += layer.capacity() * sizeof(State);
     held_bytes += completable.memory_bytes();
@@ -45,7 +41,7 @@ struct TaskAdvisor<W>::Impl {
   const LayeredStates<W>& backward;
   const CostWeights weights;  // the model refers to this copy
   TaskCostModel<W> model;
-  FlatStateSet<W> completable;
+  CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
   std::size_t held_bytes = 0;
   // The table of the first piece in use (kNone: one table for every first piece, when stability
   // does not count). With stability only one is kept: a table per first piece of a truss the
@@ -65,7 +61,7 @@ struct TaskAdvisor<W>::Impl {
     std::optional<PieceId> restriction;
     if (key != kNone) restriction = key;
     // The cost-to-go table refers to the graph: give the graph its final place first.
-    table.emplace(Table{AliveGraph<W>::build(rules, backward, restriction), nullptr});
+    table.emplace(Table{AliveGraph<W>::build(rules, completable, restriction), nullptr});
     table_key = key;
     table->values =
         std::make_unique<CostToGoTable<W>>(rules, table->graph, model, key == kNone ? first : key);
@@ -92,7 +88,7 @@ struct TaskAdvisor<W>::Impl {
 
   /// V(next, pose) with `first` the first piece; +inf when `next` is no alive state.
   double value_after(PieceId first, const State& next, int pose, const Budget& budget) {
-    if (!completable.contains(next)) return kInfinity;
+    if (!completable.can_complete(next)) return kInfinity;
     Table& t = table_for(first, budget);
     const typename AliveGraph<W>::Id id = t.graph.find(next);
     return id == AliveGraph<W>::kAbsent ? kInfinity : t.values->value(id, pose);
@@ -235,7 +231,7 @@ bool TaskAdvisor<W>::complete(const std::vector<PlannedTask>& done) const {
 
 template <int W>
 bool TaskAdvisor<W>::completable(const std::vector<PlannedTask>& done) const {
-  return impl_->completable.contains(impl_->position(done).state);
+  return impl_->completable.can_complete(impl_->position(done).state);
 }
 
 template <int W>

@@ -302,8 +302,9 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
     runs.push_back(options.first_piece);
   }
   std::vector<ParetoPoint> all;
+  CompletionOracle<W> oracle(rules, backward);  // one completable set for every first piece
   for (const auto& first : runs) {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, first);
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first);
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
     ParetoStatistics pass_stats;
     RunStatus status = RunStatus::Complete;

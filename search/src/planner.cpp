@@ -1,19 +1,15 @@
 #include "trussplan/search/planner.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
-#include <unordered_map>
 
 #include "best_first_search.hpp"
 #include "cost_to_go.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
-#include "trussplan/search/state_set.hpp"
 
 namespace trussplan {
 

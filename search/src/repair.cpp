@@ -5,7 +5,6 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <queue>
 #include <stdexcept>
 #include <unordered_map>
 

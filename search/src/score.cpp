@@ -57,8 +57,10 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
   std::size_t held = 0;
   for (const auto& layer : backward.layers)
     held += layer.capacity() * sizeof(Bits<W>);
+  // One completable set for the alive graph and every term's plan.
+  CompletionOracle<W> oracle(rules, backward);
   {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, backward, options.first_piece);
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, options.first_piece);
     out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
     out.assemblable = g.feasible();
     out.alive_states = g.size();
@@ -106,7 +108,7 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
       plan.budget.max_memory_bytes =
           plan.budget.max_memory_bytes > held ? plan.budget.max_memory_bytes - held : 1;
     }
-    const PlanResult result = plan_assembly(rules, backward, costs, plan);
+    const PlanResult result = plan_assembly(rules, oracle, costs, plan);
     out.peak_bytes = std::max(out.peak_bytes, held + result.stats.memory_bytes);
     if (result.status == PlanStatus::Incomplete) {
       out.status = result.run_status;

@@ -189,19 +189,6 @@ class TaskCostModel {
   std::uint64_t analyses_ = 0;
 };
 
-/// Every state of the backward enumeration, as one set: the states that can still be completed.
-template <int W>
-FlatStateSet<W> completable_states(const LayeredStates<W>& backward) {
-  FlatStateSet<W> set;
-  std::size_t total = 0;
-  for (const auto& layer : backward.layers)
-    total += layer.size();
-  set.reset(total);
-  for (const auto& layer : backward.layers)
-    set.insert_all(layer, [](const Bits<W>&) {});
-  return set;
-}
-
 /// The first pieces a plan may start with.
 template <int W>
 std::vector<PieceId> first_pieces(const RuleTables<W>& rules, const PlanOptions& options) {
