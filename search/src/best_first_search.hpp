@@ -121,8 +121,8 @@ class BestFirstSearch {
       // Ids are int32: a search that would need more stops as out of memory, never wraps.
       const bool ids_left = nodes_.size() + kMaxSuccessors < NodeTable<Node>::kMaxNodes;
       if (++expansions_ % kPollInterval == 0 || !ids_left) {
-        out.run_status = budget_status(budget, memory_bytes() + planner.memory_bytes());
-        if (out.run_status == RunStatus::Complete) out.run_status = planner.status();
+        out.run_status =
+            budget_status(budget, memory_bytes() + planner.memory_bytes(), planner.status());
         if (!ids_left) out.run_status = RunStatus::OutOfMemory;
         if (out.run_status != RunStatus::Complete) {
           // Not expanded: it stays open, and its f, the least of the open list, is a proven

@@ -28,6 +28,13 @@ inline RunStatus budget_status(const Budget& budget, std::size_t bytes) {
   return budget.memory_exceeded(bytes) ? RunStatus::OutOfMemory : RunStatus::Complete;
 }
 
+/// The budget's verdict, else `work`'s: how some work the engine relies on (the completion
+/// oracle's searches) ended.
+inline RunStatus budget_status(const Budget& budget, std::size_t bytes, RunStatus work) {
+  const RunStatus own = budget_status(budget, bytes);
+  return own != RunStatus::Complete ? own : work;
+}
+
 template <int W>
 class CostToGoTable {
  public:

@@ -152,14 +152,6 @@ std::size_t oracle_bytes(const CompletionOracle<W>& oracle) {
   return bytes;
 }
 
-/// The budget's verdict, or the oracle's when one of its searches was stopped by it.
-template <int W>
-RunStatus engine_status(const Budget& budget, const CompletionOracle<W>& oracle,
-                        std::size_t bytes) {
-  const RunStatus own = budget_status(budget, bytes);
-  return own != RunStatus::Complete ? own : oracle.status();
-}
-
 // ---------------------------------------------------------------------------------------------
 // Greedy completion: the cheapest next task, but only into states `completable` accepts (states
 // from which the truss can still be completed), so it never walks into a dead end; it can fail
@@ -616,8 +608,8 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     if (!oracle.can_complete(s)) dead_after = 1;
     while (s != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
-      if ((result.run_status =
-               engine_status(options.budget, oracle, oracle_bytes(oracle) + model.memo_bytes())) !=
+      if ((result.run_status = budget_status(
+               options.budget, oracle_bytes(oracle) + model.memo_bytes(), oracle.status())) !=
           RunStatus::Complete) {
         break;
       }

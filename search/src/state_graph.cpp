@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 
+#include "cost_to_go.hpp"
+
 namespace trussplan {
 
 template <int W>
@@ -39,11 +41,8 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
     if (begin == end) break;
     for (Id id = begin; id < end; ++id) {
       if (id % kPollInterval == 0) {
-        g.status_ = budget.check_time();
-        if (g.status_ == RunStatus::Complete &&
-            budget.memory_exceeded(g.memory_bytes() + oracle.memory_bytes() + held_bytes))
-          g.status_ = RunStatus::OutOfMemory;
-        if (g.status_ == RunStatus::Complete) g.status_ = oracle.status();
+        g.status_ = detail::budget_status(
+            budget, g.memory_bytes() + oracle.memory_bytes() + held_bytes, oracle.status());
         if (g.status_ != RunStatus::Complete) {
           AliveGraph stopped = no_states();
           stopped.status_ = g.status_;
