@@ -3,7 +3,7 @@ add_executable(trussplan main.cpp structure_source.cpp run_control.cpp piece_spe
                          cmd_generate.cpp cmd_enumerate.cpp cmd_plan.cpp cmd_check.cpp
                          plan_common.cpp cmd_disassemble.cpp cmd_repair.cpp cmd_resume.cpp
                          cmd_score.cpp cmd_compare.cpp cmd_interactive.cpp cmd_draw.cpp
-                         cmd_serve.cpp viewer_json.cpp)
+                         cmd_serve.cpp viewer_json.cpp output_file.cpp option_checks.cpp)
 target_link_libraries(trussplan PRIVATE trussplan::io trussplan::search CLI11::CLI11 fmt::fmt
                                         PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(trussplan PRIVATE TRUSSPLAN_VERSION="${PROJECT_VERSION}")

@@ -14,9 +14,11 @@
 #include <utility>
 #include <vector>
 
+#include "restructure_session.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/plan_check.hpp"
 #include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/text_format.hpp"
 
 namespace trussplan::apps {
 namespace {
@@ -26,9 +28,49 @@ struct CheckOptions {
   bool json = false;
 };
 
-/// For summaries: six significant digits.
-std::string rounded(double x) {
-  return std::isinf(x) ? (x > 0 ? "+infinity" : "-infinity") : fmt::format("{:.6g}", x);
+/// Where a valid plan leaves the truss.
+enum class PlanEnd { Complete, Partial, DeadEnd };
+
+const char* to_string(PlanEnd end) {
+  switch (end) {
+    case PlanEnd::Complete:
+      return "complete";
+    case PlanEnd::Partial:
+      return "partial";
+    case PlanEnd::DeadEnd:
+      return "dead-end";
+  }
+  return "?";
+}
+
+/// Complete when the plan does what its kind promises (the whole truss built, or a disassembly
+/// down to its fixture); else partial, or, for a plan that builds, a dead end when by the rules
+/// the truss can no longer be completed from where it stops.
+PlanEnd plan_end(const io::PlanDocument& plan) {
+  const Structure& s = *plan.structure;
+  AssemblyReplay replay(s);
+  for (PieceId p : plan.scenario.start)
+    replay.install(p);
+  for (const PlannedTask& t : plan.tasks) {
+    if (t.action == TaskAction::Install) {
+      replay.install(t.piece);
+    } else {
+      replay.remove(t.piece);
+    }
+  }
+  if (plan.scenario.kind == PlanKind::Disassembly) {
+    const bool only_fixture = installed_pieces(s, replay).size() <= 1;
+    return only_fixture ? PlanEnd::Complete : PlanEnd::Partial;
+  }
+  if (replay.complete()) return PlanEnd::Complete;
+  const std::vector<PieceId> installed = installed_pieces(s, replay);
+  const CostEvaluator costs(s, plan.facility);
+  return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+    constexpr int W = decltype(words)::value;
+    const RuleTables<W> rules(s);
+    const RestructurePlanner<W> planner(rules, costs, plan.weights);
+    return planner.completable(installed) ? PlanEnd::Partial : PlanEnd::DeadEnd;
+  });
 }
 
 nlohmann::ordered_json costs_json(const CostVector& v) {
@@ -45,7 +87,7 @@ nlohmann::ordered_json null_if_empty(const std::string& text) {
 }
 
 nlohmann::ordered_json verdict_json(const std::string& file, const io::PlanDocument& plan,
-                                    const io::PlanVerdict& verdict) {
+                                    const io::PlanVerdict& verdict, std::optional<PlanEnd> end) {
   const int task_count = static_cast<int>(plan.tasks.size());
   nlohmann::ordered_json j;
   j["plan"] = file;
@@ -62,6 +104,7 @@ nlohmann::ordered_json verdict_json(const std::string& file, const io::PlanDocum
     j["violation"] = violation;
   } else {
     j["violation"] = nullptr;
+    j["ends"] = to_string(*end);
     j["totals"] = costs_json(verdict.totals);
     j["objective"] = std::isfinite(verdict.objective) ? nlohmann::ordered_json(verdict.objective)
                                                       : nlohmann::ordered_json();
@@ -69,27 +112,38 @@ nlohmann::ordered_json verdict_json(const std::string& file, const io::PlanDocum
   return j;
 }
 
-std::string summary_text(const io::PlanDocument& plan, const io::PlanVerdict& verdict) {
-  std::string out = fmt::format("plan OK: {} tasks, all preconditions hold", plan.tasks.size());
-  if (plan.scenario.kind != PlanKind::Assembly)
-    out += fmt::format(" for the {}", to_string(plan.scenario.kind));
+std::string summary_text(const io::PlanDocument& plan, const io::PlanVerdict& verdict,
+                         PlanEnd end) {
+  std::string what = to_string(plan.scenario.kind);
+  if (plan.scenario.kind == PlanKind::Resume) what += " plan";
+  if (end != PlanEnd::Complete) what = "partial " + what;
+  const bool vowel = what.front() == 'a';
+  std::string out = fmt::format("plan OK: {} {} of {}, all preconditions hold", vowel ? "an" : "a",
+                                what, io::counted(plan.tasks.size(), "task"));
   if (verdict.details_checked) out += ", recorded poses and struts match";
+  if (end == PlanEnd::Partial) out += "\nit stops before the end: the truss can still be completed";
+  if (end == PlanEnd::DeadEnd) {
+    out += "\nit stops in a dead end: by the rules the truss can no longer be completed from there";
+  }
   out += "\ncosts recomputed:";
   const char* separator = " ";
   for (CostTerm t : kAllCostTerms) {
-    out += fmt::format("{}{} {} {}", separator, to_string(t), rounded(verdict.totals[index_of(t)]),
-                       unit_of(t));
+    out += fmt::format("{}{} {} {}", separator, to_string(t),
+                       io::format_quantity(verdict.totals[index_of(t)]), unit_of(t));
     separator = ", ";
   }
-  out += fmt::format("; objective ({}) {}\n", plan.weights.expression, rounded(verdict.objective));
+  out += fmt::format("; objective ({}) {}\n", plan.weights.expression,
+                     io::format_quantity(verdict.objective));
   return out;
 }
 
 ExitCode run_check(const CheckOptions& options) {
   const io::PlanDocument plan = io::read_plan_file(options.plan_file);
   const io::PlanVerdict verdict = io::check_plan(plan);
+  std::optional<PlanEnd> end;
+  if (!verdict.violation) end = plan_end(plan);
   if (options.json) {
-    std::cout << verdict_json(options.plan_file, plan, verdict).dump(2) << '\n';
+    std::cout << verdict_json(options.plan_file, plan, verdict, end).dump(2) << '\n';
     return verdict.violation ? ExitCode::kInvalidPlan : ExitCode::kSuccess;
   }
   if (const auto& v = verdict.violation) {
@@ -97,7 +151,7 @@ ExitCode run_check(const CheckOptions& options) {
                                                      v->where(static_cast<int>(plan.tasks.size())) +
                                                      ": " + v->problem);
   }
-  std::cout << summary_text(plan, verdict);
+  std::cout << summary_text(plan, verdict, *end);
   return ExitCode::kSuccess;
 }
 

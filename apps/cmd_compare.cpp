@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "output_file.hpp"
 #include "piece_spec.hpp"
 #include "run_control.hpp"
 #include "structure_source.hpp"
@@ -390,8 +391,8 @@ ExitCode run_compare(const CompareOptions& options) {
     progress.reset();  // clears the bar before the tables are printed
     j["status"] = to_string(stopped);
     const std::string json_text = j.dump(2) + "\n";
-    if (!options.output.empty()) io::write_file_atomically(options.output, json_text);
-    std::cout << (options.json ? json_text : text.str());
+    if (!options.output.empty()) write_output(options.output, json_text);
+    if (!is_stdout(options.output)) std::cout << (options.json ? json_text : text.str());
     return RunControl::exit_code(stopped);
   });
 }
@@ -418,16 +419,23 @@ Subcommand add_compare_command(CLI::App& app) {
   command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");
   command->add_option("--facility", options->facility_file,
                       "Facility file (default: data/facility/nasa-langley.json's values)");
-  command->add_option("-o,--output", options->output, "Write the comparison as JSON here");
+  command
+      ->add_option("-o,--output", options->output,
+                   "Write the comparison as JSON here (-: stdout, instead of the tables)")
+      ->check(output_path_check());
   command->add_flag("--json", options->json, "Print the comparison as JSON instead of tables");
-  command->add_option("--charts", options->charts_dir,
-                      "Write matrix.svg and pareto-A-B.svg (the bar chart and the front) here");
+  command
+      ->add_option("--charts", options->charts_dir,
+                   "Write matrix.svg and pareto-A-B.svg (the bar chart and the front) here")
+      ->check(output_path_check());
   command->add_option("--chart-format", options->chart_format, "Chart files: svg, png or both")
       ->check(CLI::IsMember({"svg", "png", "both"}))
       ->capture_default_str();
-  command->add_option("--plans", options->plans_dir,
-                      "Write every optimal plan (min-TERM.json) and the plan behind every Pareto "
-                      "point (pareto-NNN.json) here as plan files");
+  command
+      ->add_option("--plans", options->plans_dir,
+                   "Write every optimal plan (min-TERM.json) and the plan behind every Pareto "
+                   "point (pareto-NNN.json) here as plan files")
+      ->check(output_path_check());
   return {command, [options] { return run_compare(*options); }};
 }
 

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "output_file.hpp"
 #include "restructure_session.hpp"
 
 namespace trussplan::apps {
@@ -28,7 +29,8 @@ Subcommand add_disassemble_command(CLI::App& app) {
       "disassemble", "The minimum-cost full disassembly, proven optimal (the fixture last)");
   auto options = std::make_shared<DisassembleOptions>();
   options->add_options(*command);
-  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
+  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here (-: stdout)")
+      ->check(output_path_check());
   command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
   return {command, [options] { return run_disassemble(*options); }};
 }

@@ -9,10 +9,10 @@
 #include <memory>
 #include <optional>
 
+#include "output_file.hpp"
 #include "piece_spec.hpp"
 #include "structure_source.hpp"
 #include "subcommands.hpp"
-#include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/drawings.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/io/plan_file.hpp"
@@ -201,8 +201,9 @@ ExitCode run_draw(const DrawOptions& options) {
       if (options.options) what += fmt::format(", {} feasible tasks", feasible.size());
     }
   }
-  io::write_file_atomically(options.output, bytes);
-  std::cout << fmt::format("wrote {} ({}, {} bytes)\n", options.output, what, bytes.size());
+  write_output(options.output, bytes);
+  if (!is_stdout(options.output))
+    std::cout << fmt::format("wrote {} ({}, {} bytes)\n", options.output, what, bytes.size());
   return ExitCode::kSuccess;
 }
 
@@ -221,8 +222,9 @@ Subcommand add_draw_command(CLI::App& app) {
                       "The installed pieces, CELL:PIECE each (e.g. 1,1:P8 0,0:T)");
   command->add_option("--plan", options->plan_file,
                       "A plan file (its truss): the whole plan, or with --steps a state of it");
-  command->add_option("--steps", options->steps,
-                      "With --plan: draw the state after this many tasks");
+  command
+      ->add_option("--steps", options->steps, "With --plan: draw the state after this many tasks")
+      ->check(count_check());
   command->add_flag("--options", options->options,
                     "Outline (and list) the feasible next tasks, numbered");
   command->add_option("--choose", options->choose,
@@ -233,7 +235,9 @@ Subcommand add_draw_command(CLI::App& app) {
                       "default 1)");
   command->add_option("--format", options->format,
                       "svg, png or dot (default: from the extension of -o)");
-  command->add_option("-o,--output", options->output, "The file to write");
+  command
+      ->add_option("-o,--output", options->output, "The file to write (-: stdout, with --format)")
+      ->check(output_path_check());
   return {command, [options] { return run_draw(*options); }};
 }
 

@@ -162,7 +162,9 @@ void print_text(const Report& r) {
               r.sequences.empty() ? "not counted" : r.sequences.c_str());
   std::printf(
       "wall time: %.3f s (backward %.3f s, alive graph %.3f s, forward %.3f s: expanding %.3f s, "
-      "deduplicating %.3f s); peak memory %s (engine data %s)\n",
+      "deduplicating %.3f s)\nmemory: %s resident at peak (the whole process, as the system counts "
+      "it); the engine's tables peaked at %s allocated (allocated pages never touched count here "
+      "but are not resident)\n",
       r.total_seconds, r.backward_seconds, r.alive_seconds, r.forward.seconds,
       r.forward.phase_seconds[0], r.forward.phase_seconds[1],
       format_bytes(peak_resident_bytes()).c_str(), format_bytes(r.peak_bytes).c_str());

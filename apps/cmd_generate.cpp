@@ -3,9 +3,9 @@
 #include <utility>
 #include <vector>
 
+#include "output_file.hpp"
 #include "structure_source.hpp"
 #include "subcommands.hpp"
-#include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/truss_file.hpp"
 
 namespace trussplan::apps {
@@ -48,7 +48,7 @@ ExitCode run_generate(const GenerateOptions& options) {
         renamed(structure, options.name_option->count() > 0 ? options.name : structure.name(),
                 options.notes_option->count() > 0 ? options.notes : structure.notes());
   }
-  io::write_file_atomically(options.output, io::write_truss_json(structure));
+  write_output(options.output, io::write_truss_json(structure));
   return ExitCode::kSuccess;
 }
 
@@ -58,8 +58,9 @@ Subcommand add_generate_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("generate", "Write a generated shape as a truss file");
   auto options = std::make_shared<GenerateOptions>();
   options->source.add_options(*command, StructureSource::Accepts::kGeneratorOnly);
-  command->add_option("-o,--output", options->output, "Truss file to write")
+  command->add_option("-o,--output", options->output, "Truss file to write (-: stdout)")
       ->type_name("FILE")
+      ->check(output_path_check())
       ->required();
   options->name_option =
       command->add_option("--name", options->name, "Name to store (default: the shape's name)");

@@ -10,15 +10,16 @@
 #include <memory>
 #include <sstream>
 
+#include "output_file.hpp"
 #include "plan_common.hpp"
 #include "run_control.hpp"
 #include "structure_source.hpp"
 #include "subcommands.hpp"
-#include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/drawings.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/io/grid_drawing.hpp"
 #include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/text_format.hpp"
 #include "trussplan/search/advisor.hpp"
 #include "trussplan/search/reference_rules.hpp"
 
@@ -30,12 +31,13 @@ struct InteractiveOptions {
   RunControl control;
   CostOptions cost;
   std::size_t menu_size = 12;
+  std::string output;  // saved to when the session ends, however it ends
 };
 
 constexpr std::string_view kCommandHelp =
-    "Enter: the system's choice (1) | N: option N | u [N]: undo 1 or N tasks | o: follow the "
-    "optimum to the end | a: the whole menu | s FILE: save the plan so far | d FILE.svg|.png: draw "
-    "the state | q: quit";
+    "Enter: the system's choice (1) | N: option N | u [N]: undo 1 or N tasks\n"
+    "o: follow the optimum to the end | a: the whole menu | q: quit\n"
+    "s FILE: save the plan so far | d FILE.svg|.png: draw the state";
 
 /// A cost under the session's weights, with the term's unit when one term is optimised.
 class CostFormat {
@@ -64,35 +66,55 @@ template <int W>
 class Session {
  public:
   Session(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
-          TaskAdvisor<W>& advisor, const Budget& budget, std::size_t menu_size)
+          TaskAdvisor<W>& advisor, const Budget& budget, std::size_t menu_size, std::string output)
       : s_(s),
         costs_(costs),
         weights_(weights),
         advisor_(advisor),
         budget_(budget),
         menu_size_(menu_size),
-        format_(weights) {}
+        output_(std::move(output)),
+        format_(weights),
+        grid_cells_(grid_cell_widths(s)) {}
 
-  /// Runs until `q` or the end of input; the exit code.
+  /// Runs until `q`, the end of input, a stop signal or a budget stop; saves to --output
+  /// whichever it was; the exit code.
   ExitCode run() {
-    optimum_ = advisor_.cost_to_go({}, budget_);
-    std::cout << fmt::format("{}: {} tasks; cost {}; the optimum is {}\n", s_.name(),
-                             s_.pieces().size(), weights_.expression, format_(optimum_))
-              << kCommandHelp << "\n";
-    show(false);
-    std::string line;
-    while (prompt(), std::getline(std::cin, line)) {
-      if (budget_.interrupt != nullptr && budget_.interrupt->load()) {
-        return ExitCode::kInterrupted;
+    ExitCode code = ExitCode::kSuccess;
+    try {
+      optimum_ = advisor_.cost_to_go({}, budget_);
+      std::cout << fmt::format("{}: {}; cost {}; the optimum is {}\n", s_.name(),
+                               io::counted(s_.task_count(), "task"), weights_.expression,
+                               format_(optimum_))
+                << kCommandHelp << "\n";
+      show(false);
+      std::string line;
+      // A stop signal ends the read at once (run_control.hpp: stop signals interrupt reads).
+      while (!interrupted() && (prompt(), std::getline(std::cin, line)) && !interrupted()) {
+        if (!execute(line)) break;
       }
-      if (!execute(line)) break;
+      if (interrupted()) {
+        std::cout << "\ninterrupted after " << io::counted(done_.size(), "task") << "\n";
+        code = ExitCode::kInterrupted;
+      } else {
+        std::cout << "\n";
+      }
+    } catch (const AdvisorStopped& e) {
+      std::cout << e.what() << "\n";
+      code = RunControl::exit_code(e.status());
     }
-    std::cout << "\n";
-    return ExitCode::kSuccess;
+    if (!output_.empty()) {
+      save(output_);
+    } else if (code == ExitCode::kInterrupted && !done_.empty()) {
+      std::cout << "nothing saved: -o FILE saves the plan so far however the session ends\n";
+    }
+    if (code == ExitCode::kSuccess && output_failed_) code = ExitCode::kOutput;
+    return code;
   }
 
  private:
   void prompt() const { std::cout << "> " << std::flush; }
+  bool interrupted() const { return budget_.interrupt != nullptr && budget_.interrupt->load(); }
 
   /// One command; false to end the session.
   bool execute(const std::string& line) {
@@ -197,10 +219,11 @@ class Session {
     const PlanResult result =
         interactive_plan(s_, costs_, weights_, done_, advisor_.complete(done_), optimum_);
     try {
-      io::write_file_atomically(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
-      std::cout << fmt::format("saved {} task{} ({}) to {}\n", done_.size(),
-                               done_.size() == 1 ? "" : "s", to_string(result.status), file);
+      write_output(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
+      std::cout << fmt::format("saved {} ({}) to {}\n", io::counted(done_.size(), "task"),
+                               to_string(result.status), file);
     } catch (const std::exception& e) {
+      output_failed_ = true;
       std::cout << "error: " << io::single_line(e.what()) << "\n";
     }
   }
@@ -229,10 +252,12 @@ class Session {
     }
     if (!menu.empty()) drawing.chosen = menu.front().task;
     try {
-      io::write_file_atomically(
+      write_output(
           file, io::render_state(s_, drawing, png ? io::ChartFormat::Png : io::ChartFormat::Svg));
-      std::cout << "drew the state after " << done_.size() << " tasks to " << file << "\n";
+      std::cout << "drew the state after " << io::counted(done_.size(), "task") << " to " << file
+                << "\n";
     } catch (const std::exception& e) {
+      output_failed_ = true;
       std::cout << "error: " << io::single_line(e.what()) << "\n";
     }
   }
@@ -246,8 +271,24 @@ class Session {
   }
 
   std::string describe(const PlannedTask& t) const {
-    return fmt::format("{} {} from {}", piece_label(s_.piece(t.piece)), to_string(t.role),
+    return fmt::format("{} {} from {}", piece_label(s_.piece(t.piece)), io::table_role_word(t.role),
                        to_string(t.direction));
+  }
+
+  /// One width for the unit's mark ("[P12]") and one for the option number after it ("#12"), the
+  /// widest the truss can need: the grid keeps its columns from screen to screen and a unit's
+  /// symbol stays put when a number joins it.
+  struct GridCells {
+    std::size_t mark = 0;
+    std::size_t number = 0;
+  };
+  static GridCells grid_cell_widths(const Structure& s) {
+    GridCells widths;
+    for (const Unit& u : s.units())
+      widths.mark = std::max(widths.mark, io::unit_symbol(u).size() + 2);
+    // An option is a (piece, direction) pair: at most six directions per piece.
+    widths.number = 1 + std::to_string(6 * s.pieces().size()).size();
+    return widths;
   }
 
   /// The state on the grid, then the menu (the first `menu_size_` options unless `all`).
@@ -277,13 +318,14 @@ class Session {
         text = "[" + (u.kind == UnitKind::Octahedron && halves == 1 ? half : text) + "]";
       }
       const std::size_t option = best_option[static_cast<std::size_t>(id)];
-      if (option > 0 && (all || option <= menu_size_)) text += "#" + std::to_string(option);
-      return text;
+      const bool numbered = option > 0 && (all || option <= menu_size_);
+      return fmt::format("{:>{}}{:<{}}", text, grid_cells_.mark,
+                         numbered ? "#" + std::to_string(option) : "", grid_cells_.number);
     };
     const double spent_so_far = spent();
     std::cout << "\n"
               << fmt::format("after {} of {} tasks: spent {}, optimal cost to go {}{}\n",
-                             done_.size(), s_.pieces().size(), format_(spent_so_far),
+                             done_.size(), s_.task_count(), format_(spent_so_far),
                              format_(advisor_.cost_to_go(done_, budget_)),
                              advisor_.completable(done_) ? "" : " (a dead end)")
               << io::draw_grid(s_, drawing)
@@ -302,14 +344,15 @@ class Session {
       }
       return;
     }
-    std::cout << fmt::format("{:>4}  {:<42} {:>12} {:>12} {:>12}\n", "#", "next task", "now",
+    // 80 columns: a dead end says so where its cost to go would be.
+    std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", "#", "next task", "now",
                              "to go", "total");
     const std::size_t shown = all ? menu.size() : std::min(menu.size(), menu_size_);
     for (std::size_t k = 0; k < shown; ++k) {
       const TaskOption& o = menu[k];
-      std::cout << fmt::format("{:>4}  {:<42} {:>12} {:>12} {:>12}{}\n", k + 1, describe(o.task),
-                               format_(o.immediate), format_(o.cost_to_go), format_(o.total()),
-                               o.dead_end ? "  dead end" : "");
+      std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", k + 1, describe(o.task),
+                               format_(o.immediate),
+                               o.dead_end ? "dead end" : format_(o.cost_to_go), format_(o.total()));
     }
     if (shown < menu.size()) {
       std::size_t dead = 0;
@@ -326,7 +369,10 @@ class Session {
   TaskAdvisor<W>& advisor_;
   const Budget& budget_;
   std::size_t menu_size_;
+  std::string output_;
   CostFormat format_;
+  GridCells grid_cells_;
+  bool output_failed_ = false;  // an `s` or `d` could not write: the exit code says so
   std::vector<PlannedTask> done_;
   double optimum_ = 0.0;
 };
@@ -336,19 +382,15 @@ ExitCode run_interactive(const InteractiveOptions& options) {
   const CostWeights weights = options.cost.weights();
   const CostEvaluator costs(s, options.cost.facility());
   const Budget budget = options.control.budget();
+  let_stop_signals_interrupt_reads();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   return with_completable_states(
       options.control, s, budget, progress.get(),
       [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
         constexpr int W = decltype(words)::value;
         TaskAdvisor<W> advisor(rules, backward, costs, weights);
-        Session<W> session(s, costs, weights, advisor, budget, options.menu_size);
-        try {
-          return session.run();
-        } catch (const AdvisorStopped& e) {
-          std::cout << e.what() << "\n";
-          return RunControl::exit_code(e.status());
-        }
+        Session<W> session(s, costs, weights, advisor, budget, options.menu_size, options.output);
+        return session.run();
       });
 }
 
@@ -365,6 +407,11 @@ Subcommand add_interactive_command(CLI::App& app) {
   command->add_option("--menu", options->menu_size, "Options listed after each task (a: all)")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  command
+      ->add_option("-o,--output", options->output,
+                   "Save the plan so far here when the session ends, however it ends (q, end of "
+                   "input, Ctrl-C, SIGTERM, a budget)")
+      ->check(output_path_check());
   return {command, [options] { return run_interactive(*options); }};
 }
 

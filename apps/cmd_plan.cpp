@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "output_file.hpp"
 #include "piece_spec.hpp"
 #include "plan_common.hpp"
 #include "run_control.hpp"
@@ -86,7 +87,8 @@ Subcommand add_plan_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "dp", "astar", "greedy"}))
       ->capture_default_str();
   command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");
-  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
+  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here (-: stdout)")
+      ->check(output_path_check());
   command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
   return {command, [options] { return run_plan(*options); }};
 }

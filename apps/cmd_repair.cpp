@@ -8,9 +8,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "output_file.hpp"
 #include "restructure_session.hpp"
-#include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/text_format.hpp"
 
 namespace trussplan::apps {
 namespace {
@@ -117,22 +118,23 @@ ExitCode repair_one(const RepairOptions& options, RestructureSession<W>& session
                      {"saving", teardown.objective - result.objective}};
   }
   const std::string text = j.dump(2) + "\n";
-  if (!options.output.empty()) io::write_file_atomically(options.output, text);
-  if (options.json) {
-    std::cout << text;
+  if (!options.output.empty()) write_output(options.output, text);
+  if (options.json || is_stdout(options.output)) {
+    if (!is_stdout(options.output)) std::cout << text;
     return exit_code_of(result);
   }
   std::cout << io::plan_table(s, session.costs, session.weights, result);
-  std::cout << fmt::format(
-      "repair of strut {} ({}): {} of {} pieces come off; removal {:.6g}, replacement {:.6g}, "
-      "reinstallation {:.6g} ({})\n",
-      strut, strut_ends(s, strut), phases.removed, s.task_count(), phases.removal,
-      phases.replacement, phases.reinstallation, session.weights.expression);
+  std::cout << io::wrap_long_lines(fmt::format(
+      "repair of strut {} ({}): {} of {} pieces come off; removal {} (the first removal pays "
+      "nothing), replacement {}, reinstallation {} ({})\n",
+      strut, strut_ends(s, strut), phases.removed, s.task_count(),
+      io::format_quantity(phases.removal), io::format_quantity(phases.replacement),
+      io::format_quantity(phases.reinstallation), session.weights.expression));
   if (teardown.status == PlanStatus::Optimal) {
     const double saving = teardown.objective - result.objective;
     std::cout << fmt::format(
-        "a full teardown and rebuild costs {:.6f}: the repair saves {:.6f} ({:.1f} %)\n",
-        teardown.objective, saving,
+        "a full teardown and rebuild costs {}: the repair saves {} ({:.1f} %)\n",
+        io::format_quantity(teardown.objective), io::format_quantity(saving),
         teardown.objective > 0 ? 100.0 * saving / teardown.objective : 0.0);
   } else {
     std::cout << "the teardown and rebuild to compare with was stopped: "
@@ -198,10 +200,10 @@ ExitCode survey(const RepairOptions& options, RestructureSession<W>& session) {
                          strut_ends(s, row.strut), row.phases.removed, row.cost, row.phases.removal,
                          row.phases.replacement, row.phases.reinstallation);
   }
-  if (!options.output.empty()) io::write_file_atomically(options.output, csv);
+  if (!options.output.empty()) write_output(options.output, csv);
   if (options.json) {
     std::cout << j.dump(2) << "\n";
-  } else {
+  } else if (!is_stdout(options.output)) {
     std::cout << fmt::format(
         "{}: repair of every strut, cost {}, fixture {}, worst first ({} of {} struts)\n", s.name(),
         session.weights.expression, piece_label(s.piece(session.fixture)), rows.size(), count);
@@ -241,8 +243,11 @@ Subcommand add_repair_command(CLI::App& app) {
                       "I,J-K,L (e.g. 0,0-2,0)");
   command->add_flag("--all-struts", options->all_struts,
                     "Plan the repair of every strut and print the table, worst first");
-  command->add_option("-o,--output", options->output,
-                      "Write the plan file (JSON) here; with --all-struts the table as CSV");
+  command
+      ->add_option("-o,--output", options->output,
+                   "Write the plan file (JSON) here; with --all-struts the table as CSV (-: "
+                   "stdout, instead of the table)")
+      ->check(output_path_check());
   command->add_flag("--json", options->json, "Print JSON to stdout instead of the table");
   return {command, [options] { return run_repair(*options); }};
 }

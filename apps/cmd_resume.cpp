@@ -4,11 +4,14 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
+#include "output_file.hpp"
 #include "restructure_session.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/io/plan_file.hpp"
 #include "trussplan/io/state_file.hpp"
+#include "trussplan/io/text_format.hpp"
 #include "trussplan/search/reference_rules.hpp"
 
 namespace trussplan::apps {
@@ -18,35 +21,8 @@ struct ResumeOptions : RestructureOptions {
   std::string state_file;
   std::vector<std::string> installed;
   std::string plan_file;
-  int steps = -1;
+  std::optional<int> steps;  // of --plan's tasks done; all when not given
 };
-
-/// The pieces installed in `replay`'s state, in an order that installs them.
-std::vector<PieceId> installed_pieces(const Structure& s, const AssemblyReplay& replay) {
-  std::vector<PieceId> out;
-  std::vector<PieceId> second_halves;
-  for (std::size_t u = 0; u < s.units().size(); ++u) {
-    const Unit& unit = s.units()[u];
-    if (unit.kind != UnitKind::Octahedron) {
-      const PieceId p = s.piece_of(static_cast<UnitId>(u), unit.apex);
-      if (replay.installed(p)) out.push_back(p);
-      continue;
-    }
-    const PieceId a = s.piece_of(static_cast<UnitId>(u), Hour::from_index(0));
-    const PieceId b = s.piece_of(static_cast<UnitId>(u), Hour::from_index(3));
-    if (replay.installed(a) && replay.installed(b)) {
-      out.push_back(a);
-      second_halves.push_back(b);
-      continue;
-    }
-    for (int k = 0; k < 6; ++k) {
-      const PieceId p = s.piece_of(static_cast<UnitId>(u), Hour::from_index(k));
-      if (replay.installed(p)) out.push_back(p);
-    }
-  }
-  out.insert(out.end(), second_halves.begin(), second_halves.end());
-  return out;
-}
 
 struct StartingPoint {
   std::shared_ptr<const Structure> structure;
@@ -65,7 +41,7 @@ StartingPoint from_plan(const ResumeOptions& options) {
   start.facility = plan.facility;
   start.cost = plan.weights.expression;
   const int total = static_cast<int>(plan.tasks.size());
-  const int steps = options.steps < 0 ? total : options.steps;
+  const int steps = options.steps.value_or(total);
   if (steps > total) {
     throw UsageError(fmt::format("--steps {}: {} has {} tasks", steps, options.plan_file, total));
   }
@@ -97,7 +73,7 @@ StartingPoint starting_point(const ResumeOptions& options) {
                       (options.installed.empty() ? 0 : 1);
   if (sources != 1)
     throw UsageError("give one of --state FILE, --installed PIECE... or --plan FILE");
-  if (options.steps >= 0 && options.plan_file.empty())
+  if (options.steps && options.plan_file.empty())
     throw UsageError("--steps counts the tasks of --plan FILE");
   if (!options.plan_file.empty()) return from_plan(options);
   StartingPoint start;
@@ -155,21 +131,23 @@ ExitCode run_resume(const ResumeOptions& options) {
     const PlanResult result =
         session.planner.resume(start.installed, start.previous, fixture, session.budget);
     emit_plan(s, costs, weights, result, nullptr, options.output, options.json);
-    if (!options.json && result.status == PlanStatus::Optimal) {
+    const bool table = !options.json && !is_stdout(options.output);
+    const std::string installed = io::counted(start.installed.size(), "piece") + " installed";
+    if (table && result.status == PlanStatus::Optimal) {
       const int removed = PlanScenario::removals_before_install(result.tasks);
       if (removed == 0) {
-        std::cout << fmt::format("{} ({} pieces installed) can be completed: nothing comes off\n",
-                                 start.described, start.installed.size());
+        std::cout << fmt::format("{} ({}) can be completed: nothing comes off\n", start.described,
+                                 installed);
       } else {
         std::string pieces;
         for (int k = 0; k < removed; ++k)
           pieces += (k ? ", " : "") + piece_label(s.piece(result.tasks[k].piece));
         std::cout << fmt::format(
-            "{} ({} pieces installed) is a dead end: the cheapest escape takes {} off first: {}\n",
-            start.described, start.installed.size(), removed, pieces);
+            "{} ({}) is a dead end: the cheapest escape takes {} off first: {}\n", start.described,
+            installed, removed, pieces);
       }
     }
-    if (!options.json && result.status == PlanStatus::Infeasible) {
+    if (table && result.status == PlanStatus::Infeasible) {
       std::cout << "no removals (the fixture " << piece_label(s.piece(fixture))
                 << " kept) lead to a state from which the truss can be completed\n";
     }
@@ -193,9 +171,12 @@ Subcommand add_resume_command(CLI::App& app) {
                       "that installs them");
   command->add_option("--plan", options->plan_file,
                       "Resume a plan file (its truss, facility and cost) after --steps tasks");
-  command->add_option("--steps", options->steps,
-                      "With --plan: how many of its tasks were done (default: all)");
-  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here");
+  command
+      ->add_option("--steps", options->steps,
+                   "With --plan: how many of its tasks were done (default: all)")
+      ->check(count_check());
+  command->add_option("-o,--output", options->output, "Write the plan file (JSON) here (-: stdout)")
+      ->check(output_path_check());
   command->add_flag("--json", options->json, "Print the plan file to stdout instead of the table");
   return {command, [options] { return run_resume(*options); }};
 }

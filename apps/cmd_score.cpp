@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -15,11 +16,12 @@
 #include <thread>
 #include <type_traits>
 
+#include "output_file.hpp"
 #include "run_control.hpp"
 #include "subcommands.hpp"
 #include "term_list.hpp"
-#include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/facility_file.hpp"
+#include "trussplan/io/text_format.hpp"
 #include "trussplan/io/truss_file.hpp"
 #include "trussplan/search/score.hpp"
 
@@ -110,6 +112,11 @@ void add_candidates(const std::string& arg, LargeFace large, std::vector<Candida
   static const std::vector<std::string> kFamilies = {"hexagon", "trimmed", "strip", "triangle",
                                                      "random"};
   if (std::find(kFamilies.begin(), kFamilies.end(), family) == kFamilies.end()) {
+    // "hexagn:2" is more likely a misspelt family than a file with a colon in its name.
+    if (!family.empty() && !std::filesystem::exists(arg)) {
+      throw UsageError("candidate " + arg + ": no such file, and \"" + family +
+                       "\" is not a family: use hexagon, trimmed, strip, triangle or random");
+    }
     out.push_back({arg, io::read_truss_file(arg)});  // InputError for a bad file
     return;
   }
@@ -319,6 +326,16 @@ ordered_json json_report(const std::vector<Row>& rows, const std::vector<CostTer
   return j;
 }
 
+/// A candidate's name in `width` columns: whole if it fits, else the end of its path (the file name
+/// is what tells candidates apart), else its start and end around "...".
+std::string fitted_name(const std::string& name, std::size_t width) {
+  if (name.size() <= width) return name;
+  const std::string file = std::filesystem::path(name).filename().string();
+  if (file.size() + 4 <= width) return ".../" + name.substr(name.size() - (width - 4));
+  const std::size_t head = (width - 3) / 2;
+  return name.substr(0, head) + "..." + name.substr(name.size() - (width - 3 - head));
+}
+
 void print_table(const std::vector<Row>& rows, const std::vector<CostTerm>& terms) {
   std::string header = fmt::format("{:<28} {:<18} {:>5} {:>5} {:>9} {:>14} {:>10}", "candidate",
                                    "status", "tasks", "asm", "first", "sequences", "dead ends");
@@ -330,7 +347,7 @@ void print_table(const std::vector<Row>& rows, const std::vector<CostTerm>& term
   for (const Row& r : rows) {
     const CandidateScore& s = r.score;
     std::string line = fmt::format(
-        "{:<28} {:<18} {:>5} {:>5} {:>9} {:>14} {:>10}", r.candidate.substr(0, 28), r.status,
+        "{:<28} {:<18} {:>5} {:>5} {:>9} {:>14} {:>10}", fitted_name(r.candidate, 28), r.status,
         s.tasks, s.assemblable ? (*s.assemblable ? "yes" : "no") : "",
         s.first_pieces ? fmt::format("{}/{}", *s.assemblable_first_pieces, *s.first_pieces) : "",
         s.complete_sequences ? (s.complete_sequences->size() > 14
@@ -450,15 +467,9 @@ ExitCode run_score(const ScoreCommandOptions& options) {
   // "-" prints that format to stdout instead of the table.
   const std::string csv = csv_text(rows, terms);
   const std::string json = json_report(rows, terms, threads, seconds).dump(2) + "\n";
-  if (!options.csv_file.empty() && options.csv_file != "-") {
-    io::write_file_atomically(options.csv_file, csv);
-  }
-  if (!options.json_file.empty() && options.json_file != "-") {
-    io::write_file_atomically(options.json_file, json);
-  }
-  const bool to_stdout = options.csv_file == "-" || options.json_file == "-";
-  if (options.csv_file == "-") std::cout << csv;
-  if (options.json_file == "-") std::cout << json;
+  if (!options.csv_file.empty()) write_output(options.csv_file, csv);
+  if (!options.json_file.empty()) write_output(options.json_file, json);
+  const bool to_stdout = is_stdout(options.csv_file) || is_stdout(options.json_file);
   if (!to_stdout) print_table(rows, terms);
   std::size_t ok = 0;
   std::size_t not_started = 0;
@@ -468,9 +479,10 @@ ExitCode run_score(const ScoreCommandOptions& options) {
   }
   const std::size_t ran = rows.size() - not_started;
   const std::string summary = fmt::format(
-      "{} candidates in {:.2f} s on {} threads ({:.2f} candidates/s); {} complete, {} over a "
-      "budget or failed, {} not started\n",
-      ran, seconds, threads, static_cast<double>(ran) / seconds, ok, ran - ok, not_started);
+      "{} in {:.2f} s on {} ({:.2f} candidates/s); {} complete, {} over a budget or failed, {} "
+      "not started\n",
+      io::counted(ran, "candidate"), seconds, io::counted(threads, "thread"),
+      static_cast<double>(ran) / seconds, ok, ran - ok, not_started);
   // With CSV or JSON on stdout the summary goes to stderr, unless --quiet.
   if (!to_stdout) {
     std::cout << summary;
@@ -507,14 +519,18 @@ Subcommand add_score_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--facility", options->facility_file,
                       "Facility file (default: data/facility/nasa-langley.json's values)");
-  command->add_option("--csv", options->csv_file,
-                      "Write the scores as CSV here (-: to stdout, instead of the table)");
-  command->add_option("--json", options->json_file,
-                      "Write the scores as JSON here (-: to stdout, instead of the table)");
+  command
+      ->add_option("--csv", options->csv_file,
+                   "Write the scores as CSV here (-: to stdout, instead of the table)")
+      ->check(output_path_check());
+  command
+      ->add_option("--json", options->json_file,
+                   "Write the scores as JSON here (-: to stdout, instead of the table)")
+      ->check(output_path_check());
   command
       ->add_option("--candidate-time-limit", options->candidate_time_limit,
                    "Seconds one candidate may take before it is reported over budget (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(seconds_check())
       ->capture_default_str()
       ->group("Budgets");
   command

@@ -19,10 +19,18 @@ int fail(ExitCode code, std::string_view message) {
   return static_cast<int>(code);
 }
 
+/// The help that lists what the user got wrong: the subcommand's own, once one was named.
+std::string help_hint(CLI::App& app) {
+  const std::vector<CLI::App*> named = app.get_subcommands();
+  if (named.empty()) return " (see trussplan --help)";
+  return " (see trussplan " + named.front()->get_name() + " --help)";
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Plans the robotic assembly of two-layer tetrahedral truss structures.",
                "trussplan"};
   app.set_version_flag("--version", std::string("trussplan ") + TRUSSPLAN_VERSION);
+  app.set_help_all_flag("--help-all", "Print the help of every subcommand, with all its options");
   app.require_subcommand(1);
   app.footer(exit_codes_help());
   const std::vector<Subcommand> subcommands = {
@@ -45,11 +53,16 @@ int run(int argc, char** argv) {
       message =
           (given.starts_with('-') ? "unknown option \"" : "unknown subcommand \"") + given + "\"";
     }
-    return fail(ExitCode::kUsage, message + " (see trussplan --help)");
+    return fail(ExitCode::kUsage, message + help_hint(app));
   }
   for (const Subcommand& subcommand : subcommands) {
     if (subcommand.command->parsed()) {
-      const ExitCode code = subcommand.run();
+      ExitCode code = ExitCode::kSuccess;
+      try {
+        code = subcommand.run();
+      } catch (const UsageError& e) {
+        return fail(ExitCode::kUsage, e.what() + help_hint(app));
+      }
       std::cout.flush();
       if (!std::cout) return fail(ExitCode::kOutput, "standard output could not be written");
       return static_cast<int>(code);

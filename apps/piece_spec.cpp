@@ -41,6 +41,11 @@ PieceId parse_piece_spec(const Structure& s, const std::string& option, const st
     throw UsageError(where + ": the cell must be two integers i,j");
   }
   const std::string_view kind = text.substr(colon + 1);
+  // draw --choose takes CELL:PIECE@HOUR; here an approach hour has no meaning.
+  if (kind.find('@') != std::string_view::npos) {
+    throw UsageError(where + ": \"" + std::string(kind.substr(kind.find('@'))) +
+                     "\" is an approach hour, which " + option + " does not take: give CELL:PIECE");
+  }
   const UnitId u = s.unit_at(c);
   if (u == kNone) throw UsageError(where + ": no such piece (" + what_cell_holds(s, c) + ")");
   const Unit& unit = s.unit(u);

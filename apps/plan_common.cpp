@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "output_file.hpp"
 #include "run_control.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/atomic_write.hpp"
@@ -40,10 +41,12 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
                bool json) {
   // A stopped run with no plan yet has nothing to write: an existing file is left as it was.
   const bool has_plan = result.status != PlanStatus::Incomplete || !result.tasks.empty();
-  if ((!output.empty() && has_plan) || json) {
+  const bool to_file = !output.empty() && !is_stdout(output) && has_plan;
+  json = json || is_stdout(output);
+  if (to_file || json) {
     const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
     // Atomic: an interruption or a full disk never leaves a half-written plan file.
-    if (!output.empty() && has_plan) io::write_file_atomically(output, text);
+    if (to_file) io::write_file_atomically(output, text);
     if (json) std::cout << text;
   }
   if (!json) {

@@ -27,7 +27,8 @@ struct CostOptions {
   Facility facility() const;
 };
 
-/// The plan file to `output` (atomically) and/or stdout (`json`), else the table on stdout.
+/// The plan file to `output` (atomically) and/or stdout (`json`, or `output` "-"), else the
+/// table on stdout.
 void emit_plan(const Structure& structure, const CostEvaluator& costs, const CostWeights& weights,
                const PlanResult& result, const PlanResult* compare, const std::string& output,
                bool json);

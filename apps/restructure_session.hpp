@@ -13,6 +13,7 @@
 #include "structure_source.hpp"
 #include "subcommands.hpp"
 #include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/repair.hpp"
 
 namespace trussplan::apps {
@@ -35,6 +36,33 @@ struct RestructureOptions {
                        "the turntable axis that an assembly can start with)");
   }
 };
+
+/// The pieces installed in `replay`'s state, in an order that installs them.
+inline std::vector<PieceId> installed_pieces(const Structure& s, const AssemblyReplay& replay) {
+  std::vector<PieceId> out;
+  std::vector<PieceId> second_halves;
+  for (std::size_t u = 0; u < s.units().size(); ++u) {
+    const Unit& unit = s.units()[u];
+    if (unit.kind != UnitKind::Octahedron) {
+      const PieceId p = s.piece_of(static_cast<UnitId>(u), unit.apex);
+      if (replay.installed(p)) out.push_back(p);
+      continue;
+    }
+    const PieceId a = s.piece_of(static_cast<UnitId>(u), Hour::from_index(0));
+    const PieceId b = s.piece_of(static_cast<UnitId>(u), Hour::from_index(3));
+    if (replay.installed(a) && replay.installed(b)) {
+      out.push_back(a);
+      second_halves.push_back(b);
+      continue;
+    }
+    for (int k = 0; k < 6; ++k) {
+      const PieceId p = s.piece_of(static_cast<UnitId>(u), Hour::from_index(k));
+      if (replay.installed(p)) out.push_back(p);
+    }
+  }
+  out.insert(out.end(), second_halves.begin(), second_halves.end());
+  return out;
+}
 
 /// Everything a restructuring run needs, for the truss's packed-state width W.
 template <int W>

@@ -1,5 +1,6 @@
 #include "run_control.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "option_checks.hpp"
 #include "subcommands.hpp"
 
 namespace trussplan::apps {
@@ -67,6 +69,7 @@ class ProgressBar final : public ProgressObserver {
 }  // namespace
 
 std::size_t parse_byte_size(const std::string& option, const std::string& text) {
+  const std::string expected = option + " " + text + ": ";
   std::size_t pos = 0;
   double value = 0.0;
   try {
@@ -74,18 +77,26 @@ std::size_t parse_byte_size(const std::string& option, const std::string& text) 
   } catch (const std::exception&) {
     pos = 0;
   }
-  double scale = 1.0;
+  if (pos == 0 || !std::isfinite(value)) {
+    throw UsageError(expected + "not a size: expected a number with K, M, G or T, such as 512M");
+  }
   const std::string suffix = text.substr(pos);
+  double scale = 1.0;
   if (suffix == "K" || suffix == "KiB")
-    scale = 1024.0;
+    scale = 0x1p10;
   else if (suffix == "M" || suffix == "MiB")
-    scale = 1024.0 * 1024.0;
+    scale = 0x1p20;
   else if (suffix == "G" || suffix == "GiB")
-    scale = 1024.0 * 1024.0 * 1024.0;
+    scale = 0x1p30;
+  else if (suffix == "T" || suffix == "TiB")
+    scale = 0x1p40;
   else if (!suffix.empty())
-    pos = 0;
-  if (pos == 0 || !(value > 0.0) || value * scale > 1e18) {
-    throw UsageError(option + " " + text + ": expected a positive size such as 512M or 8G");
+    throw UsageError(expected + "unknown unit \"" + suffix + "\": use K, M, G or T (bytes)");
+  if (!(value > 0.0)) throw UsageError(expected + "the size must be more than 0");
+  // Past this no machine has the memory, and the byte count no longer fits the engines' counters.
+  constexpr double kLargest = 0x1p60;
+  if (value * scale > kLargest) {
+    throw UsageError(expected + "too large: at most 1048576T (2^60 bytes)");
   }
   return static_cast<std::size_t>(value * scale);
 }
@@ -104,7 +115,7 @@ void RunControl::add_options(CLI::App& command) {
                   "of physical memory")
       ->group(group);
   command.add_option("--time-limit", time_limit_seconds_, "Stop cleanly after SECONDS (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(seconds_check())
       ->group(group);
   command.add_option("--threads", threads_, "Worker threads (0: one per core)")
       ->check(CLI::Range(0, 256))
@@ -143,6 +154,15 @@ Budget RunControl::budget() const {
   std::signal(SIGTERM, on_stop_signal);
   b.interrupt = &g_interrupted;
   return b;
+}
+
+void let_stop_signals_interrupt_reads() {
+  struct sigaction action = {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: read() returns EINTR
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
 std::unique_ptr<ProgressObserver> RunControl::progress() const {

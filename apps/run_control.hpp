@@ -39,6 +39,11 @@ class RunControl {
   bool quiet_ = false;
 };
 
+/// Makes SIGINT and SIGTERM also end a blocking read (of a person's next command) instead of
+/// letting it resume, so that a session stops at once; call after RunControl::budget. Only for
+/// commands that read standard input: elsewhere an interrupted write would lose output.
+void let_stop_signals_interrupt_reads();
+
 /// Builds the rule tables of `s` and their complete backward enumeration (the states that can
 /// still be completed) under `budget`, then returns body(words, rules, backward), `words` the
 /// packed-state width as a std::integral_constant. A budget stop while enumerating is one line

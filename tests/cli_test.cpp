@@ -236,10 +236,10 @@ TEST_P(PlanCheckTest, CheckAcceptsThePlan) {
   const Result checked = run("check " + plan_file);
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
   EXPECT_TRUE(checked.err.empty()) << checked.err;
-  EXPECT_EQ(
-      checked.out.rfind(
-          "plan OK: " + std::to_string(plan["tasks"].size()) + " tasks, all preconditions hold", 0),
-      0u)
+  EXPECT_EQ(checked.out.rfind("plan OK: an assembly of " + std::to_string(plan["tasks"].size()) +
+                                  " tasks, all preconditions hold",
+                              0),
+            0u)
       << checked.out;
 
   const Result verdict = run("check --json " + plan_file);
@@ -349,7 +349,7 @@ TEST_F(CorruptedPlanTest, ATaskRemoved) {
 TEST_F(CorruptedPlanTest, TheLastTaskRemoved) {
   plan_["tasks"].erase(36);
   const std::string err = expect_invalid("after the last task (step 36): ");
-  EXPECT_NE(err.find("the plan ends with the truss incomplete (1 units unfinished"),
+  EXPECT_NE(err.find("the plan ends with the truss incomplete (1 unit unfinished"),
             std::string::npos)
       << err;
 }
@@ -527,7 +527,7 @@ class StoppedPlanTest : public CliTest {
                          " --quiet -o " + file);
     EXPECT_EQ(r.exit_code, exit_code) << args << "\n" << r.out << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
-    EXPECT_NE(r.out.find("(incomplete, " + why + ": the optimum is between "), std::string::npos)
+    EXPECT_NE(r.out.find("\nincomplete, " + why + ": the optimum is between "), std::string::npos)
         << r.out;
     const nlohmann::json plan = nlohmann::json::parse(read_text(scratch_ / "plan.json"));
     EXPECT_EQ(plan["status"], "incomplete");
@@ -537,7 +537,7 @@ class StoppedPlanTest : public CliTest {
     EXPECT_LE(plan["lower_bound"].get<double>(), plan["objective"].get<double>());
     const Result checked = run("check " + file);
     EXPECT_EQ(checked.exit_code, 0) << checked.err;
-    EXPECT_EQ(checked.out.rfind("plan OK: 37 tasks", 0), 0u) << checked.out;
+    EXPECT_EQ(checked.out.rfind("plan OK: an assembly of 37 tasks", 0), 0u) << checked.out;
     return plan;
   }
 };
@@ -620,7 +620,7 @@ TEST_P(InterruptTest, ALongPlanStopsWithinASecondAndLeavesNoPartialFile) {
     EXPECT_TRUE(name == "out.json" || name == "stdout" || name == "stderr") << name;
   }
   if (fs::exists(scratch_ / "out.json")) {
-    EXPECT_NE(out.find("(incomplete, interrupted: the optimum is between "), std::string::npos)
+    EXPECT_NE(out.find("\nincomplete, interrupted: the optimum is between "), std::string::npos)
         << out;
     const nlohmann::json plan = nlohmann::json::parse(read_text(scratch_ / "out.json"));
     EXPECT_EQ(plan["status"], "incomplete");
@@ -696,7 +696,7 @@ class RestructureCliTest : public CliTest {
   void expect_checked(const std::string& file, const std::string& kind) const {
     const Result checked = run("check " + scratch(file));
     EXPECT_EQ(checked.exit_code, 0) << checked.err;
-    EXPECT_NE(checked.out.find("for the " + kind), std::string::npos) << checked.out;
+    EXPECT_EQ(checked.out.rfind("plan OK: a " + kind + " of ", 0), 0u) << checked.out;
   }
 };
 
@@ -770,7 +770,7 @@ TEST_F(RestructureCliTest, ResumptionRecognisesADeadEndAndEscapesIt) {
   const Result completable = run("resume " + data("hexagon-1.json") + " --state " +
                                  scratch("state.json") + " -o " + scratch("c.json"));
   ASSERT_EQ(completable.exit_code, 0) << completable.err;
-  expect_checked("c.json", "resume");
+  expect_checked("c.json", "resume plan");
 
   // A dead end of the rhombus: the half octahedron P6 leaves Tv(5,5)'s only face-holder unable
   // to take it; the cheapest escape takes one piece off.
@@ -781,7 +781,7 @@ TEST_F(RestructureCliTest, ResumptionRecognisesADeadEndAndEscapesIt) {
   EXPECT_NE(dead.out.find("is a dead end: the cheapest escape takes 1 off first"),
             std::string::npos)
       << dead.out;
-  expect_checked("e.json", "resume");
+  expect_checked("e.json", "resume plan");
   const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "e.json"));
   EXPECT_EQ(plan["tasks"][0]["action"], "remove");
   EXPECT_EQ(plan["fixture"], "P12(1,3)");
@@ -838,7 +838,7 @@ class InteractiveCliTest : public CliTest {
 TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFile) {
   const Result r = session("1\nd " + path("state.svg") + "\no\ns " + path("plan.json") + "\nq\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("drew the state after 1 tasks"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("drew the state after 1 task to"), std::string::npos) << r.out;
   const std::string svg = read_text(path("state.svg"));
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("clearance"), std::string::npos);
@@ -904,7 +904,8 @@ TEST_F(InteractiveCliTest, APartialPlanIsStillCheckedTaskByTask) {
 
 TEST_F(InteractiveCliTest, BadCommandsAreAnsweredAndTheSessionGoesOn) {
   const Result r = session("xyz\n99\nu\nu lots\ns\ns /nonexistent/dir/plan.json\no\n");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The session goes on, but the save that failed shows in the exit code.
+  ASSERT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.out.find("unknown command \"xyz\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("no option 99: choose 1 to 27"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("nothing to undo"), std::string::npos) << r.out;

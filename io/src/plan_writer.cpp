@@ -7,6 +7,7 @@
 
 #include "trussplan/io/facility_file.hpp"
 #include "trussplan/io/plan_file.hpp"
+#include "trussplan/io/text_format.hpp"
 #include "trussplan/io/truss_file.hpp"
 #include "trussplan/search/reference_rules.hpp"
 
@@ -118,6 +119,10 @@ std::string_view plan_kind_word(PieceKind kind) {
   return "?";
 }
 
+std::string_view table_role_word(TaskRole role) {
+  return role == TaskRole::PeripheralPentahedron ? "pentahedron" : to_string(role);
+}
+
 std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& task,
                                        const std::vector<StrutId>& added) {
   const Piece& p = s.piece(task.piece);
@@ -221,79 +226,170 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
   return j;
 }
 
+namespace {
+
+/// A task's strut motions in one short field: "P12a/1-8", "TU/1,4,5", "TD/6,4,2r" (a removal
+/// plays the motions backwards); the plan file lists them one by one.
+std::string motion_summary(const std::vector<StrutMotion>& motions) {
+  if (motions.empty()) return "-";
+  const std::string& first = motions.front().motion;
+  const std::size_t slash = first.find('/');
+  const bool removal = first.back() == 'r';
+  std::vector<int> numbers;
+  for (const StrutMotion& m : motions)
+    numbers.push_back(std::stoi(m.motion.substr(slash + 1)));
+  std::string out = first.substr(0, slash + 1);
+  for (std::size_t k = 0; k < numbers.size();) {
+    const int step = removal ? -1 : 1;
+    std::size_t run = k;
+    while (run + 1 < numbers.size() && numbers[run + 1] == numbers[run] + step)
+      ++run;
+    if (k > 0) out += ",";
+    out += std::to_string(numbers[k]);
+    if (run >= k + 2) {
+      out += "-" + std::to_string(numbers[run]);
+      k = run + 1;
+    } else {
+      ++k;
+    }
+  }
+  return removal ? out + "r" : out;
+}
+
+/// Why no plan exists, in the words of what was asked.
+std::string infeasible_reason(const Structure& s, const PlanResult& r) {
+  if (r.scenario.kind != PlanKind::Assembly) return "no plan exists";
+  if (r.scenario.first_piece != kNone) {
+    return "no complete assembly starts with " + piece_label(s.piece(r.scenario.first_piece)) +
+           " (other first pieces may have one)";
+  }
+  return "no complete assembly exists, from any first piece";
+}
+
+std::string stability_cell(double deflection) {
+  if (!std::isfinite(deflection)) return "mechanism";
+  if (std::abs(deflection) < kPrintedNoise) return "0 m";
+  return fmt::format("{:.3e} m", deflection);
+}
+
+/// One row of the cost table: the five terms of a task (or of the strut replacement).
+std::string cost_row(std::string_view label, const CostVector& c) {
+  return fmt::format("{:>7}  {:>7.1f}° {:>10.3f} m {:>9.1f} s {:>9.2f} J {:>12}\n", label,
+                     c[index_of(CostTerm::Rotation)], c[index_of(CostTerm::Translation)],
+                     c[index_of(CostTerm::Time)], c[index_of(CostTerm::Energy)],
+                     stability_cell(c[index_of(CostTerm::Stability)]));
+}
+
+std::string replacement_line(const Structure& s, const PlanScenario& scenario,
+                             const CostVector& replacement) {
+  const Strut& st = s.strut(scenario.replaced_strut);
+  return fmt::format("      replace strut {} ({} - {}): {:.1f} s\n", scenario.replaced_strut,
+                     to_string(s.node(st.a).cell), to_string(s.node(st.b).cell),
+                     replacement[index_of(CostTerm::Time)]);
+}
+
+/// What to do, step by step: the piece, the approach hour, the pose and the strut motions.
+std::string task_table(const Structure& s, const CostEvaluator& costs, const PlanResult& r,
+                       const Replayed& rep) {
+  const PlanScenario& scenario = r.scenario;
+  const int removals = PlanScenario::removals_before_install(r.tasks);
+  std::string out =
+      fmt::format("{:>4}  {:<7} {:<10} {:<11} {:>3} {:>7} {:>9} {:>8}  {}\n", "step", "action",
+                  "piece", "role", "dir", "table", "carriage", "base", "struts");
+  for (std::size_t k = 0; k < r.tasks.size(); ++k) {
+    const PlannedTask& t = r.tasks[k];
+    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
+        scenario.replaced_strut != kNone) {
+      out += replacement_line(s, scenario, rep.replacement);
+    }
+    const Piece& p = s.piece(t.piece);
+    const LabPose lab = costs.lab_pose({p.cell, t.direction});
+    out += fmt::format("{:>4}  {:<7} {:<10} {:<11} {:>3} {:>6.1f}° {:>8.3f}m {:>7.3f}m  {}\n",
+                       k + 1, to_string(t.action), piece_label(p), table_role_word(t.role),
+                       t.direction.clock(), clean(lab.theta_degrees), clean(lab.x), clean(lab.y),
+                       motion_summary(strut_motions(s, t, rep.added[k])));
+  }
+  return out;
+}
+
+/// What each step costs, every term whatever was optimised, and what the numbers mean where a
+/// reader could misread them.
+std::string cost_table(const PlanResult& r, const Replayed& rep) {
+  const PlanScenario& scenario = r.scenario;
+  const int removals = PlanScenario::removals_before_install(r.tasks);
+  std::string out = fmt::format("{:>7}  {:>8} {:>12} {:>11} {:>11} {:>12}\n", "step", "rotation",
+                                "translation", "time", "energy", "stability");
+  std::vector<std::size_t> mechanisms;
+  for (std::size_t k = 0; k < r.tasks.size(); ++k) {
+    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
+        scenario.replaced_strut != kNone) {
+      out += cost_row("replace", rep.replacement);
+    }
+    out += cost_row(std::to_string(k + 1), rep.costs[k]);
+    if (!std::isfinite(rep.costs[k][index_of(CostTerm::Stability)])) mechanisms.push_back(k + 1);
+  }
+  if (!r.tasks.empty() && !scenario.previous) {
+    out += r.tasks.front().action == TaskAction::Remove
+               ? "step 1 pays nothing, though it is a removal: the robot starts at its pose\n"
+               : "step 1 pays nothing: the robot starts at its pose\n";
+  }
+  for (std::size_t step : mechanisms) {
+    out += fmt::format(
+        "step {} leaves a mechanism: the struts on the turntable cannot hold their own weight "
+        "(stability +infinity)\n",
+        step);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
   const Replayed rep = replay(s, costs, r);
   const PlanScenario& scenario = r.scenario;
   std::string status = to_string(r.status);
   if (r.status == PlanStatus::Incomplete) status += fmt::format(": {}", to_string(r.run_status));
-  std::string out =
-      fmt::format("{}: {} {} plan, cost {}, {} ({} tasks)\n",
-                  s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
-                  to_string(scenario.kind), weights.expression, status, r.tasks.size());
+  std::string out = fmt::format("{}: {} {} plan, cost {}, {} ({})\n",
+                                s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
+                                to_string(scenario.kind), weights.expression, status,
+                                counted(r.tasks.size(), "task"));
   if (scenario.kind != PlanKind::Assembly && scenario.fixture != kNone)
     out += fmt::format("fixture: {}\n", piece_label(s.piece(scenario.fixture)));
-  const int removals = PlanScenario::removals_before_install(r.tasks);
-  out +=
-      fmt::format("{:>4}  {:<7} {:<10} {:<22} {:>4} {:>8} {:>9} {:>8}  {:<28} {:>9} {:>8} {:>8}\n",
-                  "step", "action", "piece", "role", "dir", "table", "carriage", "base",
-                  "struts (motion)", "rotation", "transl.", "time");
-  for (std::size_t k = 0; k < r.tasks.size(); ++k) {
-    const PlannedTask& t = r.tasks[k];
-    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
-        scenario.replaced_strut != kNone) {
-      const Strut& st = s.strut(scenario.replaced_strut);
-      out += fmt::format("      replace strut {} ({} - {}): {:.1f} s\n", scenario.replaced_strut,
-                         to_string(s.node(st.a).cell), to_string(s.node(st.b).cell),
-                         rep.replacement[index_of(CostTerm::Time)]);
+  if (!r.tasks.empty()) {
+    out += task_table(s, costs, r, rep) + "\n" + cost_table(r, rep);
+    out += "totals:";
+    for (CostTerm t : kAllCostTerms) {
+      const double total = rep.totals[index_of(t)];
+      out += std::isfinite(total)
+                 ? fmt::format(" {} {} {};", to_string(t), format_quantity(total), unit_of(t))
+                 : fmt::format(" {} +infinity (a mechanism);", to_string(t));
     }
-    const Piece& p = s.piece(t.piece);
-    const LabPose lab = costs.lab_pose({p.cell, t.direction});
-    std::string motions;
-    for (const StrutMotion& m : strut_motions(s, t, rep.added[k])) {
-      motions += (motions.empty() ? "" : " ") + m.motion;
-    }
-    const CostVector& c = rep.costs[k];
-    out += fmt::format(
-        "{:>4}  {:<7} {:<10} {:<22} {:>4} {:>7.1f}° {:>8.3f}m {:>7.3f}m  {:<28} {:>8.1f}° "
-        "{:>7.3f}m {:>7.1f}s\n",
-        k + 1, to_string(t.action), piece_label(p), to_string(t.role), t.direction.clock(),
-        clean(lab.theta_degrees), clean(lab.x), clean(lab.y), motions,
-        c[index_of(CostTerm::Rotation)], c[index_of(CostTerm::Translation)],
-        c[index_of(CostTerm::Time)]);
+    out.back() = '\n';
   }
-  out += "totals:";
-  for (CostTerm t : kAllCostTerms) {
-    out += fmt::format(" {} {:.6g} {};", to_string(t), rep.totals[index_of(t)], unit_of(t));
-  }
-  out.back() = '\n';
-  if (std::isfinite(r.objective)) {
-    out += fmt::format("objective ({}): {:.6f}", weights.expression, r.objective);
+  if (std::isfinite(r.objective) && r.status != PlanStatus::Infeasible) {
+    out += fmt::format("objective ({}): {}", weights.expression, format_quantity(r.objective));
   } else {
     out += fmt::format("objective ({}): none: {}", weights.expression,
-                       r.status != PlanStatus::Infeasible      ? "no plan"
-                       : r.scenario.kind == PlanKind::Assembly ? "no complete assembly exists"
-                                                               : "no plan exists");
+                       r.status != PlanStatus::Infeasible ? "no plan" : infeasible_reason(s, r));
   }
   if (r.status == PlanStatus::Incomplete) {
-    out += fmt::format(" (incomplete, {}: the optimum is between {:.6f} and {})",
-                       to_string(r.run_status), r.lower_bound,
-                       std::isfinite(r.upper_bound) ? fmt::format("{:.6f}", r.upper_bound)
-                                                    : std::string("+infinity"));
+    out +=
+        fmt::format("\nincomplete, {}: the optimum is between {} and {}", to_string(r.run_status),
+                    format_quantity(r.lower_bound), format_quantity(r.upper_bound));
   }
   out += "\n";
   if (greedy != nullptr) {
     if (greedy->status == PlanStatus::Feasible) {
       const double saving = greedy->objective - r.objective;
-      out +=
-          fmt::format("greedy (cheapest next task): {:.6f}; the optimum saves {:.6f} ({:.1f} %)\n",
-                      greedy->objective, saving,
-                      greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
+      out += fmt::format("greedy (cheapest next task): {}; the optimum saves {} ({:.1f} %)\n",
+                         format_quantity(greedy->objective), format_quantity(saving),
+                         greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
     } else {
       out += fmt::format(
-          "greedy (cheapest next task) walks into a dead end after {} tasks from every "
-          "first piece: the truss can no longer be completed\n",
-          greedy->dead_end_after);
+          "greedy (cheapest next task) walks into a dead end after {} from every first piece: "
+          "the truss can no longer be completed\n",
+          counted(static_cast<std::uint64_t>(greedy->dead_end_after), "task"));
     }
   }
   out += fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
@@ -301,9 +397,10 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
   out +=
-      fmt::format(", {} stability analyses, {:.3f} s, {:.1f} MiB\n", r.stats.stability_analyses,
+      fmt::format(", {}, {:.3f} s, {:.1f} MiB\n",
+                  counted(r.stats.stability_analyses, "stability analysis", "stability analyses"),
                   r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / (1024.0 * 1024.0));
-  return out;
+  return wrap_long_lines(out);
 }
 
 }  // namespace trussplan::io

@@ -668,6 +668,7 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
       result = plan_greedy(rules, oracle, costs, options);
       break;
   }
+  if (options.first_piece) result.scenario.first_piece = *options.first_piece;
   result.stats.seconds = seconds_since(start);
   return result;
 }

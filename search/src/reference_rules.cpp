@@ -203,7 +203,7 @@ std::string unfinished_units(const Structure& structure, const AssemblyReplay& r
     if (count++ < 5) missing += (missing.empty() ? "" : ", ") + unit_label(unit);
   }
   if (count > 5) missing += ", ...";
-  return std::to_string(count) + " units unfinished: " + missing;
+  return std::to_string(count) + (count == 1 ? " unit" : " units") + " unfinished: " + missing;
 }
 
 std::string installed_units(const Structure& structure, const AssemblyReplay& replay) {
@@ -271,8 +271,9 @@ std::optional<PlanViolation> find_violation(const Structure& structure,
     if (!allowed) {
       return PlanViolation{
           step,
-          std::string("a ") + to_string(scenario.kind) + " plan cannot " + to_string(t.action) +
-              " " + piece_label(p) + " here" +
+          std::string(scenario.kind == PlanKind::Assembly ? "an " : "a ") +
+              to_string(scenario.kind) + " plan cannot " + to_string(t.action) + " " +
+              piece_label(p) + " here" +
               (t.action == TaskAction::Remove ? " (removals come before every installation)" : "")};
     }
     if (t.action == TaskAction::Remove) {

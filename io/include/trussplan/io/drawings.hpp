@@ -71,7 +71,7 @@ std::string state_problem(const Structure& structure, const std::vector<PieceId>
 /// (by unit, then apex hour), each with its feasible directions; the empty state allows every
 /// first piece.
 std::vector<DrawnTask> feasible_tasks(const Structure& structure,
-                                       const std::vector<PieceId>& installed);
+                                      const std::vector<PieceId>& installed);
 
 /// The structure alone: every unit in its shape and kind colour, with its cell index.
 std::string render_grid(const Structure& structure, ChartFormat format);

@@ -24,6 +24,10 @@ inline constexpr int kPlanFormatVersion = 1;
 /// The word a plan file uses for a piece's kind ("tetrahedron-up", "half octahedron", ...).
 std::string_view plan_kind_word(PieceKind kind);
 
+/// A task's role in a table's narrow column: as to_string(role), but "pentahedron" for a
+/// peripheral pentahedron.
+std::string_view table_role_word(TaskRole role);
+
 /// A strut as a task records it: its id, the cells of its two nodes and its arm motion.
 struct RecordedStrut {
   StrutId id = kNone;

@@ -67,6 +67,7 @@ struct PlanScenario {
                                         // part-way): the first task pays the motion from it
   PieceId fixture = kNone;
   StrutId replaced_strut = kNone;  // repair: replaced after the last removal
+  PieceId first_piece = kNone;     // an assembly made to start with this piece (plan --first)
   /// The fixture piece of `tasks` under this scenario (kNone when there is none).
   PieceId fixture_of(const std::vector<PlannedTask>& tasks) const;
   /// Number of leading removal tasks (the repair replaces its strut after them).
