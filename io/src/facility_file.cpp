@@ -67,8 +67,8 @@ const std::array<Labels, 18> kLabels = {{
 
 constexpr const char* kTravelLimitUnit = "deg";
 constexpr const char* kTravelLimitNote =
-    "The reference turntable turns without limit (scenario section 5): null. Give a number of "
-    "degrees either way from zero for a table with a cable stop.";
+    "The reference turntable turns without limit (docs/model.md section 7): null. Give a number "
+    "of degrees either way from zero for a table with a cable stop.";
 constexpr const char* kReferenceNotes =
     "The reference facility of the trussplan scenario. Public figures: 2 m struts and the 8 m, "
     "102-strut truss (both in the truss file, data/nasa-102.json). The robot's speeds and "
