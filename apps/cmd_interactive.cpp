@@ -1,4 +1,4 @@
-// `trussplan interactive`: the paper's interactive planner. After every task it shows the state
+// `trussplan interactive` (docs/model.md section 8). After every task it shows the state
 // on the grid and a numbered menu of the feasible next tasks, ranked by the cost criterion, each
 // with its immediate cost, its exact optimal cost-to-go and a dead-end mark (TaskAdvisor). Reads
 // commands line by line from standard input, so it works as well with a pipe as with a person.

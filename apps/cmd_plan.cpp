@@ -1,5 +1,5 @@
 // `trussplan plan`: the minimum-cost assembly plan under a cost term or weighted sum, proven
-// optimal (DP or A*), or the paper's greedy preference; a table on stdout, the plan file with -o.
+// optimal (DP or A*), or greedy (docs/model.md section 8); a table on stdout, a plan file with -o.
 
 #include <memory>
 

@@ -1,5 +1,5 @@
 # The cost model: the facility (its values and their checks; io reads and writes facility files),
-# the five cost terms of reference-scenario section 5 (rotation, translation, time, energy,
+# the five cost terms of docs/model.md section 7 (rotation, translation, time, energy,
 # stability by linear truss analysis with CHOLMOD) and cost expressions.
 add_library(trussplan_costs src/cost_term.cpp src/cost_expression.cpp src/facility.cpp
                             src/cost_model.cpp src/truss_solver.cpp)

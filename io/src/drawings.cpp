@@ -602,8 +602,8 @@ void draw_robot_side(Scene& scene, const Structure& s, const PlannedTask& task) 
   scene.polygon("robot-side", clip_box(f, side), shade, "the robot's side: nothing may lie here");
 }
 
-/// The paper's Figure 14 for `task`: the line through its cell, the piece outlined and the
-/// approach arrow (drawn over the units).
+/// The clearance test of `task` (docs/model.md section 5): the line through its cell, the piece
+/// outlined and the approach arrow (drawn over the units).
 void draw_clearance(Scene& scene, const Structure& s, const PlannedTask& task) {
   const DrawingFrame& f = scene.frame();
   const Piece& piece = s.piece(task.piece);

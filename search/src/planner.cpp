@@ -158,10 +158,11 @@ std::size_t oracle_bytes(const CompletionOracle<W>& oracle) {
 // only where the facility's travel limits leave no reachable pose. This is how a stopped engine
 // turns what it has into a feasible plan: its cost is an upper bound on the optimum.
 
-/// The paper's preference: the cheapest next task from `s` after a task at `pose` (not the empty
-/// state) into a state `accept` takes, with `fixture` the first piece; rule -1 when there is none.
-/// Ties go to the first found, so the choice is deterministic. `accept` is asked in order of
-/// cost, only until one state passes: with the lazy oracle each answer can be a search.
+/// The greedy preference (docs/model.md section 8): the cheapest next task from `s` after a task at
+/// `pose` (not the empty state) into a state `accept` takes, with `fixture` the first piece; rule
+/// -1 when there is none. Ties go to the first found, so the choice is deterministic. `accept` is
+/// asked in order of cost, only until one state passes: with the lazy oracle each answer can be a
+/// search.
 template <int W>
 struct GreedyStep {
   double cost = kInfinity;
@@ -171,7 +172,7 @@ struct GreedyStep {
   Bits<W> next{};
 };
 
-/// The paper's preference looks no further than the next task.
+/// The greedy preference looks no further than the next task.
 struct NoLookahead {
   template <typename State>
   double operator()(const State&, int, int, const std::vector<std::uint64_t>&) const {
@@ -576,8 +577,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 }
 
 // ---------------------------------------------------------------------------------------------
-// Greedy: the paper's interactive preference, the cheapest next feasible task, no look-ahead.
-// With the first piece free, every first piece is tried and the best complete run kept.
+// Greedy: the interactive planner's preference (docs/model.md section 8), the cheapest next
+// feasible task, no look-ahead. With the first piece free, every first piece is tried and the best
+// complete run kept.
 
 template <int W>
 PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,

@@ -24,7 +24,7 @@ export class Grid {
   constructor(svg, structure) {
     this.svg = svg;
     this.structure = structure;
-    // As the paper's Figure 8 (and `trussplan draw`): the truss's X axis (line i) points down,
+    // As in docs/model.md section 1 (and `trussplan draw`): the truss's X axis (line i) points down,
     // its Y axis (column j) right.
     this.xy = structure.nodes.map((n) => [n.xyz[1], n.xyz[0]]);
     const xs = this.xy.map((p) => p[0]);

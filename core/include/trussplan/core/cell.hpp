@@ -1,7 +1,7 @@
 // Cells, clock hours and lattice geometry of a two-layer tetrahedral truss.
 //
-// The truss is drawn on the paper's hexagonal grid mapped onto a rectangular array: a cell is an
-// integer pair (i, j) with i + j even; line i runs "down" the drawing (+X), column j "right" (+Y).
+// The truss is drawn on a hexagonal grid mapped onto a rectangular array (docs/model.md sections
+// 1-2): a cell is an integer pair (i, j) with i + j even; line i runs "down" the drawing (+X), column j "right" (+Y).
 // The residue of i modulo 3 says what a cell holds:
 //   i = 0 (mod 3): a top node (z = h) and the centre of a tetrahedron-up,
 //   i = 2 (mod 3): a bottom node (z = 0) and the centre of a tetrahedron-down,

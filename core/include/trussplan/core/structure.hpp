@@ -2,7 +2,7 @@
 //
 // A Structure is built once from a set of nodes (and optionally an explicit subset of the struts
 // the nodes allow) and then never changes. Units (tetrahedra, octahedra, peripheral pentahedra)
-// are always derived from the nodes and struts, following reference-scenario sections 1-2; they
+// are always derived from the nodes and struts, following docs/model.md sections 1-3; they
 // are never read from input. Pieces are what one assembly task installs: a tetrahedron, a
 // peripheral pentahedron, or one half P_m of an octahedron (six per octahedron, two of which
 // build it).

@@ -1,4 +1,4 @@
-// The reference cost model of reference-scenario section 5: where a task puts the robot axes (its
+// The reference cost model of docs/model.md sections 6-7: where a task puts the robot axes (its
 // lab pose) and what moving between two tasks costs in each of the five terms.
 //
 // A CostEvaluator is built once per (structure, facility) and precomputes everything that does not

@@ -1,4 +1,4 @@
-// The five cost terms of reference-scenario section 5 and the vector that holds one value of each.
+// The five cost terms of docs/model.md section 7 and the vector that holds one value of each.
 //
 // Every engine (DP, A*, greedy, the plan checker, plan output) names terms through this one enum,
 // so that a term spelt in a cost expression, printed in a plan and summed by a search is always the

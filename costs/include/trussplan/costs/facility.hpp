@@ -1,7 +1,7 @@
 // The assembly facility: the three robot axes (turntable, carriage, base), the install time per
 // strut, and the masses and stiffness of the hardware, as read from data/facility/*.json.
 //
-// The reference facility is the NASA Langley one of reference-scenario section 5. Only its strut
+// The reference facility is the NASA Langley one of docs/model.md section 7. Only its strut
 // length (2 m, which lives in the truss file) and the 102-strut, 8 m truss are public figures; the
 // kinematic and mass figures are plausible assumptions, labelled as such in the data file and in
 // docs/facility.md. Nothing here depends on a particular truss. Reading and writing facility files

@@ -1,6 +1,7 @@
-// The paper's stability cost C_S: how far the partly built truss sags under its own weight.
+// The stability cost of docs/model.md section 7: how far the partly built truss sags under its
+// own weight.
 //
-// Model (reference-scenario section 5): a linear pin-jointed truss, three displacement degrees of
+// Model: a linear pin-jointed truss, three displacement degrees of
 // freedom per node, each installed strut a bar of axial stiffness EA/L along its direction. The
 // nodes of the first piece (clamped to the fixture) are fixed; every other node touched by an
 // installed strut is free. The load is self-weight in -z: each strut's weight split half to each

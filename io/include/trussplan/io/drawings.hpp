@@ -1,10 +1,9 @@
-// Drawings of the hexagonal grid in the manner of the paper's Figure 8, of an assembly state
-// (installed pieces, the feasible next tasks, the clearance line of a chosen task as in its
-// Figure 14) and of a whole plan (step numbers and approach arrows), as SVG or PNG; and the
-// neighbourhood of a state in the state graph as DOT (its Figures 11-12). docs/drawings.md says
-// what each mark means.
+// Drawings of the hexagonal grid (docs/model.md section 1), of an assembly state (installed
+// pieces, the feasible next tasks, the clearance line of a chosen task, docs/model.md section 5)
+// and of a whole plan (step numbers and approach arrows), as SVG or PNG; and the neighbourhood of
+// a state in the state graph as DOT. docs/drawings.md says what each mark means.
 //
-// The grid is the graph of face contacts drawn as the paper draws it: each unit a shape at its
+// The grid is the graph of face contacts: each unit a shape at its
 // cell, the shapes facing their face-neighbours across the gaps between them. An octahedron is a
 // hexagon whose six edges face the tetrahedra across its six lateral faces; a tetrahedron is a
 // triangle whose edges face the octahedral cells across its three lateral faces (with line i
@@ -33,8 +32,8 @@
 namespace trussplan::io {
 
 /// Where cell (i, j) lies in a drawing of a structure, in pixels: x = left + j * column_px,
-/// y = top + i * line_px (line i runs down the drawing, column j right, as in the paper). Every
-/// drawing of one structure uses the same frame.
+/// y = top + i * line_px (line i runs down the drawing, column j right, docs/model.md section 1).
+/// Every drawing of one structure uses the same frame.
 struct DrawingFrame {
   double width = 0.0;
   double height = 0.0;
@@ -81,8 +80,9 @@ struct StateDrawing {
   std::vector<PieceId> installed;
   /// Highlighted feasible tasks (one outline each, with its label).
   std::vector<DrawnTask> options;
-  /// A task to show as in the paper's Figure 14: its piece outlined, the line through its cell
-  /// beyond which nothing may lie, the robot's side shaded, and the approach arrow.
+  /// A task to show with its clearance test (docs/model.md section 5): its piece outlined, the line
+  /// through its cell beyond which nothing may lie, the robot's side shaded, and the approach
+  /// arrow.
   std::optional<PlannedTask> chosen;
 };
 std::string render_state(const Structure& structure, const StateDrawing& drawing,
@@ -97,11 +97,10 @@ std::string render_plan(const Structure& structure, const std::vector<PlannedTas
 
 /// DOT text of the state graph around `installed`: the state itself ("current"), its successors
 /// to `depth` tasks ahead and its predecessors to `depth` tasks back. Each vertex is labelled by
-/// the text grid drawing of its partial structure (monospace, as the paper's Figure 12 labels
-/// them), each edge by the task's piece and its approach hours. States from which the complete
-/// truss cannot be reached are marked dead ends (class "dead-end", red); working that out takes
-/// the backward enumeration, within `budget` (when it stops, nothing is marked and the text says
-/// so in a comment).
+/// the text grid drawing of its partial structure (monospace), each edge by the task's piece and
+/// its approach hours. States from which the complete truss cannot be reached are marked dead ends
+/// (class "dead-end", red); working that out takes the backward enumeration, within `budget` (when
+/// it stops, nothing is marked and the text says so in a comment).
 std::string state_graph_dot(const Structure& structure, const std::vector<PieceId>& installed,
                             int depth, const Budget& budget = {});
 

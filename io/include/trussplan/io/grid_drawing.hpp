@@ -1,5 +1,5 @@
-// A text drawing of a structure on the paper's rectangular grid (its Figure 8): one row per line i
-// (top to bottom), one column per column j (left to right), both labelled, each unit drawn at its
+// A text drawing of a structure on the rectangular grid (docs/model.md section 1): one row per
+// line i (top to bottom), one column per column j (left to right), both labelled, each unit drawn at its
 // cell by type and orientation. Cells without a unit are blank.
 #pragma once
 

@@ -68,7 +68,7 @@ struct PlanDocument {
 /// The struts `task` installs, in the order of the piece's motion library, with each strut's
 /// arm-motion identifier ("P8a/3": configuration P8 first half, motion 3). The motion of a strut
 /// depends only on the piece's configuration and the strut's place in it, never on the cell
-/// (the paper's section 4.4), so the identifier is the same wherever the piece is installed. A
+/// (docs/model.md section 6), so the identifier is the same wherever the piece is installed. A
 /// removal takes the struts off in the reverse order, each by its motion played backwards
 /// ("P8a/3r").
 struct StrutMotion {

@@ -1,5 +1,5 @@
-// The paper's interactive planning, with what its system could not know: for every feasible next
-// task, its immediate cost, the exact optimal cost of completing the truss after it, and whether
+// Interactive planning (docs/model.md section 8), with what the cost of the next task alone
+// cannot tell: for every feasible next task, its immediate cost, the exact optimal cost of completing the truss after it, and whether
 // it leads into a dead end (the truss can no longer be completed).
 //
 // The cost-to-go comes from the dynamic programme of planner.hpp over (state, pose of the last

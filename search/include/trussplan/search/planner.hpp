@@ -1,6 +1,7 @@
-// Minimum-cost assembly plans: dynamic programming, A* and the paper's greedy preference.
+// Minimum-cost assembly plans: dynamic programming, A* and the greedy preference (docs/model.md
+// section 8).
 //
-// A task's cost depends on the pose of the task before it (reference-scenario section 5), so
+// A task's cost depends on the pose of the task before it (docs/model.md section 7), so
 // the engines search over (state, pose of the last task), never over states alone. The first
 // task pays nothing. With the stability term the first piece matters too (its nodes are the
 // fixture), so the engines then also carry the first piece.

@@ -1,4 +1,4 @@
-// The production rules of reference-scenario section 4 written out directly over cells and clock
+// The production rules of docs/model.md section 5 written out directly over cells and clock
 // hours, with no masks and no packed states: the independent path. The plan checker replays
 // plans with it and the tests' brute-force oracle enumerates with it, so that neither shares code
 // with the optimizer's RuleTables.

@@ -3,12 +3,12 @@
 //
 // One engine serves all three. Its nodes are (state, pose of the last task, phase): in the
 // removing phase a task takes a piece off (the reverse of a feasible installation in the state it
-// leaves, rules of reference-scenario section 4), in the installing phase it puts one on. The
+// leaves, rules of docs/model.md section 5), in the installing phase it puts one on. The
 // plan switches phase once, where the job says: a repair when no installed piece holds the
 // faulty strut (and pays for its replacement there), a resumption when the state can be completed
 // again. A* finds the cheapest plan: the installing phase uses the admissible bounds of
 // heuristics.hpp, the removing phase bounds by zero, so the result is exact. Costs are those of
-// assembly (reference-scenario section 5): a removal pays the motion to it with the structure
+// assembly (docs/model.md section 7): a removal pays the motion to it with the structure
 // present before it turning, the time of the struts it takes off and the stability of what it
 // leaves; a task with none before it pays nothing.
 //

@@ -1,4 +1,4 @@
-// The production rules of reference-scenario section 4, precomputed as masks over the packed
+// The production rules of docs/model.md section 5, precomputed as masks over the packed
 // state (packed_state.hpp), so that testing a precondition is a few word operations.
 //
 // One TaskRule per geometric configuration: a tetrahedron, a peripheral pentahedron, the first
