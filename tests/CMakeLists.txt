@@ -20,6 +20,8 @@ target_compile_definitions(cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trusspl
 add_dependencies(cli_test trussplan)
 trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search)
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
+# The worked numbers and examples of docs/model.md, from the shipped data files.
+trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
 trussplan_add_test(advisor_test advisor_test.cpp LIBS trussplan::search)

@@ -146,7 +146,7 @@ TEST(Advisor, FollowingTheOptimumGivesTheOptimalPlan) {
 }
 
 TEST(Advisor, ReferenceOneRingRotation) {
-  // Scenario section 6: the 1-ring hexagon's minimum rotation is 240 degrees.
+  // docs/model.md section 9: the 1-ring hexagon's minimum rotation is 240 degrees.
   const Structure s = generate::hexagon(1);
   const CostEvaluator costs(s, default_facility());
   Advised a(s, costs, single_term_weights(CostTerm::Rotation));

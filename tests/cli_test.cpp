@@ -62,6 +62,7 @@ TEST_F(CliTest, InfoJsonCountsTheNasaTruss) {
   EXPECT_EQ(summary["tasks"], 37);
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST_F(CliTest, EnumerateJsonGivesTheReferenceCounts) {
   const Result r = run("enumerate --json " + quoted((kDataDir / "rhombus-3x3.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -74,6 +75,7 @@ TEST_F(CliTest, EnumerateJsonGivesTheReferenceCounts) {
   EXPECT_EQ(j["layers"].size(), 10u);
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST_F(CliTest, EnumerateWithAFirstPieceCountsItsSequencesOnly) {
   // The 1-ring's three pentahedra are symmetric; together they start all 120 sequences (a lone
   // tetrahedron first is always a dead end).
@@ -83,6 +85,7 @@ TEST_F(CliTest, EnumerateWithAFirstPieceCountsItsSequencesOnly) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["complete_sequences"], "40");
 }
 
+// Its sequence count is a worked number of docs/model.md section 9.
 TEST_F(CliTest, EnumerateStopsCleanlyAtTheMemoryBudget) {
   const Result r =
       run("enumerate --threads 1 --max-memory 8M " + quoted((kDataDir / "nasa-102.json").string()));

@@ -36,6 +36,7 @@ TEST(Hexagon, NodeAndStrutCountsForOneToFourRings) {
   }
 }
 
+// docs/model.md section 9 (on the shipped file: model_doc_test).
 TEST(Hexagon, TwoRingUnitsAreTheNasaTruss) {
   const Structure s = generate::hexagon(2);
   EXPECT_EQ(s.count_units(UnitKind::TetrahedronDown), 12);
@@ -54,7 +55,8 @@ TEST(Hexagon, OneRingUnits) {
   EXPECT_EQ(s.task_count(), 7);
 }
 
-TEST(Adjacency, PaperFactsHoldOnTheThreeRingHexagon) {
+// docs/model.md section 3: units that share a strut or a node only.
+TEST(Adjacency, StrutAndNodeContactsHoldOnTheThreeRingHexagon) {
   const Structure s = generate::hexagon(3);
   int checked_up = 0;
   int checked_oct = 0;
@@ -169,6 +171,7 @@ TEST(Generators, RandomHexagonSubsetsAreConnectedSeededAndValid) {
   EXPECT_THROW(generate::random_hexagon_subset(1, 100, 1), ModelError);
 }
 
+// docs/model.md section 9 (on the shipped file: model_doc_test).
 TEST(Generators, ThreeByThreeRhombusIsTheReferenceRhombus) {
   const Structure s = generate::parallelogram(3, 3);
   EXPECT_EQ(s.nodes().size(), 12u);

@@ -35,6 +35,7 @@ Counts count_all(const Structure& s, std::optional<PieceId> first = std::nullopt
   });
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST(Enumerate, OneRingHexagonReferenceNumbers) {
   const Counts c = count_all(generate::hexagon(1));
   EXPECT_EQ(c.reachable, 45u);
@@ -43,6 +44,7 @@ TEST(Enumerate, OneRingHexagonReferenceNumbers) {
   EXPECT_EQ(c.sequences, "120");
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST(Enumerate, RhombusReferenceNumbers) {
   const Counts c = count_all(generate::parallelogram(3, 3));
   EXPECT_EQ(c.reachable, 112u);

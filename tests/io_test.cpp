@@ -267,7 +267,8 @@ TEST(DataFiles, OneRingHexagon) {
   EXPECT_EQ(s.turntable_origin_cell(), (Cell{0, 0}));
 }
 
-TEST(DataFiles, RhombusIsTheReferenceScenarioExample) {
+// The rhombus of docs/model.md section 9.
+TEST(DataFiles, RhombusIsTheWorkedExample) {
   const Structure s = read_truss_file(kDataDir / "rhombus-3x3.json");
   const std::vector<Node> expected = {
       {{0, 2}, Layer::Top},    {{0, 4}, Layer::Top},    {{2, 2}, Layer::Bottom},

@@ -110,6 +110,7 @@ void expect_valid(const Structure& s, const CostEvaluator& costs, const CostWeig
   EXPECT_NEAR(replayed_objective(s, costs, weights, r), r.objective, 1e-6 * (1 + r.objective));
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST(Planner, OneRingReferenceRotationAndTranslation) {
   const Structure s = generate::hexagon(1);
   const CostEvaluator costs(s, default_facility());
@@ -125,6 +126,7 @@ TEST(Planner, OneRingReferenceRotationAndTranslation) {
   }
 }
 
+// The worked numbers of docs/model.md section 9 (the table names this test).
 TEST(Planner, RhombusReferenceRotationAndTranslation) {
   const Structure s = generate::parallelogram(3, 3);
   const CostEvaluator costs(s, default_facility());

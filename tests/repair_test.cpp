@@ -208,7 +208,7 @@ TEST(Restructure, ResumptionAfterAPreviousTaskPaysTheMotionFromIt) {
   // Half of an optimal assembly, resumed where it stopped.
   const PlanResult full = e.planner.resume({}, std::nullopt, kNone, Budget{});
   ASSERT_EQ(full.status, PlanStatus::Optimal);
-  EXPECT_NEAR(full.objective, 240.0, 1e-9);  // reference-scenario section 6
+  EXPECT_NEAR(full.objective, 240.0, 1e-9);  // docs/model.md section 9
   std::vector<PieceId> done;
   for (std::size_t k = 0; k < 3; ++k)
     done.push_back(full.tasks[k].piece);
