@@ -3,7 +3,8 @@
 add_library(trussplan_io src/errors.cpp src/atomic_write.cpp src/json_reading.cpp src/truss_file.cpp
                          src/grid_drawing.cpp src/summary.cpp src/plan_writer.cpp
                          src/plan_reader.cpp src/plan_check.cpp src/facility_file.cpp
-                         src/state_file.cpp src/charts.cpp src/drawings.cpp)
+                         src/state_file.cpp src/charts.cpp src/drawings.cpp
+                         src/label_placement.cpp)
 add_library(trussplan::io ALIAS trussplan_io)
 target_include_directories(trussplan_io PUBLIC include)
 # summary.hpp hands out nlohmann::json so that later outputs can embed the summary.
