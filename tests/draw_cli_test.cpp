@@ -94,6 +94,17 @@ TEST_F(DrawCliTest, DrawsAPlanAndTheStateGraph) {
   EXPECT_EQ(run("draw --plan " + path("plan.json") + " --steps 2 -o " + path("s.gv")).exit_code, 0);
 }
 
+TEST_F(DrawCliTest, ShowsTheClockRose) {
+  // The picture: P12(-2,0) comes from hour 6, which the rose puts up the page.
+  const Result chosen =
+      run("draw " + data("hexagon-1.json") + " --choose=-2,0:P12 -o " + path("c.svg"));
+  ASSERT_EQ(chosen.exit_code, 0) << chosen.err;
+  const std::string picture = file("c.svg");
+  EXPECT_NE(picture.find(">P12(-2,0) from 6 o'clock</text>"), std::string::npos);
+  for (const char* hour : {"hour-12", "hour-3", "hour-6", "hour-9"})
+    EXPECT_EQ(count(picture, std::string("class=\"clock-rose ") + hour + "\""), 1u) << hour;
+}
+
 TEST_F(DrawCliTest, BadInputIsOneLineAndADocumentedCode) {
   const std::string hex = "draw " + data("hexagon-1.json");
   expect_failure(hex + " --installed 9,9:T -o " + path("x.svg"), 2);   // unknown piece

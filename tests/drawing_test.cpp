@@ -7,6 +7,7 @@
 #include <expat.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -283,6 +284,180 @@ TEST(DrawingTest, PlanMarksRemovals) {
   ASSERT_TRUE(svg.well_formed);
   EXPECT_EQ(svg.with_class("removal").size(), 2 * removals.size());  // number and arrow
   EXPECT_EQ(svg.with_class("installed").size(), s.units().size());
+}
+
+/// The pixel direction, in `f`, of the cell offset (di, dj), unit length.
+std::pair<double, double> pixel_direction(const io::DrawingFrame& f, double di, double dj) {
+  const double x = f.x(dj) - f.x(0);
+  const double y = f.y(di) - f.y(0);
+  const double length = std::hypot(x, y);
+  return {x / length, y / length};
+}
+
+/// The centre of the clock rose's ring and the unit direction from it to its label of `clock`.
+struct Rose {
+  std::pair<double, double> centre;
+  std::map<int, std::pair<double, double>> toward;
+};
+Rose clock_rose(const Svg& svg) {
+  Rose rose;
+  for (const SvgElement* e : svg.with_class("ring")) {
+    const auto ring = points_of(*e);
+    for (const auto& p : ring) {
+      rose.centre.first += p.first / static_cast<double>(ring.size());
+      rose.centre.second += p.second / static_cast<double>(ring.size());
+    }
+  }
+  for (int clock : {12, 3, 6, 9}) {
+    const auto labels = svg.with_class("hour-" + std::to_string(clock));
+    EXPECT_EQ(labels.size(), 1u) << clock;
+    if (labels.size() != 1u) continue;
+    EXPECT_EQ(labels.front()->text, std::to_string(clock));
+    const double x = std::stod(labels.front()->attributes.at("x")) - rose.centre.first;
+    const double y = std::stod(labels.front()->attributes.at("y")) - rose.centre.second;
+    rose.toward[clock] = {x / std::hypot(x, y), y / std::hypot(x, y)};
+  }
+  return rose;
+}
+
+double dot(std::pair<double, double> a, std::pair<double, double> b) {
+  return a.first * b.first + a.second * b.second;
+}
+
+TEST(DrawingTest, EveryDrawingHasAClockRoseThatLaysTheHoursAsTheModelDoes) {
+  const Structure s = io::read_truss_file(kDataDir / "hexagon-1.json");
+  const io::DrawingFrame f = io::drawing_frame(s);
+  AssemblyReplay replay(s);
+  std::vector<PlannedTask> tasks;
+  ASSERT_TRUE(complete_sequence(replay, s, tasks));
+  io::StateDrawing state;
+  state.chosen = tasks.front();
+  for (const std::string& text :
+       {io::render_grid(s, io::ChartFormat::Svg), io::render_state(s, state, io::ChartFormat::Svg),
+        io::render_plan(s, tasks, PlanScenario{}, io::ChartFormat::Svg)}) {
+    const Svg svg = parse_svg(text);
+    ASSERT_TRUE(svg.well_formed);
+    const Rose rose = clock_rose(svg);
+    ASSERT_EQ(rose.toward.size(), 4u);
+    // Hours 12 and 6 lie where CLOCK[12] and CLOCK[6] point on the page (down and up); 3 and 9
+    // halfway between CLOCK[2] and CLOCK[4] (right), CLOCK[8] and CLOCK[10] (left).
+    const auto along = [&f](Hour a, Hour b) {
+      const Cell sum = clock_offset(a) + clock_offset(b);
+      return pixel_direction(f, sum.i, sum.j);
+    };
+    const auto hour = [](int clock) { return Hour::from_clock(clock); };
+    EXPECT_GT(dot(rose.toward.at(12), along(hour(12), hour(12))), 0.999);
+    EXPECT_GT(dot(rose.toward.at(6), along(hour(6), hour(6))), 0.999);
+    EXPECT_GT(dot(rose.toward.at(3), along(hour(2), hour(4))), 0.999);
+    EXPECT_GT(dot(rose.toward.at(9), along(hour(8), hour(10))), 0.999);
+    EXPECT_GT(rose.toward.at(12).second, 0.999);  // 12 down the page
+    EXPECT_GT(rose.toward.at(3).first, 0.999);    // 3 right
+    // The running arrow starts near 12 and ends near 3: counter-clockwise on the page.
+    const auto running = svg.with_class("running");
+    ASSERT_FALSE(running.empty());
+    const auto arc = points_of(*running.front());
+    const auto from_centre = [&rose](std::pair<double, double> p) {
+      const double x = p.first - rose.centre.first;
+      const double y = p.second - rose.centre.second;
+      return std::pair{x / std::hypot(x, y), y / std::hypot(x, y)};
+    };
+    EXPECT_GT(dot(from_centre(arc.front()), rose.toward.at(12)),
+              dot(from_centre(arc.front()), rose.toward.at(3)));
+    EXPECT_GT(dot(from_centre(arc.back()), rose.toward.at(3)),
+              dot(from_centre(arc.back()), rose.toward.at(12)));
+  }
+}
+
+TEST(DrawingTest, ApproachArrowComesFromItsHourOnTheRose) {
+  // The issue's case: P12(-2,0) is approached from hour 6 (P_m from m+6), which lies up the
+  // page, so its arrow comes down from above, and the label names hour 6.
+  const Structure s = io::read_truss_file(kDataDir / "hexagon-1.json");
+  const io::DrawingFrame f = io::drawing_frame(s);
+  for (const io::DrawnTask& o : io::feasible_tasks(s, {})) {
+    for (Hour d : o.directions) {
+      io::StateDrawing drawing;
+      drawing.chosen = PlannedTask{o.piece, o.role, d, TaskAction::Install};
+      const Svg svg = parse_svg(io::render_state(s, drawing, io::ChartFormat::Svg));
+      ASSERT_TRUE(svg.well_formed);
+      const auto shaft = points_of(*svg.with_class("approach").front());
+      const double x = shaft.front().first - shaft.back().first;
+      const double y = shaft.front().second - shaft.back().second;
+      const std::pair<double, double> from{x / std::hypot(x, y), y / std::hypot(x, y)};
+      const Cell k = clock_offset(d);
+      EXPECT_GT(dot(from, pixel_direction(f, k.i, k.j)), 0.999);
+      const std::string label = piece_label(s.piece(o.piece));
+      EXPECT_EQ(svg.with_class("chosen-label").front()->text,
+                label + " from " + to_string(d) + " o'clock");
+      if (label == "P12(-2,0)") {
+        EXPECT_EQ(d, Hour::from_clock(6));
+        const Rose rose = clock_rose(svg);
+        EXPECT_GT(dot(from, rose.toward.at(6)), 0.999);
+        EXPECT_LT(from.second, -0.999);  // from above
+      }
+    }
+  }
+}
+
+/// The pairs of labels that overlap, as "a / b" lines.
+std::string overlapping(const std::vector<io::PlacedLabel>& labels) {
+  std::string out;
+  for (std::size_t a = 0; a < labels.size(); ++a) {
+    for (std::size_t b = a + 1; b < labels.size(); ++b) {
+      if (labels[a].box.overlap(labels[b].box) > 0.0)
+        out += labels[a].cls + " \"" + labels[a].text + "\" / " + labels[b].cls + " \"" +
+               labels[b].text + "\"\n";
+    }
+  }
+  return out;
+}
+
+bool inside(const io::LabelBox& box, const io::DrawingFrame& f) {
+  return box.x0 >= f.box_x0 && box.x1 <= f.box_x1 && box.y0 >= f.box_y0 && box.y1 <= f.box_y1;
+}
+
+TEST(DrawingTest, AChosenTasksLabelClearsTheCellIndicesTheTitleAndTheOptions) {
+  // Every task each truss allows, from every hour: among them the issue's T^(-1,-1) from 10 on
+  // the NASA truss (it lay on "1,-3"), P8(-2,0) from 8 (on "-4,-2") and hexagon-1's P12(-2,0)
+  // from 6 (on the title).
+  for (const char* name : {"hexagon-1.json", "rhombus-3x3.json", "nasa-102.json"}) {
+    const Structure s = io::read_truss_file(kDataDir / name);
+    const io::DrawingFrame f = io::drawing_frame(s);
+    for (std::size_t p = 0; p < s.pieces().size(); ++p) {
+      const Piece& piece = s.pieces()[p];
+      // A tetrahedron from any hour; a P_m piece from m + 6 (a first half, a pentahedron) or m
+      // (a second half).
+      std::vector<Hour> hours = {piece.apex.opposite(), piece.apex};
+      if (piece.is_tetrahedron()) hours.assign(kAllHours.begin(), kAllHours.end());
+      for (Hour d : hours) {
+        io::StateDrawing drawing;
+        drawing.chosen =
+            PlannedTask{static_cast<PieceId>(p), TaskRole::Tetrahedron, d, TaskAction::Install};
+        const std::vector<io::PlacedLabel> labels = io::state_labels(s, drawing);
+        const auto chosen = std::find_if(labels.begin(), labels.end(),
+                                         [](const auto& l) { return l.cls == "chosen-label"; });
+        ASSERT_NE(chosen, labels.end());
+        const std::string what = std::string(name) + ": " + chosen->text;
+        EXPECT_TRUE(inside(chosen->box, f)) << what;
+        EXPECT_EQ(overlapping(labels), "") << what;
+      }
+    }
+  }
+  // The interactive planner's drawing: every option numbered, one of them chosen.
+  const Structure s = io::read_truss_file(kDataDir / "nasa-102.json");
+  for (int done : {0, 8, 20}) {
+    io::StateDrawing drawing;
+    drawing.installed = partial_state(s, done);
+    drawing.options = io::feasible_tasks(s, drawing.installed);
+    for (std::size_t k = 0; k < drawing.options.size(); ++k)
+      drawing.options[k].label = std::to_string(k + 1);
+    for (const io::DrawnTask& o : drawing.options) {
+      for (Hour d : o.directions) {
+        drawing.chosen = PlannedTask{o.piece, o.role, d, TaskAction::Install};
+        EXPECT_EQ(overlapping(io::state_labels(s, drawing)), "")
+            << done << " tasks done, " << piece_label(s.piece(o.piece)) << " from " << to_string(d);
+      }
+    }
+  }
 }
 
 TEST(DrawingTest, PngHasTheSignatureAndTheFramesSize) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 
 #include "cairo_output.hpp"
 #include "trussplan/io/grid_drawing.hpp"
+#include "trussplan/io/label_placement.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/rules.hpp"
 #include "trussplan/search/state_set.hpp"
@@ -30,7 +32,12 @@ constexpr double kSide = 70.0;
 constexpr double kShrink = 0.88;
 constexpr double kMargin = 1.2 * kSide;
 constexpr double kTitleHeight = 44.0;
-constexpr double kLegendHeight = 44.0;
+/// Two lines of legend beside the clock rose.
+constexpr double kLegendHeight = 76.0;
+/// The clock rose: its ring's radius, and the width its hour labels and caption take at the
+/// right end of the legend band.
+constexpr double kRoseRadius = 18.0;
+constexpr double kRoseBandWidth = 150.0;
 constexpr double kMinWidth = 760.0;
 const double kSqrt3 = std::sqrt(3.0);
 constexpr double kPi = 3.14159265358979323846;
@@ -51,10 +58,14 @@ Point unit_vector(double degrees) {
   const double r = degrees * kPi / 180.0;
   return {std::cos(r), std::sin(r)};
 }
-/// The drawing angle of clock hour h: 12 points down the drawing (+X, line i growing), 3 o'clock
-/// would point right (+Y); heading 30h from +X toward +Y.
+/// The drawing angle of a clock hour (any, for the rose): 12 points down the drawing (+X, line i
+/// growing), 3 o'clock right (+Y), 6 up; heading 30h from +X toward +Y, so that with y down the
+/// hours run counter-clockwise on the page.
+double clock_angle(double clock) {
+  return 90.0 - 30.0 * clock;
+}
 double hour_angle(Hour h) {
-  return 90.0 - 30.0 * h.clock();
+  return clock_angle(h.clock());
 }
 Point toward(Hour h) {
   return unit_vector(hour_angle(h));
@@ -147,7 +158,54 @@ struct Element {
   bool bold = false;
   Rgb colour = kBlack;
   std::string title;  // an SVG tooltip
+  LabelBox box;       // a text's extent
 };
+
+/// Where a label of `extent`'s size goes to lie beside the point p in the unit direction v:
+/// wholly on v's side of the line through p square to v, `gap` clear of it.
+Point beside(Point p, Point v, const LabelBox& extent, double gap) {
+  const double reach = std::abs(v.x) * extent.width() / 2 + std::abs(v.y) * extent.height() / 2;
+  return p + (reach + gap) * v;
+}
+
+/// `preferred`, then the places of a grid around `centre` (steps of half the label's width
+/// across, its height down), nearest first: where a crowded drawing leaves no preferred place
+/// free, the label still finds the nearest free one.
+std::vector<Point> then_nearby(std::vector<Point> preferred, Point centre, const LabelBox& extent) {
+  std::vector<Point> nearby;
+  for (int row = -6; row <= 6; ++row) {
+    for (int column = -4; column <= 4; ++column)
+      nearby.push_back(centre + Point{column * extent.width() / 2, row * extent.height()});
+  }
+  const auto distance = [centre](Point p) { return std::hypot(p.x - centre.x, p.y - centre.y); };
+  std::stable_sort(nearby.begin(), nearby.end(),
+                   [&distance](Point a, Point b) { return distance(a) < distance(b); });
+  preferred.insert(preferred.end(), nearby.begin(), nearby.end());
+  return preferred;
+}
+
+/// Candidate places of a piece's own label (a step number, an option's number) around its
+/// anchor p: below it, then further down (a second label on the piece stacks under the first),
+/// right, left and above, then nearby.
+std::vector<Point> around(Point p, const LabelBox& extent) {
+  constexpr double kGap = 5.0;
+  const Point down{0, 1};
+  const double line = extent.height();
+  return then_nearby({beside(p, down, extent, kGap), beside(p, down, extent, kGap + line),
+                      beside(p, down, extent, kGap + 2 * line), beside(p, {1, 0}, extent, kGap),
+                      beside(p, {-1, 0}, extent, kGap), beside(p, {0, -1}, extent, kGap)},
+                     p, extent);
+}
+
+/// How far from p along the unit direction u the plotting box reaches.
+double room_along(const DrawingFrame& f, Point p, Point u) {
+  double room = std::numeric_limits<double>::infinity();
+  if (u.x > 1e-9) room = std::min(room, (f.box_x1 - p.x) / u.x);
+  if (u.x < -1e-9) room = std::min(room, (f.box_x0 - p.x) / u.x);
+  if (u.y > 1e-9) room = std::min(room, (f.box_y1 - p.y) / u.y);
+  if (u.y < -1e-9) room = std::min(room, (f.box_y0 - p.y) / u.y);
+  return room;
+}
 
 class Scene {
  public:
@@ -178,11 +236,45 @@ class Scene {
     e.kind = Element::Kind::Text;
     e.cls = std::move(cls);
     e.points = {at};
+    e.box = text_box(s, size, bold, at.x, at.y);
     e.text = std::move(s);
     e.size = size;
     e.colour = colour;
     e.bold = bold;
     elements_.push_back(std::move(e));
+  }
+  /// Text at the first of `centres` where it stays inside the plotting box clear of every text
+  /// written so far (label_placement.hpp's rule), or where it overlaps least; `backed` lays it
+  /// on a pale box, so that a long label stays readable across outlines and arrows.
+  void place_text(std::string cls, std::string s, const std::vector<Point>& centres, double size,
+                  Rgb colour, bool bold, bool backed = false) {
+    const LabelBox extent = text_box(s, size, bold, 0, 0);
+    std::vector<LabelBox> candidates;
+    for (const Point& c : centres)
+      candidates.push_back({c.x + extent.x0, c.y + extent.y0, c.x + extent.x1, c.y + extent.y1});
+    std::vector<LabelBox> taken;
+    for (const Element& e : elements_) {
+      if (e.kind == Element::Kind::Text) taken.push_back(e.box);
+    }
+    const LabelBox plot{frame_.box_x0, frame_.box_y0, frame_.box_x1, frame_.box_y1};
+    const std::size_t k = choose_place(candidates, taken, plot);
+    if (backed) {
+      const LabelBox& b = candidates[k];
+      Paint pale;
+      pale.fill = kWhite;
+      pale.fill_opacity = 0.8;
+      polygon("label-backing",
+              {{b.x0 - 2, b.y0}, {b.x1 + 2, b.y0}, {b.x1 + 2, b.y1}, {b.x0 - 2, b.y1}}, pale);
+    }
+    text(std::move(cls), std::move(s), centres[k], size, colour, bold);
+  }
+  /// Every text written, with its box.
+  std::vector<PlacedLabel> labels() const {
+    std::vector<PlacedLabel> out;
+    for (const Element& e : elements_) {
+      if (e.kind == Element::Kind::Text) out.push_back({e.cls, e.text, e.box});
+    }
+    return out;
   }
   /// A shaft from `from` to `to` with a head at `to`.
   void arrow(const std::string& cls, Point from, Point to, Rgb colour, double width,
@@ -511,7 +603,7 @@ std::string cell_text(Cell c) {
 enum class Fill { Kind, Pale };
 
 /// Every unit: its shape filled by `states` (installed: kind colour; empty: pale; half an
-/// octahedron: pale with the installed half on top), and its cell index.
+/// octahedron: pale with the installed half on top).
 void draw_units(Scene& scene, const Structure& s, const UnitStates* states) {
   const DrawingFrame& f = scene.frame();
   for (std::size_t k = 0; k < s.units().size(); ++k) {
@@ -537,8 +629,12 @@ void draw_units(Scene& scene, const Structure& s, const UnitStates* states) {
                     "P" + to_string(half_apex(state)) + to_string(u.cell));
     }
   }
+}
+
+/// Every unit's cell index (after anything drawn across the units, so that it stays readable).
+void draw_cell_indices(Scene& scene, const Structure& s) {
   for (const Unit& u : s.units())
-    scene.text("cell-index", cell_text(u.cell), index_anchor(f, u), 9.0, kBlack);
+    scene.text("cell-index", cell_text(u.cell), index_anchor(scene.frame(), u), 9.0, kBlack);
 }
 
 void draw_title(Scene& scene, const std::string& title, const std::string& subtitle) {
@@ -547,9 +643,55 @@ void draw_title(Scene& scene, const std::string& title, const std::string& subti
   if (!subtitle.empty()) scene.text("subtitle", subtitle, {f.width / 2, 34}, 11.0, kGrey);
 }
 
+/// A small clock at the right end of the legend band: where hours 12, 3, 6 and 9 lie on the
+/// page (12 down), ticks at the six approach hours, and an arrow from 12 toward 3 for the way the
+/// hours run (counter-clockwise).
+void draw_clock_rose(Scene& scene) {
+  const DrawingFrame& f = scene.frame();
+  const Point centre{f.width - kRoseRadius - 22.0, f.height - kLegendHeight / 2};
+  const auto at = [centre](double clock, double radius) {
+    return centre + radius * unit_vector(clock_angle(clock));
+  };
+  Paint ring;
+  ring.stroke = kGrey;
+  ring.width = 1.2;
+  std::vector<Point> circle;
+  for (int k = 0; k < 48; ++k)
+    circle.push_back(at(k / 4.0, kRoseRadius));
+  scene.polygon("clock-rose ring", circle, ring,
+                "clock hours on the page: 12 down, counter-clockwise");
+  for (Hour h : kAllHours)
+    scene.polyline("clock-rose tick", {at(h.clock(), kRoseRadius - 4), at(h.clock(), kRoseRadius)},
+                   ring);
+  for (int clock : {12, 3, 6, 9}) {
+    scene.text("clock-rose hour-" + std::to_string(clock), std::to_string(clock),
+               at(clock, kRoseRadius + 10), 10.0, kBlack, true);
+  }
+  // The running arrow: an arc inside the ring from near 12 to near 3, its head at 3.
+  const double r = kRoseRadius - 7;
+  Paint way;
+  way.stroke = kChosen;
+  way.width = 1.6;
+  std::vector<Point> arc;
+  for (double clock = 0.5; clock <= 2.01; clock += 0.25)
+    arc.push_back(at(clock, r));
+  scene.polyline("clock-rose running", arc, way);
+  const Point tip = at(3.0, r);
+  const Point base = at(2.1, r);
+  const Point half_width = 0.4 * Point{base.y - tip.y, tip.x - base.x};
+  Paint head;
+  head.fill = kChosen;
+  scene.polygon("clock-rose running-head", {tip, base + half_width, base + -1.0 * half_width},
+                head);
+  const LabelBox caption = text_box("clock hours", 10.0, false, 0, 0);
+  scene.text("clock-rose", "clock hours",
+             {centre.x - kRoseRadius - 22 - caption.width() / 2, centre.y}, 10.0, kGrey);
+}
+
+/// The kinds' colours and `line` (what the marks mean), left of the clock rose.
 void draw_legend(Scene& scene, const std::string& line) {
   const DrawingFrame& f = scene.frame();
-  const double y = f.height - kLegendHeight / 2;
+  const double y = f.height - kLegendHeight + 30;
   double x = 16.0;
   const std::array<UnitKind, 4> kinds = {UnitKind::TetrahedronUp, UnitKind::TetrahedronDown,
                                          UnitKind::Octahedron, UnitKind::Pentahedron};
@@ -564,7 +706,26 @@ void draw_legend(Scene& scene, const std::string& line) {
     scene.text("legend", names[k], {x + 18 + w / 2, y - 6}, 10.0, kBlack);
     x += 34 + w;
   }
-  if (!line.empty()) scene.text("legend", line, {f.width / 2, y + 12}, 10.0, kGrey);
+  // The line in the room left of the rose; one wider than that breaks after its last "; " that
+  // leaves a first part that fits.
+  const double room = f.width - kRoseBandWidth - 32.0;
+  const double centre = (f.width - kRoseBandWidth) / 2;
+  const auto fits = [room](const std::string& text) {
+    return text_box(text, 10.0, false, 0, 0).width() <= room;
+  };
+  std::size_t cut = std::string::npos;
+  if (!fits(line)) {
+    for (std::size_t at = line.find("; "); at != std::string::npos; at = line.find("; ", at + 1)) {
+      if (fits(line.substr(0, at + 1))) cut = at;
+    }
+  }
+  if (cut == std::string::npos) {
+    if (!line.empty()) scene.text("legend", line, {centre, y + 18}, 10.0, kGrey);
+  } else {
+    scene.text("legend", line.substr(0, cut + 1), {centre, y + 14}, 10.0, kGrey);
+    scene.text("legend", line.substr(cut + 2), {centre, y + 28}, 10.0, kGrey);
+  }
+  draw_clock_rose(scene);
 }
 
 /// Clips the plotting box to the half-plane where `side` is positive.
@@ -637,9 +798,25 @@ void draw_clearance(Scene& scene, const Structure& s, const PlannedTask& task) {
   scene.polygon("chosen", piece_shape(f, piece, 0.80), outline, piece_label(piece));
   const Point at = piece_anchor(f, piece);
   const Point u = toward(task.direction);
-  scene.arrow("arrow approach", at + (1.7 * kSide) * u, at + (0.3 * kSide) * u, kChosen, 3.0);
-  scene.text("chosen-label", piece_label(piece) + " from " + to_string(task.direction) + " o'clock",
-             at + (2.15 * kSide) * u, 11.0, kChosen, true);
+  // The tail stays inside the plotting box, off the title, for a piece near the box's edge.
+  const double length = std::min(1.7 * kSide, room_along(f, at, u) - 8.0);
+  const Point tail = at + length * u;
+  scene.arrow("arrow approach", tail, at + (0.3 * kSide) * u, kChosen, 3.0);
+  // The label goes beyond the arrow's tail, else beside the shaft on either side, nearer the
+  // piece step by step, then farther from the shaft (clear of a cell index that it crosses),
+  // then nearby.
+  const std::string label = piece_label(piece) + " from " + to_string(task.direction) + " o'clock";
+  const LabelBox extent = text_box(label, 11.0, true, 0, 0);
+  const Point n{-u.y, u.x};
+  std::vector<Point> places = {beside(tail, u, extent, 6.0)};
+  for (double gap : {6.0, 18.0}) {
+    for (double along : {1.0, 0.75, 0.5}) {
+      for (Point side : {n, -1.0 * n})
+        places.push_back(beside(at + (along * length) * u, side, extent, gap));
+    }
+  }
+  scene.place_text("chosen-label", label, then_nearby(places, tail, extent), 11.0, kChosen, true,
+                   true);
 }
 
 }  // namespace
@@ -705,17 +882,20 @@ std::vector<DrawnTask> feasible_tasks(const Structure& s, const std::vector<Piec
   });
 }
 
-std::string render_grid(const Structure& s, ChartFormat format) {
+namespace {
+
+Scene grid_scene(const Structure& s) {
   Scene scene(drawing_frame(s));
   draw_title(scene, s.name().empty() ? "truss" : s.name(),
              fmt::format("{} units, {} tasks; line i down, column j right", s.units().size(),
                          s.task_count()));
   draw_units(scene, s, nullptr);
+  draw_cell_indices(scene, s);
   draw_legend(scene, "each cell labelled i,j");
-  return render(scene, format);
+  return scene;
 }
 
-std::string render_state(const Structure& s, const StateDrawing& drawing, ChartFormat format) {
+Scene state_scene(const Structure& s, const StateDrawing& drawing) {
   const UnitStates states = checked_states(s, drawing.installed);
   Scene scene(drawing_frame(s));
   const std::string title =
@@ -734,6 +914,7 @@ std::string render_state(const Structure& s, const StateDrawing& drawing, ChartF
   draw_title(scene, title, subtitle);
   if (drawing.chosen) draw_robot_side(scene, s, *drawing.chosen);
   draw_units(scene, s, &states);
+  draw_cell_indices(scene, s);
   for (const DrawnTask& o : drawing.options) {
     const Piece& p = s.piece(o.piece);
     Paint outline;
@@ -745,8 +926,9 @@ std::string render_state(const Structure& s, const StateDrawing& drawing, ChartF
     scene.polygon("option", piece_shape(scene.frame(), p, 0.74), outline,
                   piece_label(p) + " " + to_string(o.role) + " from " + hours);
     if (!o.label.empty()) {
-      scene.text("option-label", o.label, piece_anchor(scene.frame(), p) + Point{0, 11.0}, 10.0,
-                 kOption, true);
+      scene.place_text("option-label", o.label,
+                       around(piece_anchor(scene.frame(), p), text_box(o.label, 10.0, true, 0, 0)),
+                       10.0, kOption, true);
     }
   }
   if (drawing.chosen) draw_clearance(scene, s, *drawing.chosen);
@@ -754,12 +936,11 @@ std::string render_state(const Structure& s, const StateDrawing& drawing, ChartF
                                       "robot's side); arrow: approach direction"
                                     : "full colour: installed; pale: not yet; outlined: "
                                       "feasible next tasks");
-  return render(scene, format);
+  return scene;
 }
 
-std::string render_plan(const Structure& s, const std::vector<PlannedTask>& tasks,
-                        const PlanScenario& scenario, ChartFormat format,
-                        const std::string& title) {
+Scene plan_scene(const Structure& s, const std::vector<PlannedTask>& tasks,
+                 const PlanScenario& scenario, const std::string& title) {
   const UnitStates states = checked_states(s, scenario.start);
   Scene scene(drawing_frame(s));
   int removals = 0;
@@ -776,16 +957,13 @@ std::string render_plan(const Structure& s, const std::vector<PlannedTask>& task
   UnitStates shown = states;
   if (scenario.start.empty()) std::fill(shown.begin(), shown.end(), kWhole);
   draw_units(scene, s, &shown);
-  // Tasks on one piece (a removal and its reinstallation) share a place: later ones move down.
-  std::map<PieceId, int> on_piece;
+  draw_cell_indices(scene, s);
   std::map<std::pair<UnitId, int>, int> on_side;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const PlannedTask& t = tasks[k];
     const Piece& p = s.piece(t.piece);
     const bool removal = t.action == TaskAction::Remove;
     const Rgb colour = removal ? kRemoval : kInstall;
-    const int repeat = on_piece[t.piece]++;
-    const Point at = piece_anchor(scene.frame(), p) + Point{0.0, 12.0 + 13.0 * repeat};
     // The arrow ends at the unit's edge on the approach side (a lone half-hexagon's edge there
     // is its diameter, through the cell); two tasks from one side of a cell sit side by side.
     const Point u = toward(t.direction);
@@ -793,17 +971,45 @@ std::string render_plan(const Structure& s, const std::vector<PlannedTask>& task
     const double reach = unit.is_tetrahedron()                ? 0.27 * kSide
                          : unit.kind == UnitKind::Pentahedron ? 0.02 * kSide
                                                               : 0.78 * kSide;
-    const int beside = on_side[{p.unit, t.direction.index()}]++;
-    const Point shift = (9.0 * beside) * Point{-u.y, u.x};
+    const int earlier_from_side = on_side[{p.unit, t.direction.index()}]++;
+    const Point shift = (9.0 * earlier_from_side) * Point{-u.y, u.x};
     const Point edge = cell_point(scene.frame(), p.cell) + reach * u + shift;
     scene.arrow(removal ? "arrow task removal" : "arrow task", edge + (0.36 * kSide) * u, edge,
                 colour, 1.6, removal);
-    scene.text(removal ? "step removal" : "step", std::to_string(k + 1), at, 12.0, colour, true);
+    const std::string step = std::to_string(k + 1);
+    scene.place_text(removal ? "step removal" : "step", step,
+                     around(piece_anchor(scene.frame(), p), text_box(step, 12.0, true, 0, 0)), 12.0,
+                     colour, true);
   }
   draw_legend(scene,
               "bold number: the task's step (red: a removal); arrow: its approach "
               "direction, toward the piece");
-  return render(scene, format);
+  return scene;
+}
+
+}  // namespace
+
+std::string render_grid(const Structure& s, ChartFormat format) {
+  return render(grid_scene(s), format);
+}
+
+std::string render_state(const Structure& s, const StateDrawing& drawing, ChartFormat format) {
+  return render(state_scene(s, drawing), format);
+}
+
+std::vector<PlacedLabel> state_labels(const Structure& s, const StateDrawing& drawing) {
+  return state_scene(s, drawing).labels();
+}
+
+std::string render_plan(const Structure& s, const std::vector<PlannedTask>& tasks,
+                        const PlanScenario& scenario, ChartFormat format,
+                        const std::string& title) {
+  return render(plan_scene(s, tasks, scenario, title), format);
+}
+
+std::vector<PlacedLabel> plan_labels(const Structure& s, const std::vector<PlannedTask>& tasks,
+                                     const PlanScenario& scenario, const std::string& title) {
+  return plan_scene(s, tasks, scenario, title).labels();
 }
 
 namespace {

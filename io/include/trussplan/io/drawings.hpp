@@ -18,7 +18,17 @@
 // with "installed" (whole unit) or "half" (one half of an octahedron, drawn on top as a
 // "half-installed" shape), "option" for a highlighted feasible task, "clearance-line",
 // "robot-side", "arrow" (approach arrows, "arrow approach" for a chosen task's, "arrow task"
-// for a plan's, with "removal" for removals), "step" for a plan's step numbers, "cell-index".
+// for a plan's, with "removal" for removals), "step" for a plan's step numbers, "cell-index",
+// "clock-rose" for the clock in the legend band.
+//
+// Clock hours lie on the page as the model defines them (core/cell.hpp: CLOCK[12] = (2, 0), line
+// i growing): 12 points down, 3 right, 6 up and 9 left, so the hours run counter-clockwise; every
+// picture shows this on a small clock rose. A task "from hour h" has the robot on hour h's side
+// of its cell: its approach arrow comes in from there.
+//
+// Labels that could land on others (a chosen task's, option numbers, step numbers) are placed by
+// label_placement.hpp's rule, clear of the cell indices, the titles and each other, inside the
+// plotting box.
 #pragma once
 
 #include <optional>
@@ -27,6 +37,7 @@
 
 #include "trussplan/core/structure.hpp"
 #include "trussplan/io/charts.hpp"
+#include "trussplan/io/label_placement.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/planner.hpp"
 
@@ -71,7 +82,7 @@ std::string state_problem(const Structure& structure, const std::vector<PieceId>
 /// (by unit, then apex hour), each with its feasible directions; the empty state allows every
 /// first piece.
 std::vector<DrawnTask> feasible_tasks(const Structure& structure,
-                                       const std::vector<PieceId>& installed);
+                                      const std::vector<PieceId>& installed);
 
 /// The structure alone: every unit in its shape and kind colour, with its cell index.
 std::string render_grid(const Structure& structure, ChartFormat format);
@@ -87,13 +98,19 @@ struct StateDrawing {
 };
 std::string render_state(const Structure& structure, const StateDrawing& drawing,
                          ChartFormat format);
+/// Every text of render_state's drawing as it is placed (tests check that none overlap).
+std::vector<PlacedLabel> state_labels(const Structure& structure, const StateDrawing& drawing);
 
 /// A whole plan: the scenario's starting pieces filled, every task's step number (1-based) on
 /// its piece (an octahedron's two halves carry one number each) and its approach arrow; removals
-/// in red, their numbers marked "-".
+/// in red.
 std::string render_plan(const Structure& structure, const std::vector<PlannedTask>& tasks,
                         const PlanScenario& scenario, ChartFormat format,
                         const std::string& title = "");
+/// Every text of render_plan's drawing as it is placed.
+std::vector<PlacedLabel> plan_labels(const Structure& structure,
+                                     const std::vector<PlannedTask>& tasks,
+                                     const PlanScenario& scenario, const std::string& title = "");
 
 /// DOT text of the state graph around `installed`: the state itself ("current"), its successors
 /// to `depth` tasks ahead and its predecessors to `depth` tasks back. Each vertex is labelled by
