@@ -94,7 +94,7 @@ TEST_F(DrawCliTest, DrawsAPlanAndTheStateGraph) {
   EXPECT_EQ(run("draw --plan " + path("plan.json") + " --steps 2 -o " + path("s.gv")).exit_code, 0);
 }
 
-TEST_F(DrawCliTest, ShowsTheClockRose) {
+TEST_F(DrawCliTest, ShowsTheClockRoseAndARepairsReplacedStrut) {
   // The picture: P12(-2,0) comes from hour 6, which the rose puts up the page.
   const Result chosen =
       run("draw " + data("hexagon-1.json") + " --choose=-2,0:P12 -o " + path("c.svg"));
@@ -103,6 +103,15 @@ TEST_F(DrawCliTest, ShowsTheClockRose) {
   EXPECT_NE(picture.find(">P12(-2,0) from 6 o'clock</text>"), std::string::npos);
   for (const char* hour : {"hour-12", "hour-3", "hour-6", "hour-9"})
     EXPECT_EQ(count(picture, std::string("class=\"clock-rose ") + hour + "\""), 1u) << hour;
+  // A repair plan file carries its strut; the drawing marks it and says so.
+  const Result repair =
+      run("repair " + data("hexagon-1.json") + " --strut 10 -q -o " + path("r.json"));
+  ASSERT_EQ(repair.exit_code, 0) << repair.err;
+  ASSERT_EQ(run("draw --plan " + path("r.json") + " -o " + path("r.svg")).exit_code, 0);
+  const std::string plan = file("r.svg");
+  EXPECT_EQ(count(plan, "class=\"replaced-strut\""), 1u);
+  EXPECT_NE(plan.find(">strut 10 replaced after step "), std::string::npos);
+  EXPECT_NE(plan.find("purple bar: the replaced strut"), std::string::npos);
 }
 
 TEST_F(DrawCliTest, BadInputIsOneLineAndADocumentedCode) {

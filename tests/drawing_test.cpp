@@ -460,6 +460,53 @@ TEST(DrawingTest, AChosenTasksLabelClearsTheCellIndicesTheTitleAndTheOptions) {
   }
 }
 
+TEST(DrawingTest, RepairPlanMarksItsReplacedStrut) {
+  const Structure s = io::read_truss_file(kDataDir / "hexagon-1.json");
+  const io::DrawingFrame f = io::drawing_frame(s);
+  AssemblyReplay replay(s);
+  std::vector<PlannedTask> assembly;
+  ASSERT_TRUE(complete_sequence(replay, s, assembly));
+  // A repair: the last piece off, a strut of it replaced, the piece back on.
+  PlanScenario scenario;
+  scenario.kind = PlanKind::Repair;
+  for (const PlannedTask& t : assembly)
+    scenario.start.push_back(t.piece);
+  const PlannedTask last = assembly.back();
+  scenario.replaced_strut = s.piece(last.piece).struts.front();
+  std::vector<PlannedTask> tasks = {last, last};
+  tasks.front().action = TaskAction::Remove;
+  const Svg svg = parse_svg(io::render_plan(s, tasks, scenario, io::ChartFormat::Svg));
+  ASSERT_TRUE(svg.well_formed);
+  const auto bars = svg.with_class("replaced-strut");
+  ASSERT_EQ(bars.size(), 1u);
+  const Strut& strut = s.strut(scenario.replaced_strut);
+  const auto ends = points_of(*bars.front());
+  ASSERT_EQ(ends.size(), 2u);
+  for (const auto& [end, node] : {std::pair{ends[0], strut.a}, std::pair{ends[1], strut.b}}) {
+    EXPECT_NEAR(end.first, f.x(s.node(node).cell.j), 1e-2);
+    EXPECT_NEAR(end.second, f.y(s.node(node).cell.i), 1e-2);
+  }
+  const auto label = svg.with_class("replaced-strut-label");
+  ASSERT_EQ(label.size(), 1u);
+  EXPECT_EQ(label.front()->text,
+            "strut " + std::to_string(scenario.replaced_strut) + " replaced after step 1");
+  bool in_legend = false;
+  for (const SvgElement* e : svg.with_class("legend"))
+    in_legend = in_legend || e->text.find("replaced strut") != std::string::npos;
+  EXPECT_TRUE(in_legend);
+  const std::vector<io::PlacedLabel> labels = io::plan_labels(s, tasks, scenario);
+  EXPECT_EQ(overlapping(labels), "");
+  for (const io::PlacedLabel& l : labels) {
+    if (l.cls == "replaced-strut-label" || l.cls.rfind("step", 0) == 0) {
+      EXPECT_TRUE(inside(l.box, f)) << l.text;
+    }
+  }
+  // An assembly has no strut to mark.
+  EXPECT_TRUE(parse_svg(io::render_plan(s, assembly, PlanScenario{}, io::ChartFormat::Svg))
+                  .with_class("replaced-strut")
+                  .empty());
+}
+
 TEST(DrawingTest, PngHasTheSignatureAndTheFramesSize) {
   const Structure s = io::read_truss_file(kDataDir / "nasa-102.json");
   const io::DrawingFrame f = io::drawing_frame(s);

@@ -105,6 +105,7 @@ constexpr Rgb kChosen{150, 20, 20};
 constexpr Rgb kRobotSide{214, 39, 40};
 constexpr Rgb kInstall{20, 20, 20};
 constexpr Rgb kRemoval{214, 39, 40};
+constexpr Rgb kReplaced{120, 40, 200};
 
 /// Kind colours: the full colour marks an installed unit (and every unit of the plain grid), the
 /// pale one a unit not yet installed.
@@ -939,6 +940,41 @@ Scene state_scene(const Structure& s, const StateDrawing& drawing) {
   return scene;
 }
 
+/// A repair's replaced strut: a bar between its nodes' cells (drawn under the cell indices).
+void draw_replaced_strut(Scene& scene, const Structure& s, StrutId id) {
+  const Strut& strut = s.strut(id);
+  const Point a = cell_point(scene.frame(), s.node(strut.a).cell);
+  const Point b = cell_point(scene.frame(), s.node(strut.b).cell);
+  Paint halo;
+  halo.stroke = kWhite;
+  halo.width = 9.0;
+  scene.polyline("replaced-strut-halo", {a, b}, halo);
+  Paint bar;
+  bar.stroke = kReplaced;
+  bar.width = 5.0;
+  scene.polyline("replaced-strut", {a, b}, bar);
+}
+
+/// Its label, beside the bar's middle on either side, else beyond either end, else nearby.
+void label_replaced_strut(Scene& scene, const Structure& s, StrutId id, int after_step) {
+  const Strut& strut = s.strut(id);
+  const Point a = cell_point(scene.frame(), s.node(strut.a).cell);
+  const Point b = cell_point(scene.frame(), s.node(strut.b).cell);
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const Point u{(b.x - a.x) / length, (b.y - a.y) / length};
+  const Point n{-u.y, u.x};
+  const Point middle = 0.5 * (a + b);
+  const std::string label = fmt::format("strut {} replaced after step {}", id, after_step);
+  const LabelBox extent = text_box(label, 11.0, true, 0, 0);
+  constexpr double kGap = 7.0;
+  scene.place_text(
+      "replaced-strut-label", label,
+      then_nearby({beside(middle, n, extent, kGap), beside(middle, -1.0 * n, extent, kGap),
+                   beside(b, u, extent, kGap), beside(a, -1.0 * u, extent, kGap)},
+                  middle, extent),
+      11.0, kReplaced, true, true);
+}
+
 Scene plan_scene(const Structure& s, const std::vector<PlannedTask>& tasks,
                  const PlanScenario& scenario, const std::string& title) {
   const UnitStates states = checked_states(s, scenario.start);
@@ -946,17 +982,21 @@ Scene plan_scene(const Structure& s, const std::vector<PlannedTask>& tasks,
   int removals = 0;
   for (const PlannedTask& t : tasks)
     removals += t.action == TaskAction::Remove ? 1 : 0;
-  draw_title(
-      scene,
-      title.empty() ? fmt::format("{}: {} plan", s.name().empty() ? "truss" : s.name(),
-                                  to_string(scenario.kind))
-                    : title,
+  const bool replaces = scenario.kind == PlanKind::Repair && scenario.replaced_strut != kNone;
+  std::string subtitle =
       fmt::format("{} tasks ({} installs, {} removals); numbers: step, arrows: approach",
-                  tasks.size(), tasks.size() - static_cast<std::size_t>(removals), removals));
+                  tasks.size(), tasks.size() - static_cast<std::size_t>(removals), removals);
+  if (replaces) subtitle += fmt::format("; strut {} replaced", scenario.replaced_strut);
+  draw_title(scene,
+             title.empty() ? fmt::format("{}: {} plan", s.name().empty() ? "truss" : s.name(),
+                                         to_string(scenario.kind))
+                           : title,
+             subtitle);
   // Units filled as the plan leaves them would hide nothing; fill what it starts from.
   UnitStates shown = states;
   if (scenario.start.empty()) std::fill(shown.begin(), shown.end(), kWhole);
   draw_units(scene, s, &shown);
+  if (replaces) draw_replaced_strut(scene, s, scenario.replaced_strut);
   draw_cell_indices(scene, s);
   std::map<std::pair<UnitId, int>, int> on_side;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
@@ -981,9 +1021,13 @@ Scene plan_scene(const Structure& s, const std::vector<PlannedTask>& tasks,
                      around(piece_anchor(scene.frame(), p), text_box(step, 12.0, true, 0, 0)), 12.0,
                      colour, true);
   }
-  draw_legend(scene,
-              "bold number: the task's step (red: a removal); arrow: its approach "
-              "direction, toward the piece");
+  if (replaces) {
+    label_replaced_strut(scene, s, scenario.replaced_strut,
+                         PlanScenario::removals_before_install(tasks));
+  }
+  draw_legend(scene, std::string("bold number: the task's step (red: a removal); arrow: its "
+                                 "approach direction, toward the piece") +
+                         (replaces ? "; purple bar: the replaced strut" : ""));
   return scene;
 }
 

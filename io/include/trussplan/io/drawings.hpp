@@ -19,16 +19,16 @@
 // "half-installed" shape), "option" for a highlighted feasible task, "clearance-line",
 // "robot-side", "arrow" (approach arrows, "arrow approach" for a chosen task's, "arrow task"
 // for a plan's, with "removal" for removals), "step" for a plan's step numbers, "cell-index",
-// "clock-rose" for the clock in the legend band.
+// "replaced-strut" for a repair's strut, "clock-rose" for the clock in the legend band.
 //
 // Clock hours lie on the page as the model defines them (core/cell.hpp: CLOCK[12] = (2, 0), line
 // i growing): 12 points down, 3 right, 6 up and 9 left, so the hours run counter-clockwise; every
 // picture shows this on a small clock rose. A task "from hour h" has the robot on hour h's side
 // of its cell: its approach arrow comes in from there.
 //
-// Labels that could land on others (a chosen task's, option numbers, step numbers) are placed by
-// label_placement.hpp's rule, clear of the cell indices, the titles and each other, inside the
-// plotting box.
+// Labels that could land on others (a chosen task's, option numbers, step numbers, the replaced
+// strut's) are placed by label_placement.hpp's rule, clear of the cell indices, the titles and
+// each other, inside the plotting box.
 #pragma once
 
 #include <optional>
@@ -103,7 +103,8 @@ std::vector<PlacedLabel> state_labels(const Structure& structure, const StateDra
 
 /// A whole plan: the scenario's starting pieces filled, every task's step number (1-based) on
 /// its piece (an octahedron's two halves carry one number each) and its approach arrow; removals
-/// in red.
+/// in red. A repair's replaced strut is a purple bar between its nodes' cells, labelled with the
+/// step after which it is replaced.
 std::string render_plan(const Structure& structure, const std::vector<PlannedTask>& tasks,
                         const PlanScenario& scenario, ChartFormat format,
                         const std::string& title = "");
