@@ -507,6 +507,31 @@ TEST(DrawingTest, RepairPlanMarksItsReplacedStrut) {
                   .empty());
 }
 
+TEST(DrawingTest, BarChartValuesAndTheOptimumLabelDoNotOverlap) {
+  // compare's matrix: each plan optimal in its own term, so a bar in every group ends on the
+  // optimum's line (the last one's value lay under the word "optimum"); the others are as tall as
+  // their neighbours, with values wider than a bar (they lay on each other).
+  io::BarChart chart;
+  chart.series = {"rotation", "translation", "time", "energy", "stability"};
+  for (std::size_t g = 0; g < chart.series.size(); ++g) {
+    chart.groups.push_back("min " + chart.series[g] + " plan");
+    std::vector<double> row;
+    for (std::size_t k = 0; k < chart.series.size(); ++k)
+      row.push_back(k == g ? 1.0 : 12.0 + 0.11 * static_cast<double>(k + g));
+    chart.values.push_back(row);
+  }
+  chart.values[1][2] = INFINITY;
+  chart.reference = 1.0;
+  chart.reference_label = "optimum";
+  const std::vector<io::PlacedLabel> labels = io::bar_chart_labels(chart);
+  EXPECT_EQ(labels.size(), chart.series.size() * chart.groups.size() + chart.series.size() + 1);
+  EXPECT_EQ(overlapping(labels), "");
+  EXPECT_EQ(
+      std::count_if(labels.begin(), labels.end(),
+                    [](const auto& l) { return l.cls == "reference" && l.text == "optimum"; }),
+      1);
+}
+
 TEST(DrawingTest, PngHasTheSignatureAndTheFramesSize) {
   const Structure s = io::read_truss_file(kDataDir / "nasa-102.json");
   const io::DrawingFrame f = io::drawing_frame(s);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "cairo_output.hpp"
+#include "trussplan/io/label_placement.hpp"
 
 namespace trussplan::io {
 namespace {
@@ -265,10 +266,30 @@ std::string render_pareto_chart(const ParetoChart& chart, ChartFormat format) {
   return c.finish();
 }
 
-std::string render_bar_chart(const BarChart& chart, ChartFormat format) {
-  Canvas c(format);
-  draw_titles(c, chart.title, chart.subtitle);
-  Frame f;
+namespace {
+
+/// Where render_bar_chart puts things: the plot, each bar's rectangle and colour, each value
+/// label (placed by label_placement.hpp's rule above its bar, stepping up a line at a time
+/// until it clears the bars and the labels placed before it) and the legend's entries.
+struct BarLayout {
+  Frame frame;
+  struct Bar {
+    LabelBox box;
+    std::size_t series = 0;
+  };
+  std::vector<Bar> bars;
+  std::vector<PlacedLabel> values;
+  /// One swatch per series, then the reference line's dashed one; `legend[k].box` is the text.
+  std::vector<PlacedLabel> legend;
+};
+
+constexpr double kValueSize = 9.0;
+constexpr double kLegendSize = 12.0;
+constexpr double kLegendY = kHeight - 29;  // the legend texts' middle
+
+BarLayout bar_layout(const BarChart& chart) {
+  BarLayout out;
+  Frame& f = out.frame;
   f.y1 = kHeight - kBottom - 20;  // room for the group labels and the legend
   double top = std::max(chart.reference, 0.0);
   for (const auto& row : chart.values) {
@@ -281,11 +302,10 @@ std::string render_bar_chart(const BarChart& chart, ChartFormat format) {
   f.xmax = static_cast<double>(std::max<std::size_t>(1, chart.groups.size()));
   f.ymin = 0.0;
   f.ymax = top * 1.1;
-  draw_axes(c, f, "", chart.y_label, false);
-  cairo_t* cr = c.cr();
   const std::size_t series = std::max<std::size_t>(1, chart.series.size());
   const double group_width = (f.x1 - f.x0) / f.xmax;
   const double bar = group_width * 0.8 / static_cast<double>(series);
+  std::vector<std::string> texts;
   for (std::size_t g = 0; g < chart.groups.size(); ++g) {
     const double gx = f.x0 + group_width * static_cast<double>(g) + group_width * 0.1;
     for (std::size_t s = 0; s < chart.series.size() && s < chart.values[g].size(); ++s) {
@@ -293,35 +313,94 @@ std::string render_bar_chart(const BarChart& chart, ChartFormat format) {
       if (std::isnan(v)) continue;
       const double height = std::isfinite(v) ? v : f.ymax;
       const double x = gx + bar * static_cast<double>(s);
-      c.set(kSeries[s % std::size(kSeries)]);
-      cairo_rectangle(cr, x + 1, f.py(height), bar - 2, f.py(0.0) - f.py(height));
-      cairo_fill(cr);
-      c.text(std::isfinite(v) ? tick_label(std::round(v * 100.0) / 100.0) : "inf", x + bar / 2,
-             f.py(height) - 4, 9, 0.5);
+      out.bars.push_back({{x + 1, f.py(height), x + bar - 1, f.py(0.0)}, s});
+      texts.push_back(std::isfinite(v) ? tick_label(std::round(v * 100.0) / 100.0) : "inf");
     }
+  }
+  std::vector<LabelBox> taken;
+  for (const BarLayout::Bar& b : out.bars)
+    taken.push_back(b.box);
+  // Below the subtitle, above the group labels.
+  const LabelBox area{0.0, 60.0, kWidth, f.y1};
+  for (std::size_t k = 0; k < out.bars.size(); ++k) {
+    const LabelBox& b = out.bars[k].box;
+    const double x = (b.x0 + b.x1) / 2;
+    const LabelBox extent = text_box(texts[k], kValueSize, false, 0, 0);
+    std::vector<LabelBox> candidates;
+    for (int up = 0; up < 4; ++up) {
+      const double y = b.y0 - 3 - extent.height() * (0.5 + up);
+      candidates.push_back(text_box(texts[k], kValueSize, false, x, y));
+    }
+    const LabelBox& placed = candidates[choose_place(candidates, taken, area)];
+    taken.push_back(placed);
+    out.values.push_back({"value", texts[k], placed});
+  }
+  // The legend in a row under the group labels: a swatch and its text per series, then the
+  // reference line's dashed swatch (kept off the plot, where bars reach the line).
+  double lx = f.x0;
+  const auto entry = [&out, &lx](const std::string& cls, const std::string& text) {
+    const LabelBox extent = text_box(text, kLegendSize, false, 0, 0);
+    out.legend.push_back(
+        {cls, text, text_box(text, kLegendSize, false, lx + 20 + extent.width() / 2, kLegendY)});
+    lx += 20 + extent.width() + 24;
+  };
+  for (const std::string& name : chart.series)
+    entry("series", name);
+  if (chart.reference > 0.0) entry("reference", chart.reference_label);
+  return out;
+}
+
+}  // namespace
+
+std::vector<PlacedLabel> bar_chart_labels(const BarChart& chart) {
+  BarLayout layout = bar_layout(chart);
+  std::vector<PlacedLabel> out = std::move(layout.values);
+  out.insert(out.end(), layout.legend.begin(), layout.legend.end());
+  return out;
+}
+
+std::string render_bar_chart(const BarChart& chart, ChartFormat format) {
+  Canvas c(format);
+  draw_titles(c, chart.title, chart.subtitle);
+  const BarLayout layout = bar_layout(chart);
+  const Frame& f = layout.frame;
+  draw_axes(c, f, "", chart.y_label, false);
+  cairo_t* cr = c.cr();
+  for (const BarLayout::Bar& b : layout.bars) {
+    c.set(kSeries[b.series % std::size(kSeries)]);
+    cairo_rectangle(cr, b.box.x0, b.box.y0, b.box.width(), b.box.height());
+    cairo_fill(cr);
+  }
+  for (const PlacedLabel& v : layout.values)
+    c.text(v.text, (v.box.x0 + v.box.x1) / 2, (v.box.y0 + v.box.y1) / 2, kValueSize, 0.5, 0.5);
+  const double group_width = (f.x1 - f.x0) / f.xmax;
+  for (std::size_t g = 0; g < chart.groups.size(); ++g) {
     c.text(chart.groups[g], f.x0 + group_width * (static_cast<double>(g) + 0.5), f.y1 + 18, 12,
            0.5);
   }
-  if (chart.reference > 0.0) {
+  const double dash[] = {6.0, 4.0};
+  const auto dashed_line = [&](double x0, double x1, double y) {
     c.set(kAxis);
-    const double dash[] = {6.0, 4.0};
     cairo_set_dash(cr, dash, 2, 0.0);
     cairo_set_line_width(cr, 1.2);
-    cairo_move_to(cr, f.x0, f.py(chart.reference));
-    cairo_line_to(cr, f.x1, f.py(chart.reference));
+    cairo_move_to(cr, x0, y);
+    cairo_line_to(cr, x1, y);
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);
-    c.text(chart.reference_label, f.x1 - 4, f.py(chart.reference) - 6, 11, 1.0);
-  }
-  // Legend: one swatch per series, in a row under the group labels.
-  double lx = f.x0;
-  const double ly = kHeight - 26;
-  for (std::size_t s = 0; s < chart.series.size(); ++s) {
-    c.set(kSeries[s % std::size(kSeries)]);
-    cairo_rectangle(cr, lx, ly - 10, 14, 14);
-    cairo_fill(cr);
-    c.text(chart.series[s], lx + 20, ly - 3, 12, 0.0, 0.5);
-    lx += 20 + c.text_width(chart.series[s], 12) + 24;
+  };
+  if (chart.reference > 0.0) dashed_line(f.x0, f.x1, f.py(chart.reference));
+  // The legend's series entries come first, in series order.
+  for (std::size_t k = 0; k < layout.legend.size(); ++k) {
+    const PlacedLabel& entry = layout.legend[k];
+    const double x = entry.box.x0 - 20;
+    if (entry.cls == "series") {
+      c.set(kSeries[k % std::size(kSeries)]);
+      cairo_rectangle(cr, x, kLegendY - 7, 14, 14);
+      cairo_fill(cr);
+    } else {
+      dashed_line(x, x + 16, kLegendY);
+    }
+    c.text(entry.text, entry.box.x0, kLegendY, kLegendSize, 0.0, 0.5);
   }
   return c.finish();
 }

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "trussplan/io/label_placement.hpp"
+
 namespace trussplan::io {
 
 enum class ChartFormat { Svg, Png };
@@ -24,8 +26,10 @@ struct ParetoChart {
 
 /// Grouped bars: one group per entry of `groups`, one bar per entry of `series` in each, of
 /// height values[group][series]. A NaN value draws no bar; +infinity draws a bar to the top of
-/// the axis marked "inf". `reference` (when positive) draws a dashed line across at that height
-/// with its label, e.g. 1 for "the optimum".
+/// the axis marked "inf". `reference` (when positive) draws a dashed line across at that height,
+/// e.g. 1 for "the optimum", with its label in the legend (a line's label on the plot would lie
+/// on the bars that reach it). Each bar's value is written above it, a line higher where it would
+/// cover a bar or another value.
 struct BarChart {
   std::string title;
   std::string subtitle;
@@ -43,5 +47,8 @@ inline constexpr int kParetoMarkerRgb[3] = {214, 39, 40};
 
 std::string render_pareto_chart(const ParetoChart& chart, ChartFormat format);
 std::string render_bar_chart(const BarChart& chart, ChartFormat format);
+/// The bar values' and the legend's texts as render_bar_chart places them (classes "value",
+/// "series", "reference").
+std::vector<PlacedLabel> bar_chart_labels(const BarChart& chart);
 
 }  // namespace trussplan::io
