@@ -37,8 +37,43 @@ try {
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   await page.goto(url);
   await page.waitForFunction(() => window.viewer && window.viewer.ready, null, { timeout: 30000 });
+  const structureUnits = (await getJson(`${url}api/structure`)).body.units;
   const webgl = await page.evaluate(() => !document.querySelector('canvas') ? 'none' : 'ok');
   console.log(`page loaded (WebGL canvas: ${webgl})`);
+
+  // ---- the clock rose: where the model's hours lie on the grid
+  const rose = await page.evaluate(() => {
+    const ring = document.querySelector('#grid-svg #clock-rose circle.ring');
+    if (!ring) return null;
+    const hours = {};
+    for (const t of document.querySelectorAll('#grid-svg #clock-rose text.hour')) {
+      hours[t.dataset.hour] = [Number(t.getAttribute('x')), Number(t.getAttribute('y'))];
+    }
+    // The page position of each unit's outline, by cell, to see which way line i runs.
+    const units = {};
+    for (const p of document.querySelectorAll('#grid-svg .unit')) {
+      const pts = p.getAttribute('points').split(' ').map((q) => q.split(',').map(Number));
+      units[p.dataset.unit] = [pts.reduce((a, q) => a + q[0], 0) / pts.length, pts.reduce((a, q) => a + q[1], 0) / pts.length];
+    }
+    return { centre: [Number(ring.getAttribute('cx')), Number(ring.getAttribute('cy'))], hours, units };
+  });
+  check(rose !== null, 'the grid has a clock rose');
+  const [cx, cy] = rose.centre;
+  const hourAt = (h) => rose.hours[h] || [cx, cy];
+  check(hourAt(12)[1] > cy && hourAt(6)[1] < cy && hourAt(3)[0] > cx && hourAt(9)[0] < cx,
+    `the rose puts 12 down, 3 right, 6 up, 9 left: ${JSON.stringify(rose.hours)}`);
+  // CLOCK[12] is the cell offset (+2, 0): hour 12 points where line i grows on the grid.
+  let compared = 0;
+  for (const a of structureUnits) {
+    for (const b of structureUnits) {
+      if (b.cell[0] < a.cell[0] + 3) continue;
+      check(rose.units[b.id][1] > rose.units[a.id][1], `line i grows down the grid: units ${a.id}, ${b.id}`);
+      ++compared;
+    }
+  }
+  check(compared > 0, 'units on two lines compared');
+  console.log(`ok the clock rose: ${JSON.stringify(rose.hours)}`);
+  await page.locator('#grid').screenshot({ path: join(args.artifacts, 'viewer-grid-rose.png') });
 
   // ---- the plan, strut by strut
   const plan = (await getJson(`${url}api/plan`)).body;

@@ -2,6 +2,18 @@
 // triangles for tetrahedra, half hexagons for pentahedra), installed pieces filled.
 const SVG = 'http://www.w3.org/2000/svg';
 const SHRINK = 0.5;
+// The clock rose's ring radius and the band it takes under the truss, in the drawing's units (the
+// truss is about one across).
+const ROSE_RADIUS = 0.035;
+const ROSE_BAND = 0.13;
+
+/// The unit direction on the page of clock hour `clock`. The model's hour h heads 30h degrees
+/// from +X toward +Y (core/cell.hpp), and the grid shows X down and Y right: 12 points down, 3
+/// right, 6 up, 9 left, so the hours run counter-clockwise, as in `trussplan draw`.
+export function hourDirection(clock) {
+  const a = (clock * Math.PI) / 6;
+  return [Math.sin(a), Math.cos(a)];
+}
 
 function hull(points) {
   const p = [...points].sort((a, b) => a[0] - b[0] || a[1] - b[1]);
@@ -20,6 +32,47 @@ function hull(points) {
   return lower.slice(0, -1).concat(upper.slice(0, -1));
 }
 
+function element(name, attributes) {
+  const e = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attributes)) e.setAttribute(k, v);
+  return e;
+}
+
+/// The clock rose at (cx, cy): a ring with ticks at the six approach hours, hours 12, 3, 6 and 9
+/// written where they lie, an arrow from 12 toward 3 for the way they run, and a caption.
+function clockRose(cx, cy) {
+  const at = (clock, radius) => {
+    const [dx, dy] = hourDirection(clock);
+    return [cx + radius * dx, cy + radius * dy];
+  };
+  const rose = element('g', { id: 'clock-rose' });
+  rose.appendChild(element('title', {})).textContent = 'clock hours on the grid: 12 down, counter-clockwise';
+  rose.appendChild(element('circle', { class: 'ring', cx, cy, r: ROSE_RADIUS }));
+  for (let clock = 2; clock <= 12; clock += 2) {
+    const [a, b] = [at(clock, 0.75 * ROSE_RADIUS), at(clock, ROSE_RADIUS)];
+    rose.appendChild(element('line', { class: 'tick', x1: a[0], y1: a[1], x2: b[0], y2: b[1] }));
+  }
+  for (const clock of [12, 3, 6, 9]) {
+    const [x, y] = at(clock, 1.6 * ROSE_RADIUS);
+    rose.appendChild(element('text', { class: 'hour', 'data-hour': clock, x, y })).textContent = String(clock);
+  }
+  const r = 0.55 * ROSE_RADIUS;
+  const [sx, sy] = at(0.6, r);
+  const [ex, ey] = at(2.4, r);
+  // From near 12 (down) toward 3 (right) is counter-clockwise on the page, y down: sweep flag 0.
+  rose.appendChild(element('path', { class: 'running', d: `M ${sx} ${sy} A ${r} ${r} 0 0 0 ${ex} ${ey}` }));
+  const [tx, ty] = at(3, r);
+  const [nx, ny] = [tx - ex, ty - ey];
+  rose.appendChild(element('polygon', {
+    class: 'running',
+    points: [[tx, ty], [ex - 0.6 * ny, ey + 0.6 * nx], [ex + 0.6 * ny, ey - 0.6 * nx]].map((p) => p.join(',')).join(' '),
+  }));
+  const caption = element('text', { class: 'caption', x: cx - 2.7 * ROSE_RADIUS, y: cy });
+  caption.textContent = 'clock hours';
+  rose.appendChild(caption);
+  return rose;
+}
+
 export class Grid {
   constructor(svg, structure) {
     this.svg = svg;
@@ -36,11 +89,13 @@ export class Grid {
     const h = Math.max(...ys) - y0 + margin;
     this.scale = Math.max(w, h);
     // Labels and strokes are sized for a truss about one unit across.
-    svg.setAttribute('viewBox', `${x0 / this.scale} ${y0 / this.scale} ${w / this.scale} ${h / this.scale}`);
+    // A band under the truss holds the clock rose, so that it covers no unit.
+    svg.setAttribute('viewBox', `${x0 / this.scale} ${y0 / this.scale} ${w / this.scale} ${h / this.scale + ROSE_BAND}`);
     this.pieceLayer = document.createElementNS(SVG, 'g');
     const unitLayer = document.createElementNS(SVG, 'g');
     const labelLayer = document.createElementNS(SVG, 'g');
-    svg.replaceChildren(this.pieceLayer, unitLayer, labelLayer);
+    svg.replaceChildren(this.pieceLayer, unitLayer, labelLayer,
+      clockRose((x0 + w) / this.scale - ROSE_RADIUS - 0.03, (y0 + h) / this.scale + ROSE_BAND / 2));
     // Sizes follow the strut length, so that the grid reads the same for any truss.
     const s0 = structure.struts[0];
     const strut = s0 ? Math.hypot(this.xy[s0.a][0] - this.xy[s0.b][0], this.xy[s0.a][1] - this.xy[s0.b][1]) / this.scale : 0.1;
