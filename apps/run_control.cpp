@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -80,18 +81,28 @@ std::size_t parse_byte_size(const std::string& option, const std::string& text) 
   if (pos == 0 || !std::isfinite(value)) {
     throw UsageError(expected + "not a size: expected a number with K, M, G or T, such as 512M");
   }
-  const std::string suffix = text.substr(pos);
+  // K, M, G, T with or without B or iB, any case: all binary (M = MB = MiB = 2^20 bytes), as
+  // memory is sold and counted.
+  std::string suffix = text.substr(pos);
+  for (char& c : suffix)
+    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (suffix.ends_with("IB")) {
+    suffix.resize(suffix.size() - 2);
+  } else if (suffix.size() == 2 && suffix.back() == 'B') {
+    suffix.pop_back();
+  }
   double scale = 1.0;
-  if (suffix == "K" || suffix == "KiB")
+  if (suffix == "K")
     scale = 0x1p10;
-  else if (suffix == "M" || suffix == "MiB")
+  else if (suffix == "M")
     scale = 0x1p20;
-  else if (suffix == "G" || suffix == "GiB")
+  else if (suffix == "G")
     scale = 0x1p30;
-  else if (suffix == "T" || suffix == "TiB")
+  else if (suffix == "T")
     scale = 0x1p40;
-  else if (!suffix.empty())
-    throw UsageError(expected + "unknown unit \"" + suffix + "\": use K, M, G or T (bytes)");
+  else if (!suffix.empty() && suffix != "B")
+    throw UsageError(expected + "unknown unit \"" + text.substr(pos) +
+                     "\": use K, M, G or T (also KB, KiB, ...: all binary, M = 2^20 bytes)");
   if (!(value > 0.0)) throw UsageError(expected + "the size must be more than 0");
   // Past this no machine has the memory, and the byte count no longer fits the engines' counters.
   constexpr double kLargest = 0x1p60;

@@ -65,7 +65,8 @@ ExitCode with_completable_states(const RunControl& control, const Structure& s,
   });
 }
 
-/// "8G", "512M", "100000" -> bytes; throws UsageError naming the option on anything else.
+/// "8G", "512MB", "1.5GiB", "100000" -> bytes (binary units, any case); throws UsageError naming
+/// the option on anything else.
 std::size_t parse_byte_size(const std::string& option, const std::string& text);
 std::string format_bytes(std::size_t bytes);
 

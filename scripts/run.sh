@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j "$(nproc)"
+# Only the command (and the viewer page it serves): scripts/test.sh builds the tests and benches.
+cmake --build build -j "$(nproc)" --target trussplan
 
 if [ "$#" -eq 0 ]; then
   set -- plan data/nasa-102.json --cost rotation -o nasa-102-plan.json

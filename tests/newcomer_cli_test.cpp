@@ -179,6 +179,10 @@ TEST_F(NewcomerTest, BadValuesAreRefusedWithMessagesAPersonCanRead) {
   expect_usage_error("plan --hexagon 1 --max-memory 999999999T",
                      "--max-memory 999999999T: too large: at most");
   expect_usage_error("plan --hexagon 1 --max-memory 9X", "unknown unit \"X\"");
+  for (const char* size : {"512M", "512MB", "512MiB", "512mb", "0.5G", "0.5GB", "536870912"}) {
+    const Result r = run(std::string("plan -q --hexagon 1 --max-memory ") + size);
+    EXPECT_EQ(r.exit_code, 0) << size << ": " << r.err;
+  }
   expect_usage_error("plan --hexagon 1 -o ''", "--output: an empty name");
   expect_usage_error("score --hexagon 1 --csv ''", "an empty name");
   // The help pointed to is the subcommand's own.
