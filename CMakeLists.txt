@@ -14,7 +14,9 @@ option(TRUSSPLAN_BUILD_TESTS "Build the test suite" ON)
 option(TRUSSPLAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # The page of `trussplan serve` (web/): three.js and the bundler come from npm at build time.
 option(TRUSSPLAN_WEB "Build the web viewer page of trussplan serve (needs node and npm)" ON)
-option(TRUSSPLAN_NATIVE "Tune for this machine's processor (-march=native): the rule kernel uses its vector units" ON)
+# Off by default: the binary runs on any x86-64 machine, and the rule kernel picks the processor's
+# vector instructions at run time (search/include/trussplan/search/rule_kernel.hpp).
+option(TRUSSPLAN_NATIVE "Compile everything for this machine's processor only (-march=native)" OFF)
 # Sanitizers for every target, e.g. "address,undefined" (scripts/sanitize.sh). Undefined behaviour
 # then stops the program (no recovery), so a test that meets it fails.
 set(TRUSSPLAN_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), e.g. address,undefined")
@@ -58,6 +60,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # brotli, which only its pkg-config file names).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(search)
 add_subdirectory(costs)
@@ -79,3 +82,21 @@ if(TRUSSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# cmake --install build --prefix P: P/bin/trussplan, the viewer page it serves from
+# P/share/trussplan/web, the shipped trusses and facility in P/share/trussplan/data.
+install(DIRECTORY data/ DESTINATION "${CMAKE_INSTALL_DATADIR}/trussplan/data")
+if(TRUSSPLAN_WEB_OUTPUT_DIR)
+  install(DIRECTORY "${TRUSSPLAN_WEB_OUTPUT_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/trussplan/web")
+endif()
+# cpack --config build/CPackConfig.cmake: a Debian package of the same files, its library
+# dependencies found by dpkg-shlibdeps.
+set(CPACK_GENERATOR "DEB")
+set(CPACK_PACKAGE_NAME "trussplan")
+set(CPACK_PACKAGE_CONTACT "trussplan maintainers <trussplan@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Exact planner for the robotic assembly of tetrahedral truss structures")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+include(CPack)

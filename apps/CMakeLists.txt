@@ -14,3 +14,5 @@ target_compile_definitions(trussplan PRIVATE TRUSSPLAN_WEB_DIR="${TRUSSPLAN_WEB_
 if(TARGET trussplan_web)
   add_dependencies(trussplan trussplan_web)
 endif()
+
+install(TARGETS trussplan RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -216,6 +216,7 @@ void print_json(const Report& r) {
                   {"forward_expanding", r.forward.phase_seconds[0]},
                   {"forward_deduplicating", r.forward.phase_seconds[1]}};
   j["peak_resident_bytes"] = peak_resident_bytes();
+  j["kernel"] = to_string(active_rule_kernel());
   j["engine_peak_bytes"] = r.peak_bytes;
   j["memory_budget_bytes"] = r.budget_bytes;
   std::cout << j.dump(2) << '\n';

@@ -34,6 +34,19 @@ namespace {
 
 using nlohmann::ordered_json;
 
+/// The page an installed trussplan serves (cmake --install puts it in share/trussplan/web beside
+/// bin/), else the one this build made.
+std::string default_web_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share" / "trussplan" / "web";
+    if (std::filesystem::is_regular_file(installed / "index.html", ec)) return installed.string();
+  }
+  return TRUSSPLAN_WEB_DIR;
+}
+
 /// Request bodies larger than this get 413; a task sequence of the largest truss is far smaller.
 constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 
@@ -44,7 +57,7 @@ struct ServeOptions {
   std::string plan_file;
   std::string host = "127.0.0.1";
   int port = 8080;
-  std::string web_dir = TRUSSPLAN_WEB_DIR;
+  std::string web_dir = default_web_dir();
 };
 
 std::string json_error(const std::string& message) {
@@ -350,7 +363,8 @@ Subcommand add_serve_command(CLI::App& app) {
                    "Address to listen on (anything but 127.0.0.1 exposes the server)")
       ->capture_default_str();
   command->add_option("--web-dir", options->web_dir,
-                      "Folder of the built page (default: the build's web/)");
+                      "Folder of the built page (default: the installed share/trussplan/web, else "
+                      "the build's web/)");
   return {command, [options] { return run_serve(*options); }};
 }
 

@@ -1,6 +1,7 @@
 // `trussplan`: plans the robotic assembly of tetrahedral trusses. Parses the command line, runs
 // the chosen subcommand and turns every failure into one line on stderr and a documented exit code.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string_view>
@@ -10,6 +11,7 @@
 #include "subcommands.hpp"
 #include "trussplan/io/errors.hpp"
 #include "trussplan/search/packed_state.hpp"
+#include "trussplan/search/rule_kernel.hpp"
 
 namespace trussplan::apps {
 namespace {
@@ -26,10 +28,23 @@ std::string help_hint(CLI::App& app) {
   return " (see trussplan " + named.front()->get_name() + " --help)";
 }
 
+/// "trussplan 1.2.0, rule kernel avx512 (the fastest this processor runs)".
+std::string version_line() {
+  const bool forced = std::getenv("TRUSSPLAN_KERNEL") != nullptr;
+  return std::string("trussplan ") + TRUSSPLAN_VERSION + ", rule kernel " +
+         to_string(active_rule_kernel()) +
+         (forced ? " (forced by TRUSSPLAN_KERNEL)" : " (the fastest this processor runs)");
+}
+
 int run(int argc, char** argv) {
+  try {
+    active_rule_kernel();
+  } catch (const std::invalid_argument& e) {
+    return fail(ExitCode::kUsage, e.what());
+  }
   CLI::App app{"Plans the robotic assembly of two-layer tetrahedral truss structures.",
                "trussplan"};
-  app.set_version_flag("--version", std::string("trussplan ") + TRUSSPLAN_VERSION);
+  app.set_version_flag("--version", version_line());
   app.set_help_all_flag("--help-all", "Print the help of every subcommand, with all its options");
   app.require_subcommand(1);
   app.footer(exit_codes_help());

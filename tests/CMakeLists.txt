@@ -1,18 +1,38 @@
 include(GoogleTest)
 
-# trussplan_add_test(NAME SOURCES... [LIBS libs...] [PREFIX text]): one GoogleTest executable,
-# registered with ctest (each test's name preceded by PREFIX, if given).
+# The rule kernels this machine runs (rule_kernel.hpp): tests given EVERY_KERNEL run once under
+# each other one too, with TRUSSPLAN_KERNEL set and the kernel's name as a suffix, so that counts,
+# optima and plan files are checked on every instruction set the machine has.
+try_run(kernels_ran kernels_compiled "${CMAKE_BINARY_DIR}/rule_kernels"
+        "${PROJECT_SOURCE_DIR}/cmake/rule_kernels.cpp" RUN_OUTPUT_VARIABLE TRUSSPLAN_MACHINE_KERNELS)
+if(NOT kernels_compiled OR NOT kernels_ran EQUAL 0)
+  set(TRUSSPLAN_MACHINE_KERNELS "baseline")
+endif()
+message(STATUS "Rule kernels this machine runs: ${TRUSSPLAN_MACHINE_KERNELS}")
+
+# trussplan_add_test(NAME SOURCES... [LIBS libs...] [PREFIX text] [EVERY_KERNEL]): one GoogleTest
+# executable, registered with ctest (each test's name preceded by PREFIX, if given).
 function(trussplan_add_test name)
-  cmake_parse_arguments(ARG "" "PREFIX" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "EVERY_KERNEL" "PREFIX" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TRUSSPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                              TRUSSPLAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  if(ARG_EVERY_KERNEL)
+    list(GET TRUSSPLAN_MACHINE_KERNELS -1 fastest)
+    foreach(kernel IN LISTS TRUSSPLAN_MACHINE_KERNELS)
+      if(NOT kernel STREQUAL fastest)  # the fastest is the default run above
+        gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" TEST_SUFFIX ".${kernel}"
+                             DISCOVERY_TIMEOUT 60
+                             PROPERTIES LABELS kernel ENVIRONMENT "TRUSSPLAN_KERNEL=${kernel}")
+      endif()
+    endforeach()
+  endif()
 endfunction()
 
 trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
-trussplan_add_test(enumerate_test enumerate_test.cpp LIBS trussplan::search)
+trussplan_add_test(enumerate_test enumerate_test.cpp LIBS trussplan::search EVERY_KERNEL)
 trussplan_add_test(io_test io_test.cpp LIBS trussplan::io)
 # Runs the built `trussplan` binary end to end.
 trussplan_add_test(cli_test cli_test.cpp LIBS nlohmann_json::nlohmann_json)
@@ -22,7 +42,7 @@ add_dependencies(cli_test trussplan)
 trussplan_add_test(newcomer_cli_test newcomer_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(newcomer_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(newcomer_cli_test trussplan)
-trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search)
+trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search EVERY_KERNEL)
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
 # The worked numbers and examples of docs/model.md, from the shipped data files.
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
@@ -33,7 +53,7 @@ trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
-trussplan_add_test(score_test score_test.cpp LIBS trussplan::io)
+trussplan_add_test(score_test score_test.cpp LIBS trussplan::io EVERY_KERNEL)
 # score and compare end to end; expat parses the SVG charts.
 pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
 trussplan_add_test(score_cli_test score_cli_test.cpp LIBS nlohmann_json::nlohmann_json

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,6 +30,7 @@ using trussplan::test::kDataDir;
 using trussplan::test::read_text;
 
 using trussplan::test::quoted;
+using trussplan::test::run_command;
 
 class CliTest : public trussplan::test::CommandLineTest {
  protected:
@@ -823,6 +825,70 @@ TEST_F(CliTest, RepairSurveyStopsAtTheTimeLimitWithWhatItHas) {
   EXPECT_EQ(r.exit_code, 21) << r.err;
   EXPECT_NE(r.out.find("stopped after"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("out of time"), std::string::npos) << r.out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The rule kernels of every instruction set give the same answers.
+
+TEST_F(CliTest, EveryRuleKernelGivesTheSamePlanFileAndCounts) {
+  // It runs every kernel itself: once is enough.
+  if (std::getenv("TRUSSPLAN_KERNEL") != nullptr) GTEST_SKIP() << "compares every kernel itself";
+  std::vector<std::string> runnable;
+  for (const char* kernel : {"baseline", "avx2", "avx512"}) {
+    const Result version = run_command(
+        std::string("TRUSSPLAN_KERNEL=") + kernel + " " + quoted(TRUSSPLAN_EXE) + " --version",
+        scratch_ / "stderr");
+    if (version.exit_code != 0) {
+      EXPECT_NE(version.err.find("cannot run that kernel"), std::string::npos) << version.err;
+      continue;
+    }
+    EXPECT_NE(version.out.find(std::string("rule kernel ") + kernel + " (forced"),
+              std::string::npos)
+        << version.out;
+    runnable.push_back(kernel);
+  }
+  ASSERT_FALSE(runnable.empty());
+  EXPECT_EQ(runnable.front(), "baseline");
+  const auto under = [&](const std::string& kernel, const std::string& args) {
+    return run_command("TRUSSPLAN_KERNEL=" + kernel + " " + quoted(TRUSSPLAN_EXE) + " " + args,
+                       scratch_ / "stderr");
+  };
+  const std::string nasa = quoted((kDataDir / "nasa-102.json").string());
+  for (const char* args :
+       {"plan --cost rotation --json", "plan --cost translation --json",
+        "plan --cost time --method dp --json", "plan --hexagon 3 --cost rotation --json"}) {
+    std::string first;
+    for (const std::string& kernel : runnable) {
+      const std::string command =
+          std::string(args) +
+          (std::string(args).find("--hexagon") == std::string::npos ? " " + nasa : std::string());
+      const Result r = under(kernel, command + " -q");
+      ASSERT_EQ(r.exit_code, 0) << kernel << ": " << args << "\n" << r.err;
+      // The file names the kernel that wrote it; everything else is the same bytes.
+      const std::string named = "\"kernel\": \"" + kernel + "\"";
+      std::string text = r.out;
+      const std::size_t at = text.find(named);
+      ASSERT_NE(at, std::string::npos) << text;
+      text.erase(at, named.size());
+      if (first.empty()) {
+        first = text;
+      } else {
+        EXPECT_EQ(text, first) << kernel << ": " << args;
+      }
+    }
+  }
+  std::string counts;
+  for (const std::string& kernel : runnable) {
+    nlohmann::json j = nlohmann::json::parse(under(kernel, "enumerate --json -q " + nasa).out);
+    EXPECT_EQ(j["kernel"], kernel);
+    for (const char* varying : {"kernel", "seconds", "peak_resident_bytes", "engine_peak_bytes"})
+      j.erase(varying);
+    if (counts.empty()) {
+      counts = j.dump();
+    } else {
+      EXPECT_EQ(j.dump(), counts) << kernel;
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

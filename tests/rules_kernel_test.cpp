@@ -1,7 +1,8 @@
 // The vector rule kernel against the per-unit walk: the same successors and predecessors, with
-// the same direction masks, at random reachable states of trusses of one to four state words.
-// States up to RuleTables::kKernelWords words run the kernel; the same structure's tables at 16
-// words run the walk.
+// the same direction masks, at random reachable states of trusses of one to four state words,
+// for the kernel of every instruction set this processor runs. States up to
+// RuleTables::kKernelWords words run the kernel; the same structure's tables at 16 words run the
+// walk.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,9 +29,11 @@ Bits<kWalkWords> widen(const Bits<W>& s) {
 using Moves = std::vector<std::tuple<int, Bits<kWalkWords>, unsigned>>;
 
 template <int W>
-void expect_kernel_equals_walk(const Structure& s) {
-  SCOPED_TRACE(s.name());
-  const RuleTables<W> kernel(s);
+void expect_kernel_equals_walk(const Structure& s, RuleKernel instruction_set) {
+  SCOPED_TRACE(s.name() + " on the " + to_string(instruction_set) + " kernel");
+  const RuleTables<W> kernel(s, instruction_set);
+  ASSERT_EQ(kernel.kernel(), instruction_set);
+  const RuleTables<W> baseline(s, RuleKernel::Baseline);
   const RuleTables<kWalkWords> walk(s);
   std::mt19937_64 random(7);
   int states = 0;
@@ -53,6 +56,13 @@ void expect_kernel_equals_walk(const Structure& s) {
       const auto by_rule = [](const auto& x, const auto& y) {
         return std::get<0>(x) < std::get<0>(y);
       };
+      // Engines see successors in the kernel's block order, and plans depend on it: every
+      // instruction set gives the same order.
+      Moves in_baseline_order;
+      baseline.for_each_successor(state, [&](int r, const Bits<W>& n, unsigned dirs) {
+        in_baseline_order.emplace_back(r, widen(n), dirs);
+      });
+      ASSERT_EQ(a, in_baseline_order);
       for (Moves* m : {&a, &b, &c, &d})
         std::sort(m->begin(), m->end(), by_rule);
       ASSERT_EQ(a, b);
@@ -82,7 +92,9 @@ TEST(RuleKernel, EqualsTheWalkOnOneToFourWordStates) {
         generate::hexagon(3), generate::hexagon(3, LargeFace::Bottom)}) {
     dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
       constexpr int W = decltype(words)::value;
-      expect_kernel_equals_walk<W>(s);
+      for (RuleKernel k : kAllRuleKernels) {
+        if (rule_kernel_supported(k)) expect_kernel_equals_walk<W>(s, k);
+      }
       widths.push_back(W);
     });
   }

@@ -222,6 +222,8 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
   stats["states_generated"] = r.stats.states_generated;
   stats["alive_states"] = r.stats.alive_states;
   stats["stability_analyses"] = r.stats.stability_analyses;
+  // Every kernel gives the same plan; the name is there for bug reports.
+  stats["kernel"] = to_string(active_rule_kernel());
   j["statistics"] = stats;
   return j;
 }

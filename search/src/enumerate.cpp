@@ -1,5 +1,6 @@
 #include "trussplan/search/enumerate.hpp"
 
+#include <array>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,18 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 /// Successors of `s`; from the empty state only `first` when one is given.
+/// The number of directions in a task's direction mask (six bits at most). A table, not
+/// std::popcount: the portable build has no popcnt instruction, and this is once per edge.
+inline unsigned direction_count(unsigned dirs) {
+  static constexpr auto kCounts = [] {
+    std::array<std::uint8_t, 64> counts{};
+    for (unsigned k = 0; k < 64; ++k)
+      counts[k] = static_cast<std::uint8_t>(std::popcount(k));
+    return counts;
+  }();
+  return kCounts[dirs & 63u];
+}
+
 template <int W>
 struct ForwardExpand {
   const RuleTables<W>& rules;
@@ -46,7 +59,7 @@ struct ForwardExpand {
   void operator()(const Bits<W>& s, Emit& emit) const {
     rules.for_each_successor(s, [&](int, const Bits<W>& next, unsigned dirs) {
       if (first && s.none() && next != *first) return;
-      emit(next, static_cast<unsigned>(std::popcount(dirs)));
+      emit(next, direction_count(dirs));
     });
   }
 };
@@ -92,9 +105,8 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
   result.layers.assign(static_cast<std::size_t>(tasks) + 1, {});
   result.summary.layers.assign(static_cast<std::size_t>(tasks) + 1, {});
   const auto expand = [&](const Bits<W>& s, auto& emit) {
-    rules.for_each_predecessor(s, [&](int, const Bits<W>& before, unsigned dirs) {
-      emit(before, static_cast<unsigned>(std::popcount(dirs)));
-    });
+    rules.for_each_predecessor(
+        s, [&](int, const Bits<W>& before, unsigned dirs) { emit(before, direction_count(dirs)); });
   };
   detail::LayerExpander<W> expander(options.threads, options.budget, options.progress, true);
   result.layers[static_cast<std::size_t>(tasks)] = {rules.complete_state()};

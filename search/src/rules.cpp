@@ -81,7 +81,8 @@ Bits<W> support_mask(const Structure& s, const StateLayout& layout, UnitId unit,
 }  // namespace
 
 template <int W>
-RuleTables<W>::RuleTables(const Structure& structure) : structure_(&structure), layout_(structure) {
+RuleTables<W>::RuleTables(const Structure& structure, RuleKernel kernel)
+    : structure_(&structure), layout_(structure), kernel_(kernel) {
   if (layout_.word_count() > W) throw std::length_error("RuleTables: too few words for structure");
   task_count_ = structure.task_count();
   const auto& units = structure.units();
@@ -216,6 +217,7 @@ void RuleTables<W>::build_kernel() {
       }
       b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
     }
+    kernel_functions_ = &kernel::functions<W>(kernel_);
   }
 }
 

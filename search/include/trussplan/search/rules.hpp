@@ -21,12 +21,9 @@
 #include <string>
 #include <vector>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-
 #include "trussplan/core/structure.hpp"
 #include "trussplan/search/packed_state.hpp"
+#include "trussplan/search/rule_kernel.hpp"
 
 namespace trussplan {
 
@@ -83,7 +80,9 @@ template <int W>
 class RuleTables {
  public:
   using State = Bits<W>;
-  explicit RuleTables(const Structure& structure);
+  /// `kernel`: the instruction set of the vector rule kernel (rule_kernel.hpp); every kernel
+  /// gives the same successors in the same order.
+  explicit RuleTables(const Structure& structure, RuleKernel kernel = active_rule_kernel());
 
   const Structure& structure() const { return *structure_; }
   const StateLayout& layout() const { return layout_; }
@@ -91,6 +90,7 @@ class RuleTables {
   const TaskRule<W>& rule(int index) const { return rules_[static_cast<std::size_t>(index)]; }
   State complete_state() const { return complete_; }
   int task_count() const { return task_count_; }
+  RuleKernel kernel() const { return kernel_; }
 
   /// Bitmask over rule.directions of the directions in which `rule` may be carried out in `s`;
   /// 0 when it cannot.
@@ -176,10 +176,9 @@ class RuleTables {
 
   unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
 
-  /// Eight rules side by side for the kernel: tetrahedra (attachment by a face, six
-  /// directions) and P_m rules (support by two tetrahedra or none, one direction) apart, so
-  /// that neither pays for the other's tests. Each mask has one vector per state word. Padding
-  /// lanes never match (unit_mask 0, required all ones).
+  /// The kernel's layout (rule_kernel.hpp): tetrahedra (attachment by a face, six directions)
+  /// and P_m rules (support by two tetrahedra or none, one direction) in blocks apart, so that
+  /// neither pays for the other's tests.
  public:
   /// The widest states the kernel serves (the 3-ring hexagon's 167 bits: 2.1 times faster than
   /// the walk); at 8 words (the 4-ring's 313 bits) it was no faster than the walk, whose cost
@@ -187,105 +186,25 @@ class RuleTables {
   static constexpr int kKernelWords = 4;
 
  private:
-  static constexpr int kLanes = 8;
-  using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
+  static constexpr int kLanes = kernel::kLanes;
+  using Lanes = kernel::Lanes;
   /// W-word states have at most 64 * W units, so at most 64 * W * 12 rules.
   static constexpr std::size_t kMaxBlocks = 64 * W * 12 / kLanes;
-  struct TetrahedronBlock {
-    Lanes unit_mask[W], attach[W];
-    Lanes blocked[6][W];
-  };
-  struct PentahedronBlock {
-    Lanes unit_mask[W], required[W], required_after[W], support[W], blocked[W];
-    Lanes needs_support;
-  };
+  using TetrahedronBlock = kernel::TetrahedronBlock<W>;
+  using PentahedronBlock = kernel::PentahedronBlock<W>;
 
-  /// Bit k set when lane k is non-zero: one instruction with AVX-512, a short loop otherwise.
-  static unsigned nonzero_lanes(const Lanes& v) {
-#if defined(__AVX512F__)
-    return _mm512_test_epi64_mask(reinterpret_cast<__m512i>(v), reinterpret_cast<__m512i>(v));
-#else
-    unsigned mask = 0;
-    for (int k = 0; k < kLanes; ++k)
-      mask |= static_cast<unsigned>(v[k] != 0) << k;
-    return mask;
-#endif
-  }
-  // Comparisons give all-ones lanes for true. With kRemoval the block asks whether the rule
-  // installed its piece last: the unit must hold what the rule adds, and attachment, support
-  // and clearance are tested in `s` itself, which is the same as testing them in the state
-  // before (none of those masks contains the rule's own unit). `s` holds each state word
-  // broadcast to every lane; each test ORs its words together before comparing.
-  template <bool kRemoval>
-  static Lanes evaluate(const TetrahedronBlock& b, const Lanes (&s)[W]) {
-    const Lanes zero{};
-    const Lanes one = zero + 1;
-    if constexpr (W == 1) {  // one word: compare directly (the general form cost 25 % here)
-      const Lanes own = s[0] & b.unit_mask[0];
-      const Lanes ok = (kRemoval ? own != 0 : own == 0) & ((s[0] & b.attach[0]) != 0);
-      Lanes dirs = zero;
-      for (int d = 0; d < 6; ++d)
-        dirs |= ((s[0] & b.blocked[d][0]) == 0) & (one << d);
-      return dirs & ok;
-    }
-    Lanes own = zero, attach = zero;
-    Lanes blocked[6] = {};
-    for (int k = 0; k < W; ++k) {
-      own |= s[k] & b.unit_mask[k];
-      attach |= s[k] & b.attach[k];
-      for (int d = 0; d < 6; ++d)
-        blocked[d] |= s[k] & b.blocked[d][k];
-    }
-    const Lanes ok = (kRemoval ? own != 0 : own == 0) & (attach != 0);
-    Lanes dirs = zero;
-    for (int d = 0; d < 6; ++d)
-      dirs |= (blocked[d] == 0) & (one << d);
-    return dirs & ok;
-  }
-  template <bool kRemoval>
-  static Lanes evaluate(const PentahedronBlock& b, const Lanes (&s)[W]) {
-    const Lanes zero{};
-    if constexpr (W == 1) {
-      const Lanes x = s[0] & b.support[0];
-      const Lanes supported = ((x & (x - 1)) != 0) | ~b.needs_support;
-      const Lanes applies =
-          ((s[0] & b.unit_mask[0]) ^ (kRemoval ? b.required_after[0] : b.required[0])) == 0;
-      return applies & supported & ((s[0] & b.blocked[0]) == 0) & 1;
-    }
-    // Two support bits or more: two in one word, or one in each of two words.
-    Lanes any = zero, two = zero, mismatch = zero, blocked = zero;
-    for (int k = 0; k < W; ++k) {
-      const Lanes x = s[k] & b.support[k];
-      two |= ((x & (x - 1)) != 0) | (any & (x != 0));
-      any |= x != 0;
-      mismatch |= (s[k] & b.unit_mask[k]) ^ (kRemoval ? b.required_after[k] : b.required[k]);
-      blocked |= s[k] & b.blocked[k];
-    }
-    const Lanes supported = two | ~b.needs_support;
-    return (mismatch == 0) & supported & (blocked == 0) & 1;
-  }
-
-  /// Evaluates every block, collects the live lanes in one bit set (so that the only
-  /// data-dependent branches are the few taken for rules that apply), then calls f for each.
+  /// Evaluates every block (one call to the kernel of the tables' instruction set), collects
+  /// the live lanes in one bit set, so that the only data-dependent branches are the few taken
+  /// for rules that apply, then calls f for each.
   template <bool kRemoval, typename F>
   void walk_kernel(const State& s, F& f) const {
-    Lanes state[W];
-    for (int k = 0; k < W; ++k)
-      state[k] = Lanes{} + s.w[k];
     alignas(64) Lanes dirs[kMaxBlocks];
     std::uint64_t live[kMaxBlocks / 8] = {};
-    std::size_t block = 0;
-    for (const TetrahedronBlock& b : tetrahedron_blocks_) {
-      dirs[block] = evaluate<kRemoval>(b, state);
-      live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
-      ++block;
-    }
-    for (const PentahedronBlock& b : pentahedron_blocks_) {
-      dirs[block] = evaluate<kRemoval>(b, state);
-      live[block / 8] |= std::uint64_t{nonzero_lanes(dirs[block])} << (8 * (block % 8));
-      ++block;
-    }
-    for (std::size_t word = 0; word * 8 < block; ++word) {
+    const kernel::Blocks<W> all{tetrahedron_blocks_.data(), tetrahedron_blocks_.size(),
+                                pentahedron_blocks_.data(), pentahedron_blocks_.size()};
+    (kRemoval ? kernel_functions_->removals : kernel_functions_->installations)(all, s, dirs, live);
+    const std::size_t blocks = all.tetrahedron_count + all.pentahedron_count;
+    for (std::size_t word = 0; word * 8 < blocks; ++word) {
       for (std::uint64_t bits = live[word]; bits != 0; bits &= bits - 1) {
         const int lane = std::countr_zero(bits);
         const std::size_t at = word * 8 + static_cast<std::size_t>(lane / 8);
@@ -330,8 +249,10 @@ class RuleTables {
   State complete_;
   int task_count_ = 0;
 
+  RuleKernel kernel_;
   std::vector<TetrahedronBlock> tetrahedron_blocks_;  // states of up to kKernelWords words
   std::vector<PentahedronBlock> pentahedron_blocks_;
+  const kernel::Functions<W>* kernel_functions_ = nullptr;
   std::vector<int> kernel_rule_;    // rule index of each lane, tetrahedron blocks first
   std::vector<State> kernel_adds_;  // what each lane's rule adds
 };
