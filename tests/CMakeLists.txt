@@ -33,6 +33,8 @@ trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
+# Every engine and the checker against the facility's limits (the turntable's travel).
+trussplan_add_test(facility_limits_test facility_limits_test.cpp LIBS trussplan::io)
 trussplan_add_test(score_test score_test.cpp LIBS trussplan::io)
 # score and compare end to end; expat parses the SVG charts.
 pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)

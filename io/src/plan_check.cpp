@@ -179,6 +179,15 @@ class PlanChecker {
           fmt::format("recorded as step {} but listed as task {}", *recorded.step, k + 1));
     }
     const LabPose lab = costs_.lab_pose({p.cell, task.direction});
+    // The first task pays nothing, so its costs cannot show an unreachable pose: test every pose.
+    if (!costs_.reachable({p.cell, task.direction})) {
+      return at_task(
+          k, "direction",
+          fmt::format("approaching {} from hour {} needs the turntable at {}°, beyond "
+                      "the facility's travel limit of ±{}°",
+                      to_string(p.cell), to_string(task.direction), exact(lab.theta_degrees),
+                      exact(*plan_.facility.turntable_travel_limit_degrees)));
+    }
     const std::pair<const std::optional<double>&, double> axes[] = {
         {recorded.turntable_deg, lab.theta_degrees},
         {recorded.carriage_m, lab.x},

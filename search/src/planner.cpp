@@ -598,15 +598,20 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     int pose = -1;
     double total = 0.0;
     int dead_after = -1;
-    // The first task: the first piece, from its first allowed direction (it pays nothing).
-    for (const TaskRule<W>& r : rules.rules()) {
-      if (r.piece == first && r.role != TaskRole::SecondHalf) {
-        tasks.push_back(planned_task(r, 0));
-        pose = model.pose_of(static_cast<int>(&r - rules.rules().data()), 0);
-        s = r.adds;
+    // The first task: the first piece, from its first direction the facility reaches (it pays
+    // nothing); a piece with none cannot start a plan.
+    for (int r = 0; r < static_cast<int>(rules.rules().size()) && pose < 0; ++r) {
+      const TaskRule<W>& rule = rules.rule(r);
+      if (rule.piece != first || rule.role == TaskRole::SecondHalf) continue;
+      for (int d = 0; d < rule.direction_count; ++d) {
+        if (!model.reachable(model.pose_of(r, d))) continue;
+        tasks.push_back(planned_task(rule, d));
+        pose = model.pose_of(r, d);
+        s = rule.adds;
         break;
       }
     }
+    if (pose < 0) continue;
     if (!oracle.can_complete(s)) dead_after = 1;
     while (s != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
@@ -648,6 +653,11 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   }
   result.objective = result.upper_bound = best;
   result.lower_bound = 0.0;
+  // No first piece could be placed at all (the facility reaches none of their poses): a proof.
+  if (longest < 0 && best == kInfinity) {
+    result.status = PlanStatus::Infeasible;
+    result.lower_bound = kInfinity;
+  }
   return result;
 }
 
