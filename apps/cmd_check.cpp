@@ -108,6 +108,7 @@ nlohmann::ordered_json verdict_json(const std::string& file, const io::PlanDocum
     j["totals"] = costs_json(verdict.totals);
     j["objective"] = std::isfinite(verdict.objective) ? nlohmann::ordered_json(verdict.objective)
                                                       : nlohmann::ordered_json();
+    j["mechanism_steps"] = verdict.mechanism_steps;
   }
   return j;
 }
@@ -134,6 +135,8 @@ std::string summary_text(const io::PlanDocument& plan, const io::PlanVerdict& ve
   }
   out += fmt::format("; objective ({}) {}\n", plan.weights.expression,
                      io::format_quantity(verdict.objective));
+  for (int step : verdict.mechanism_steps)
+    out += io::mechanism_note(static_cast<std::uint64_t>(step));
   return out;
 }
 

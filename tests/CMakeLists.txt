@@ -35,6 +35,8 @@ trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
 # Every engine and the checker against the facility's limits (the turntable's travel).
 trussplan_add_test(facility_limits_test facility_limits_test.cpp LIBS trussplan::io)
+# Plans through mechanisms: feasible, infinitely costly, accepted by check.
+trussplan_add_test(mechanism_test mechanism_test.cpp LIBS trussplan::io)
 trussplan_add_test(score_test score_test.cpp LIBS trussplan::io)
 # score and compare end to end; expat parses the SVG charts.
 pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)

@@ -703,6 +703,31 @@ class RestructureCliTest : public CliTest {
   }
 };
 
+TEST_F(RestructureCliTest, AResumptionThroughAMechanismIsAPlanAtInfiniteCost) {
+  // Held by its tetrahedron-up, the 1-ring hexagon is a mechanism once complete, so every
+  // completion passes through one: a feasible plan (exit 0) whose stability objective is
+  // +infinity, not "infeasible" (exit 10, before issue 18). Check accepts it and names the step.
+  const Result r =
+      run("resume " + data("hexagon-1.json") +
+          " --installed -2,0:P12 0,0:T --fixture 0,0:T --cost stability -o " + scratch("m.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("objective (stability): +infinity: the plan leaves a mechanism"),
+            std::string::npos)
+      << r.out;
+  const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "m.json"));
+  EXPECT_EQ(plan["status"], "optimal");
+  EXPECT_TRUE(plan["objective"].is_null());
+  const std::string last = std::to_string(plan["tasks"].size());
+  EXPECT_NE(r.out.find("step " + last + " leaves a mechanism"), std::string::npos) << r.out;
+  expect_checked("m.json", "resume plan");
+  const Result checked = run("check " + scratch("m.json"));
+  EXPECT_NE(checked.out.find("step " + last + " leaves a mechanism"), std::string::npos)
+      << checked.out;
+  const Result json = run("check " + scratch("m.json") + " --json");
+  EXPECT_EQ(nlohmann::ordered_json::parse(json.out)["mechanism_steps"].back(),
+            plan["tasks"].size());
+}
+
 TEST_F(RestructureCliTest, DisassemblyRemovesEveryPieceTheFixtureLast) {
   const Result r = run("disassemble " + data("rhombus-3x3.json") +
                        " --fixture 4,4:P2 --cost translation -o " + scratch("d.json"));

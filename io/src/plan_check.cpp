@@ -92,6 +92,9 @@ class PlanChecker {
       }
       if (auto v = check_details(k, added, verdict)) return with(std::move(verdict), std::move(*v));
       if (auto v = check_costs(k, recomputed[k])) return with(std::move(verdict), std::move(*v));
+      if (std::isinf(recomputed[k][index_of(CostTerm::Stability)])) {
+        verdict.mechanism_steps.push_back(static_cast<int>(k) + 1);
+      }
       for (std::size_t t = 0; t < recomputed[k].size(); ++t) {
         verdict.totals[t] += recomputed[k][t];
       }

@@ -210,7 +210,8 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     g["status"] = to_string(greedy->status);
     g["objective"] = number_or_null(greedy->objective);
     if (greedy->dead_end_after >= 0) g["dead_end_after"] = greedy->dead_end_after;
-    if (greedy->status == PlanStatus::Feasible && std::isfinite(r.objective)) {
+    if (greedy->status == PlanStatus::Feasible && std::isfinite(greedy->objective) &&
+        std::isfinite(r.objective)) {
       g["saving"] = greedy->objective - r.objective;
     }
     j["greedy"] = g;
@@ -333,12 +334,8 @@ std::string cost_table(const PlanResult& r, const Replayed& rep) {
                ? "step 1 pays nothing, though it is a removal: the robot starts at its pose\n"
                : "step 1 pays nothing: the robot starts at its pose\n";
   }
-  for (std::size_t step : mechanisms) {
-    out += fmt::format(
-        "step {} leaves a mechanism: the struts on the turntable cannot hold their own weight "
-        "(stability +infinity)\n",
-        step);
-  }
+  for (std::size_t step : mechanisms)
+    out += mechanism_note(step);
   return out;
 }
 
@@ -369,6 +366,11 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   }
   if (std::isfinite(r.objective) && r.status != PlanStatus::Infeasible) {
     out += fmt::format("objective ({}): {}", weights.expression, format_quantity(r.objective));
+  } else if (!r.tasks.empty() && r.status != PlanStatus::DeadEnd) {
+    // A complete plan through a mechanism: every plan passes through one (the engines prefer any
+    // finite plan), and the lines above name its steps.
+    out +=
+        fmt::format("objective ({}): +infinity: the plan leaves a mechanism", weights.expression);
   } else {
     out += fmt::format("objective ({}): none: {}", weights.expression,
                        r.status != PlanStatus::Infeasible ? "no plan" : infeasible_reason(s, r));

@@ -204,6 +204,11 @@ struct TaskAdvisor<W>::Impl {
       };
       return key(a) < key(b);
     });
+    // Ranked with the engines' mechanism charge (the fewest mechanisms first), shown as +infinity.
+    for (TaskOption& option : out) {
+      option.immediate = reported_cost(option.immediate);
+      option.cost_to_go = reported_cost(option.cost_to_go);
+    }
     return out;
   }
 };

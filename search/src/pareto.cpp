@@ -330,8 +330,11 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
       pairs.emplace_back(p.first, p.second);
     std::vector<std::size_t> kept = non_dominated(pairs);
     if (options.lexicographic && kept.size() > 1) kept.resize(1);
-    for (std::size_t k : kept)
+    for (std::size_t k : kept) {
+      all[k].first = reported_cost(all[k].first);
+      all[k].second = reported_cost(all[k].second);
       result.points.push_back(std::move(all[k]));
+    }
   }
   result.stats.stability_analyses = model_a.analyses() + model_b.analyses();
   result.stats.seconds = seconds_since(start);

@@ -680,6 +680,9 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
       result = plan_greedy(rules, oracle, costs, options);
       break;
   }
+  result.objective = reported_cost(result.objective);
+  result.lower_bound = reported_cost(result.lower_bound);
+  result.upper_bound = reported_cost(result.upper_bound);
   if (options.first_piece) result.scenario.first_piece = *options.first_piece;
   result.stats.seconds = seconds_since(start);
   return result;

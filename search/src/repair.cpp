@@ -310,7 +310,7 @@ struct RestructurePlanner<W>::Impl {
         result.lower_bound = kInfinity;
       } else {
         result.status = PlanStatus::Incomplete;
-        result.lower_bound = outcome.lower_bound;
+        result.lower_bound = detail::reported_cost(outcome.lower_bound);
       }
       return result;
     }
@@ -323,7 +323,8 @@ struct RestructurePlanner<W>::Impl {
       result.tasks.push_back(t);
     }
     result.status = PlanStatus::Optimal;
-    result.objective = result.lower_bound = result.upper_bound = search.node(outcome.goal).g;
+    result.objective = result.lower_bound = result.upper_bound =
+        detail::reported_cost(search.node(outcome.goal).g);
     return result;
   }
 };

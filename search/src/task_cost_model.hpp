@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -19,6 +20,20 @@
 namespace trussplan::detail {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// What the engines charge for a task that leaves a mechanism (stability +infinity): a plan
+/// through a mechanism is feasible but unstable, so it must stay a plan, and +infinity already
+/// means "no plan" to every engine (an unreached value, no incumbent, a pruned node). A finite
+/// charge above any finite plan's cost keeps both meanings apart: the engines prefer every finite
+/// plan, and where none exists they still find a plan, with the fewest mechanism steps (a sum of
+/// k charges grows with k; finite costs are lost in it). reported_cost() turns it back into
+/// +infinity before anything leaves an engine.
+inline constexpr double kMechanismCharge = 1e100;
+
+/// An engine's cost as the plan reports it: +infinity when it includes a mechanism's charge.
+inline double reported_cost(double engine_cost) {
+  return engine_cost >= kMechanismCharge ? kInfinity : engine_cost;
+}
 
 template <int W>
 struct StateHash {
@@ -138,15 +153,19 @@ class TaskCostModel {
     return value;
   }
 
-  /// w_stability * deflection of `s` with the nodes of `first` fixed.
+  /// w_stability * deflection of `s` with the nodes of `first` fixed; kMechanismCharge when `s`
+  /// is a mechanism.
   double stability(const State& s, PieceId first) {
     if (!weights_.uses(CostTerm::Stability)) return 0.0;
     auto& memo = stability_[first];
     const auto it = memo.find(s);
     if (it != memo.end()) return it->second;
     ++analyses_;
-    const double value = weights_.weights[index_of(CostTerm::Stability)] *
-                         costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    const double deflection =
+        costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    const double value = std::isinf(deflection)
+                             ? kMechanismCharge
+                             : weights_.weights[index_of(CostTerm::Stability)] * deflection;
     memo.emplace(s, value);
     return value;
   }

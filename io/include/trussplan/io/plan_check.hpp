@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "trussplan/io/plan_file.hpp"
 
@@ -35,6 +36,8 @@ struct PlanVerdict {
   bool details_checked = false;  // some task recorded a pose or struts, and they matched
   CostVector totals{};           // recomputed (meaningful when there is no violation)
   double objective = 0.0;        // recomputed
+  /// The steps (1-based) whose state is a mechanism: valid, but their stability is +infinity.
+  std::vector<int> mechanism_steps;
 };
 
 /// Checks `plan` (as read by read_plan_string or read_plan_file). Never throws on a plan the

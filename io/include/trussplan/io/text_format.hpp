@@ -32,6 +32,15 @@ inline std::string counted(std::uint64_t n, std::string_view noun, std::string_v
   return fmt::format("{} {}", n, plural);
 }
 
+/// The line that names a step whose state is a mechanism: the plan stays valid, but the step's
+/// stability, and any objective that weighs stability, is +infinity (docs/model.md section 7).
+inline std::string mechanism_note(std::uint64_t step) {
+  return fmt::format(
+      "step {} leaves a mechanism: the struts on the turntable cannot hold their own weight "
+      "(stability +infinity)\n",
+      step);
+}
+
 /// The width every command's text keeps to: a terminal's default.
 inline constexpr std::size_t kTextColumns = 80;
 

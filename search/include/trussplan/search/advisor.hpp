@@ -1,6 +1,7 @@
 // Interactive planning (docs/model.md section 8), with what the cost of the next task alone
-// cannot tell: for every feasible next task, its immediate cost, the exact optimal cost of completing the truss after it, and whether
-// it leads into a dead end (the truss can no longer be completed).
+// cannot tell: for every feasible next task, its immediate cost, the exact optimal cost of
+// completing the truss after it, and whether it leads into a dead end (the truss can no longer be
+// completed).
 //
 // The cost-to-go comes from the dynamic programme of planner.hpp over (state, pose of the last
 // task) on the alive graph, computed once and kept: V(S, p) is the optimum from state S with the
@@ -27,7 +28,8 @@ struct TaskOption {
   /// The task's cost after the last task done: motion, install time, stability of the state it
   /// makes (zero for the first task of an assembly, which pays nothing).
   double immediate = 0.0;
-  /// The optimal cost of completing the truss after this task; +inf when it is a dead end.
+  /// The optimal cost of completing the truss after this task; +inf when it is a dead end, or when
+  /// every completion leaves a mechanism (dead_end tells the two apart).
   double cost_to_go = std::numeric_limits<double>::infinity();
   bool dead_end = false;
   double total() const { return immediate + cost_to_go; }
