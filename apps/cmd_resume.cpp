@@ -148,8 +148,10 @@ ExitCode run_resume(const ResumeOptions& options) {
       }
     }
     if (table && result.status == PlanStatus::Infeasible) {
-      std::cout << "no removals (the fixture " << piece_label(s.piece(fixture))
-                << " kept) lead to a state from which the truss can be completed\n";
+      std::cout << "no removals lead to a state from which the truss can be completed (the "
+                   "fixture "
+                << piece_label(s.piece(fixture))
+                << " comes off only as the last piece, and a rebuild starts with it)\n";
     }
     return exit_code_of(result);
   });

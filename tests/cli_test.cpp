@@ -489,10 +489,50 @@ TEST_F(CliTest, GreedyDeadEndExitsWithElevenAndItsPlanIsIncomplete) {
   const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +
                        " --cost rotation --method greedy -o " + plan);
   EXPECT_EQ(r.exit_code, 11) << r.err;
-  EXPECT_NE(r.out.find("dead end"), std::string::npos) << r.out;
   const Result checked = run("check " + plan);
   expect_one_line_error(checked, 12, "check dead end");
   EXPECT_NE(checked.err.find(": after the last task (step "), std::string::npos) << checked.err;
+  // The step after which the truss can no longer be completed, said as the plan file says it;
+  // greedy went on a few tasks past it (issue 18: the table gave only the task count).
+  const auto file = nlohmann::json::parse(read_text(scratch_ / "plan.json"));
+  const int step = file["dead_end_after"].get<int>();
+  ASSERT_LT(step, static_cast<int>(file["tasks"].size()));
+  // The heading is wrapped at 80 columns; the words are what counts.
+  std::string heading = r.out.substr(0, r.out.find("\nstep "));
+  for (std::size_t at; (at = heading.find("\n  ")) != std::string::npos;)
+    heading.replace(at, 3, " ");
+  EXPECT_NE(heading.find("dead end after step " + std::to_string(step) + " (" +
+                         std::to_string(file["tasks"].size()) + " tasks)"),
+            std::string::npos)
+      << heading;
+  // The optimal plan's comparison names the same step.
+  const Result optimal =
+      run("plan " + quoted((kDataDir / "nasa-102.json").string()) + " --cost rotation --json");
+  ASSERT_EQ(optimal.exit_code, 0) << optimal.err;
+  EXPECT_EQ(nlohmann::json::parse(optimal.out)["greedy"]["dead_end_after"], step);
+  const Result table =
+      run("plan " + quoted((kDataDir / "nasa-102.json").string()) + " --cost rotation");
+  EXPECT_NE(table.out.find("walks into a dead end after step " + std::to_string(step) + " "),
+            std::string::npos)
+      << table.out;
+}
+
+TEST_F(CliTest, DynamicProgrammingCountsItsStatePoseValues) {
+  // DP values (state, pose) pairs and generates no nodes: the table says what it counted, the
+  // plan file keeps the common keys.
+  const std::string hexagon = quoted((kDataDir / "hexagon-1.json").string());
+  const Result table = run("plan " + hexagon + " --method dp");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("search: DP: "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find(" (state, pose) values"), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("states expanded"), std::string::npos) << table.out;
+  const Result json = run("plan " + hexagon + " --method dp --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto stats = nlohmann::json::parse(json.out)["statistics"];
+  EXPECT_GT(stats["states_expanded"].get<int>(), 0);
+  EXPECT_EQ(stats["states_generated"], 0);
+  const Result astar = run("plan " + hexagon + " --method astar");
+  EXPECT_NE(astar.out.find("states expanded"), std::string::npos) << astar.out;
 }
 
 TEST_F(CliTest, PlanAndCheckRefuseBadArguments) {
@@ -913,6 +953,11 @@ TEST_F(InteractiveCliTest, ADeadEndIsMarkedAndUndone) {
   EXPECT_NE(resumed.out.find("objective (rotation): 240"), std::string::npos) << resumed.out;
   const Result stuck = run("resume --plan " + quoted(path("dead.json")));
   EXPECT_EQ(stuck.exit_code, 10) << stuck.out;
+  // The model lets the fixture come off as the last piece (docs/plan-format.md, `fixture`), and
+  // the planner tries that too: the lone tetrahedron is no fixture a rebuild can start from.
+  EXPECT_NE(stuck.out.find("comes off only as the last piece, and a rebuild starts with it"),
+            std::string::npos)
+      << stuck.out;
 }
 
 TEST_F(InteractiveCliTest, APartialPlanIsStillCheckedTaskByTask) {

@@ -347,6 +347,8 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   const PlanScenario& scenario = r.scenario;
   std::string status = to_string(r.status);
   if (r.status == PlanStatus::Incomplete) status += fmt::format(": {}", to_string(r.run_status));
+  if (r.status == PlanStatus::DeadEnd && r.dead_end_after >= 0)
+    status += fmt::format(" after step {}", r.dead_end_after);
   std::string out = fmt::format("{}: {} {} plan, cost {}, {} ({})\n",
                                 s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
                                 to_string(scenario.kind), weights.expression, status,
@@ -382,20 +384,27 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   }
   out += "\n";
   if (greedy != nullptr) {
-    if (greedy->status == PlanStatus::Feasible) {
+    if (greedy->status == PlanStatus::Feasible &&
+        !(std::isfinite(greedy->objective) && std::isfinite(r.objective))) {
+      out += fmt::format("greedy (cheapest next task): {}\n", format_quantity(greedy->objective));
+    } else if (greedy->status == PlanStatus::Feasible) {
       const double saving = greedy->objective - r.objective;
       out += fmt::format("greedy (cheapest next task): {}; the optimum saves {} ({:.1f} %)\n",
                          format_quantity(greedy->objective), format_quantity(saving),
                          greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
     } else {
       out += fmt::format(
-          "greedy (cheapest next task) walks into a dead end after {} from every first piece: "
-          "the truss can no longer be completed\n",
-          counted(static_cast<std::uint64_t>(greedy->dead_end_after), "task"));
+          "greedy (cheapest next task) walks into a dead end after step {} from every first "
+          "piece: the truss can no longer be completed\n",
+          greedy->dead_end_after);
     }
   }
-  out += fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
-                     r.stats.states_generated);
+  // DP's states_expanded counts the (state, pose) values it computed, and it generates no nodes;
+  // the plan file keeps the counters' common names.
+  out += r.method == to_string(PlanMethod::DynamicProgramming)
+             ? fmt::format("search: DP: {} (state, pose) values", r.stats.states_expanded)
+             : fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
+                           r.stats.states_generated);
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
   out +=
