@@ -23,8 +23,9 @@ struct StabilityResult {
   /// Number of unconstrained degrees of freedom solved for (3 per free node touched by a strut).
   int free_dofs = 0;
 
-  /// The stability cost: the deflection, or +infinity for a mechanism (a state no plan may pass
-  /// through if stability is weighed at all).
+  /// The stability cost: the deflection, or +infinity for a mechanism (a state a plan may still
+  /// pass through, at an infinite cost when stability is weighed: docs/plan-format.md,
+  /// Mechanisms).
   double cost() const;
 };
 
