@@ -92,6 +92,9 @@ class PlanChecker {
       }
       if (auto v = check_details(k, added, verdict)) return with(std::move(verdict), std::move(*v));
       if (auto v = check_costs(k, recomputed[k])) return with(std::move(verdict), std::move(*v));
+      if (std::isinf(recomputed[k][index_of(CostTerm::Stability)])) {
+        verdict.mechanism_steps.push_back(static_cast<int>(k) + 1);
+      }
       for (std::size_t t = 0; t < recomputed[k].size(); ++t) {
         verdict.totals[t] += recomputed[k][t];
       }
@@ -179,6 +182,15 @@ class PlanChecker {
           fmt::format("recorded as step {} but listed as task {}", *recorded.step, k + 1));
     }
     const LabPose lab = costs_.lab_pose({p.cell, task.direction});
+    // The first task pays nothing, so its costs cannot show an unreachable pose: test every pose.
+    if (!costs_.reachable({p.cell, task.direction})) {
+      return at_task(
+          k, "direction",
+          fmt::format("approaching {} from hour {} needs the turntable at {}°, beyond "
+                      "the facility's travel limit of ±{}°",
+                      to_string(p.cell), to_string(task.direction), exact(lab.theta_degrees),
+                      exact(*plan_.facility.turntable_travel_limit_degrees)));
+    }
     const std::pair<const std::optional<double>&, double> axes[] = {
         {recorded.turntable_deg, lab.theta_degrees},
         {recorded.carriage_m, lab.x},

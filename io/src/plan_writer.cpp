@@ -210,7 +210,8 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     g["status"] = to_string(greedy->status);
     g["objective"] = number_or_null(greedy->objective);
     if (greedy->dead_end_after >= 0) g["dead_end_after"] = greedy->dead_end_after;
-    if (greedy->status == PlanStatus::Feasible && std::isfinite(r.objective)) {
+    if (greedy->status == PlanStatus::Feasible && std::isfinite(greedy->objective) &&
+        std::isfinite(r.objective)) {
       g["saving"] = greedy->objective - r.objective;
     }
     j["greedy"] = g;
@@ -335,12 +336,8 @@ std::string cost_table(const PlanResult& r, const Replayed& rep) {
                ? "step 1 pays nothing, though it is a removal: the robot starts at its pose\n"
                : "step 1 pays nothing: the robot starts at its pose\n";
   }
-  for (std::size_t step : mechanisms) {
-    out += fmt::format(
-        "step {} leaves a mechanism: the struts on the turntable cannot hold their own weight "
-        "(stability +infinity)\n",
-        step);
-  }
+  for (std::size_t step : mechanisms)
+    out += mechanism_note(step);
   return out;
 }
 
@@ -352,6 +349,8 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   const PlanScenario& scenario = r.scenario;
   std::string status = to_string(r.status);
   if (r.status == PlanStatus::Incomplete) status += fmt::format(": {}", to_string(r.run_status));
+  if (r.status == PlanStatus::DeadEnd && r.dead_end_after >= 0)
+    status += fmt::format(" after step {}", r.dead_end_after);
   std::string out = fmt::format("{}: {} {} plan, cost {}, {} ({})\n",
                                 s.name().empty() ? "(unnamed structure)" : s.name(), r.method,
                                 to_string(scenario.kind), weights.expression, status,
@@ -371,6 +370,11 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   }
   if (std::isfinite(r.objective) && r.status != PlanStatus::Infeasible) {
     out += fmt::format("objective ({}): {}", weights.expression, format_quantity(r.objective));
+  } else if (!r.tasks.empty() && r.status != PlanStatus::DeadEnd) {
+    // A complete plan through a mechanism: every plan passes through one (the engines prefer any
+    // finite plan), and the lines above name its steps.
+    out +=
+        fmt::format("objective ({}): +infinity: the plan leaves a mechanism", weights.expression);
   } else {
     out += fmt::format("objective ({}): none: {}", weights.expression,
                        r.status != PlanStatus::Infeasible ? "no plan" : infeasible_reason(s, r));
@@ -382,20 +386,27 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   }
   out += "\n";
   if (greedy != nullptr) {
-    if (greedy->status == PlanStatus::Feasible) {
+    if (greedy->status == PlanStatus::Feasible &&
+        !(std::isfinite(greedy->objective) && std::isfinite(r.objective))) {
+      out += fmt::format("greedy (cheapest next task): {}\n", format_quantity(greedy->objective));
+    } else if (greedy->status == PlanStatus::Feasible) {
       const double saving = greedy->objective - r.objective;
       out += fmt::format("greedy (cheapest next task): {}; the optimum saves {} ({:.1f} %)\n",
                          format_quantity(greedy->objective), format_quantity(saving),
                          greedy->objective > 0 ? 100.0 * saving / greedy->objective : 0.0);
     } else {
       out += fmt::format(
-          "greedy (cheapest next task) walks into a dead end after {} from every first piece: "
-          "the truss can no longer be completed\n",
-          counted(static_cast<std::uint64_t>(greedy->dead_end_after), "task"));
+          "greedy (cheapest next task) walks into a dead end after step {} from every first "
+          "piece: the truss can no longer be completed\n",
+          greedy->dead_end_after);
     }
   }
-  out += fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
-                     r.stats.states_generated);
+  // DP's states_expanded counts the (state, pose) values it computed, and it generates no nodes;
+  // the plan file keeps the counters' common names.
+  out += r.method == to_string(PlanMethod::DynamicProgramming)
+             ? fmt::format("search: DP: {} (state, pose) values", r.stats.states_expanded)
+             : fmt::format("search: {} states expanded, {} generated", r.stats.states_expanded,
+                           r.stats.states_generated);
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
   out +=
