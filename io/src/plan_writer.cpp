@@ -410,7 +410,7 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
   out +=
-      fmt::format(", {}, {:.3f} s, {:.1f} MiB\n",
+      fmt::format(", {}\nrun: {:.3f} s, {:.1f} MiB of engine data\n",
                   counted(r.stats.stability_analyses, "stability analysis", "stability analyses"),
                   r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / (1024.0 * 1024.0));
   return wrap_long_lines(out);
