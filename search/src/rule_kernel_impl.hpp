@@ -45,7 +45,7 @@ inline Vector is_zero(const Vector& x) {
   // SSE2 has no 64-bit compare: both 32-bit halves zero.
   using Halves = std::uint32_t __attribute__((vector_size(16)));
   const Halves h = reinterpret_cast<Halves>(x) == 0;
-  return reinterpret_cast<Vector>(h & __builtin_shuffle(h, Halves{1, 0, 3, 2}));
+  return reinterpret_cast<Vector>(h & __builtin_shufflevector(h, h, 1, 0, 3, 2));
 #endif
 }
 inline Vector is_nonzero(const Vector& x) {
