@@ -11,7 +11,10 @@ packages=(
   libcairo2-dev fonts-dejavu-core libexpat1-dev
   clang libclang-rt-14-dev
   libcpp-httplib-dev chromium
+  dpkg-dev curl
 )
+# dpkg-dev: dpkg-shlibdeps, which cpack uses for the Debian package's dependencies; curl: the
+# install test fetches the installed server's page.
 # node and npm build the viewer page (web/) and run the browser tests; any node 18 or later does,
 # so Debian's are installed only when there is none.
 if ! command -v npm >/dev/null 2>&1; then

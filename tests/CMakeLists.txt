@@ -90,3 +90,10 @@ if(TARGET trussplan_web)
                     "(scripts/install-deps.sh installs it)")
   endif()
 endif()
+
+# cmake --install, then the installed program alone: it plans and serves its page.
+if(TARGET trussplan_web)
+  add_test(NAME install.RunsFromItsPrefix
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}")
+  set_tests_properties(install.RunsFromItsPrefix PROPERTIES LABELS unit)
+endif()
