@@ -331,7 +331,11 @@ ordered_json json_report(const std::vector<Row>& rows, const std::vector<CostTer
 std::string fitted_name(const std::string& name, std::size_t width) {
   if (name.size() <= width) return name;
   const std::string file = std::filesystem::path(name).filename().string();
-  if (file.size() + 4 <= width) return ".../" + name.substr(name.size() - (width - 4));
+  if (file.size() + 4 <= width) {
+    // The end of the path that fits after "...", from a folder boundary.
+    const std::string tail = name.substr(name.size() - (width - 3));
+    return "..." + tail.substr(tail.find('/'));
+  }
   const std::size_t head = (width - 3) / 2;
   return name.substr(0, head) + "..." + name.substr(name.size() - (width - 3 - head));
 }

@@ -269,7 +269,7 @@ TEST_F(NewcomerTest, ScoreKeepsTheFileNameOfALongCandidatePath) {
   std::filesystem::copy_file(trussplan::test::kDataDir / "rhombus-3x3.json",
                              deep / "rhombus-3x3.json");
   const Result r = run("score -q --threads 1 " + quoted((deep / "rhombus-3x3.json").string()));
-  EXPECT_NE(r.out.find("rhombus-3x3.json"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(".../rhombus-3x3.json "), std::string::npos) << r.out;
 }
 
 TEST_F(NewcomerTest, EnumerateSaysWhatEachMemoryFigureMeasures) {
