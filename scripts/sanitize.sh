@@ -20,7 +20,7 @@ built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # scripts/lsan.supp: fontconfig's process-lifetime configuration (the charts' fonts), not ours.
-export LSAN_OPTIONS="report_objects=1:suppressions=$PWD/scripts/lsan.supp"
+export LSAN_OPTIONS="report_objects=1:print_suppressions=0:suppressions=$PWD/scripts/lsan.supp"
 ctest --test-dir build-asan --output-on-failure -j2
 done_at=$(date +%s)
 echo "sanitize: build $((built - start)) s, tests $((done_at - built)) s"
