@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # scripts/fuzz.sh [SECONDS]: builds the libFuzzer targets of tests/fuzz/ with clang, ASan and UBSan
-# under build-fuzz/ (the generic rule kernel: TRUSSPLAN_NATIVE off, so that path is compiled too)
+# under build-fuzz/ (portable, as the default build: every rule kernel is compiled, the
+# processor's best runs)
 # and runs each for SECONDS (default 60) on a copy of its seed corpus, so that the repository is
 # not modified. Prints each target's executions; fails when any target found a crash, a sanitizer
 # report or an input slower than 10 s, whose input is then kept in build-fuzz/artifacts/TARGET/.
