@@ -64,6 +64,8 @@ struct Replayed {
   std::vector<CostVector> costs;
   CostVector replacement{};
   CostVector totals{};
+  /// A repair's strut replacement comes before this task (the first installation); -1 for none.
+  int replaced_before = -1;
 };
 
 Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
@@ -95,6 +97,8 @@ Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult
   out.costs = task_cost_breakdown(s, costs, feasible, r.scenario);
   out.costs.resize(r.tasks.size(), CostVector{});
   out.replacement = replacement_costs(costs, r.scenario);
+  if (r.scenario.kind == PlanKind::Repair && r.scenario.replaced_strut != kNone)
+    out.replaced_before = PlanScenario::removals_before_install(r.tasks);
   out.totals = out.replacement;
   for (const CostVector& v : out.costs) {
     for (std::size_t k = 0; k < v.size(); ++k)
@@ -168,12 +172,12 @@ ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const Cos
     j["previous"] = {{"piece", piece_label(s.piece(scenario.previous->piece))},
                      {"direction", scenario.previous->direction.clock()}};
   }
-  if (scenario.kind == PlanKind::Repair && scenario.replaced_strut != kNone) {
+  if (rep.replaced_before >= 0) {
     const Strut& st = s.strut(scenario.replaced_strut);
     j["replacement"] = {{"strut", scenario.replaced_strut},
                         {"from", {s.node(st.a).cell.i, s.node(st.a).cell.j}},
                         {"to", {s.node(st.b).cell.i, s.node(st.b).cell.j}},
-                        {"after_step", PlanScenario::removals_before_install(r.tasks)},
+                        {"after_step", rep.replaced_before},
                         {"costs", costs_json(rep.replacement)}};
   }
   auto& tasks = j["tasks"] = ordered_json::array();
@@ -294,17 +298,13 @@ std::string replacement_line(const Structure& s, const PlanScenario& scenario,
 /// What to do, step by step: the piece, the approach hour, the pose and the strut motions.
 std::string task_table(const Structure& s, const CostEvaluator& costs, const PlanResult& r,
                        const Replayed& rep) {
-  const PlanScenario& scenario = r.scenario;
-  const int removals = PlanScenario::removals_before_install(r.tasks);
   std::string out =
       fmt::format("{:>4}  {:<7} {:<10} {:<11} {:>3} {:>7} {:>9} {:>8}  {}\n", "step", "action",
                   "piece", "role", "dir", "table", "carriage", "base", "struts");
   for (std::size_t k = 0; k < r.tasks.size(); ++k) {
     const PlannedTask& t = r.tasks[k];
-    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
-        scenario.replaced_strut != kNone) {
-      out += replacement_line(s, scenario, rep.replacement);
-    }
+    if (static_cast<int>(k) == rep.replaced_before)
+      out += replacement_line(s, r.scenario, rep.replacement);
     const Piece& p = s.piece(t.piece);
     const LabPose lab = costs.lab_pose({p.cell, t.direction});
     out += fmt::format("{:>4}  {:<7} {:<10} {:<11} {:>3} {:>6.1f}° {:>8.3f}m {:>7.3f}m  {}\n",
@@ -318,20 +318,15 @@ std::string task_table(const Structure& s, const CostEvaluator& costs, const Pla
 /// What each step costs, every term whatever was optimised, and what the numbers mean where a
 /// reader could misread them.
 std::string cost_table(const PlanResult& r, const Replayed& rep) {
-  const PlanScenario& scenario = r.scenario;
-  const int removals = PlanScenario::removals_before_install(r.tasks);
   std::string out = fmt::format("{:>7}  {:>8} {:>12} {:>11} {:>11} {:>12}\n", "step", "rotation",
                                 "translation", "time", "energy", "stability");
   std::vector<std::size_t> mechanisms;
   for (std::size_t k = 0; k < r.tasks.size(); ++k) {
-    if (scenario.kind == PlanKind::Repair && static_cast<int>(k) == removals &&
-        scenario.replaced_strut != kNone) {
-      out += cost_row("replace", rep.replacement);
-    }
+    if (static_cast<int>(k) == rep.replaced_before) out += cost_row("replace", rep.replacement);
     out += cost_row(std::to_string(k + 1), rep.costs[k]);
     if (!std::isfinite(rep.costs[k][index_of(CostTerm::Stability)])) mechanisms.push_back(k + 1);
   }
-  if (!r.tasks.empty() && !scenario.previous) {
+  if (!r.tasks.empty() && !r.scenario.previous) {
     out += r.tasks.front().action == TaskAction::Remove
                ? "step 1 pays nothing, though it is a removal: the robot starts at its pose\n"
                : "step 1 pays nothing: the robot starts at its pose\n";
