@@ -1,7 +1,6 @@
 // `trussplan`: plans the robotic assembly of tetrahedral trusses. Parses the command line, runs
 // the chosen subcommand and turns every failure into one line on stderr and a documented exit code.
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string_view>
@@ -30,7 +29,7 @@ std::string help_hint(CLI::App& app) {
 
 /// "trussplan 1.2.0, rule kernel avx512 (the fastest this processor runs)".
 std::string version_line() {
-  const bool forced = std::getenv("TRUSSPLAN_KERNEL") != nullptr;
+  const bool forced = forced_rule_kernel().has_value();
   return std::string("trussplan ") + TRUSSPLAN_VERSION + ", rule kernel " +
          to_string(active_rule_kernel()) +
          (forced ? " (forced by TRUSSPLAN_KERNEL)" : " (the fastest this processor runs)");

@@ -76,21 +76,25 @@ bool rule_kernel_supported(RuleKernel kernel) {
   return false;
 }
 
+std::optional<RuleKernel> forced_rule_kernel() {
+  const char* forced = std::getenv("TRUSSPLAN_KERNEL");
+  if (forced == nullptr || *forced == 0) return std::nullopt;
+  const std::optional<RuleKernel> kernel = rule_kernel_from_string(forced);
+  if (!kernel) {
+    throw std::invalid_argument(std::string("TRUSSPLAN_KERNEL=") + forced +
+                                ": expected baseline, avx2 or avx512");
+  }
+  if (!rule_kernel_supported(*kernel)) {
+    throw std::invalid_argument(std::string("TRUSSPLAN_KERNEL=") + forced +
+                                ": this processor cannot run that kernel");
+  }
+  return kernel;
+}
+
 namespace {
 
 RuleKernel choose_rule_kernel() {
-  if (const char* forced = std::getenv("TRUSSPLAN_KERNEL"); forced != nullptr && *forced != 0) {
-    const std::optional<RuleKernel> kernel = rule_kernel_from_string(forced);
-    if (!kernel) {
-      throw std::invalid_argument(std::string("TRUSSPLAN_KERNEL=") + forced +
-                                  ": expected baseline, avx2 or avx512");
-    }
-    if (!rule_kernel_supported(*kernel)) {
-      throw std::invalid_argument(std::string("TRUSSPLAN_KERNEL=") + forced +
-                                  ": this processor cannot run that kernel");
-    }
-    return *kernel;
-  }
+  if (const std::optional<RuleKernel> forced = forced_rule_kernel()) return *forced;
   for (RuleKernel k : {RuleKernel::Avx512, RuleKernel::Avx2}) {
     if (rule_kernel_supported(k)) return k;
   }

@@ -26,10 +26,13 @@ std::optional<RuleKernel> rule_kernel_from_string(std::string_view name);
 /// Whether this processor can run `kernel`.
 bool rule_kernel_supported(RuleKernel kernel);
 
-/// The kernel every RuleTables uses unless told otherwise: TRUSSPLAN_KERNEL (baseline, avx2 or
-/// avx512) when set, else the fastest the processor runs. Decided once per process. Throws
-/// std::invalid_argument, naming the variable, for an unknown name or a kernel the processor
-/// cannot run.
+/// The kernel TRUSSPLAN_KERNEL (baseline, avx2 or avx512) forces, if it is set and not empty.
+/// Throws std::invalid_argument, naming the variable, for an unknown name or a kernel the
+/// processor cannot run.
+std::optional<RuleKernel> forced_rule_kernel();
+
+/// The kernel every RuleTables uses unless told otherwise: the forced one, else the fastest the
+/// processor runs. Decided once per process; throws as forced_rule_kernel.
 RuleKernel active_rule_kernel();
 
 namespace kernel {

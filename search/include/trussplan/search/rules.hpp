@@ -103,8 +103,8 @@ class RuleTables {
   /// Calls f(rule_index, successor, direction_mask) for every task that applies in `s`.
   ///
   /// The hot loop of every engine. For states of up to kKernelWords words every rule is
-  /// evaluated branch-free, eight at a time, over structure-of-arrays masks (see evaluate); wider
-  /// states walk the units and test only the rules a unit's state allows.
+  /// evaluated branch-free, eight at a time, over structure-of-arrays masks (rule_kernel.hpp);
+  /// wider states walk the units and test only the rules a unit's state allows.
   template <typename F>
   void for_each_successor(const State& s, F&& f) const {
     if (s.none()) {
@@ -176,9 +176,6 @@ class RuleTables {
 
   unsigned attached_feasible_directions(const State& s, const TaskRule<W>& rule) const;
 
-  /// The kernel's layout (rule_kernel.hpp): tetrahedra (attachment by a face, six directions)
-  /// and P_m rules (support by two tetrahedra or none, one direction) in blocks apart, so that
-  /// neither pays for the other's tests.
  public:
   /// The widest states the kernel serves (the 3-ring hexagon's 167 bits: 2.1 times faster than
   /// the walk); at 8 words (the 4-ring's 313 bits) it was no faster than the walk, whose cost
@@ -190,6 +187,9 @@ class RuleTables {
   using Lanes = kernel::Lanes;
   /// W-word states have at most 64 * W units, so at most 64 * W * 12 rules.
   static constexpr std::size_t kMaxBlocks = 64 * W * 12 / kLanes;
+  // The kernel's layout (rule_kernel.hpp): tetrahedra (attachment by a face, six directions)
+  // and P_m rules (support by two tetrahedra or none, one direction) in blocks apart, so that
+  // neither pays for the other's tests.
   using TetrahedronBlock = kernel::TetrahedronBlock<W>;
   using PentahedronBlock = kernel::PentahedronBlock<W>;
 
