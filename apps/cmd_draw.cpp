@@ -160,6 +160,7 @@ ExitCode run_draw(const DrawOptions& options) {
     const int depth = options.graph_depth < 0 ? 1 : options.graph_depth;
     Budget budget;
     budget.max_memory_bytes = default_memory_budget();
+    budget.max_resident_bytes = budget.max_memory_bytes;
     bytes = io::state_graph_dot(s, installed, depth, budget);
     what = fmt::format("the state graph to depth {} around {} installed pieces", depth,
                        installed.size());

@@ -74,8 +74,18 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options, Repor
     return;
   }
   const auto alive_start = std::chrono::steady_clock::now();
-  const AliveGraph<W> alive = AliveGraph<W>::build(rules, backward, options.first_piece);
+  std::size_t backward_bytes = 0;
+  for (const auto& layer : backward.layers)
+    backward_bytes += layer.capacity() * sizeof(Bits<W>);
+  const AliveGraph<W> alive =
+      AliveGraph<W>::build(rules, backward, options.first_piece, options.budget, backward_bytes);
   report.alive_seconds = seconds_since(alive_start);
+  report.peak_bytes = std::max(report.peak_bytes, backward_bytes + alive.memory_bytes());
+  if (alive.status() != RunStatus::Complete) {
+    report.status = alive.status();
+    report.stopped_in = "the alive graph";
+    return;
+  }
   report.alive_counted = true;
   report.alive_states = alive.size();
   report.alive_edges = alive.edge_count();

@@ -435,6 +435,7 @@ ExitCode run_score(const ScoreCommandOptions& options) {
         so.terms = terms;
         so.dead_ends = !options.no_dead_ends;
         so.budget.max_memory_bytes = candidate_memory;
+        so.budget.max_resident_bytes = overall.max_resident_bytes;
         so.budget.interrupt = overall.interrupt;
         so.budget.deadline = overall.deadline;
         if (options.candidate_time_limit > 0.0) {

@@ -305,6 +305,7 @@ ExitCode run_serve(const ServeOptions& options) {
   // The advisor's tables have no deadline: --time-limit bounds the start-up only.
   Budget advice_budget;
   advice_budget.max_memory_bytes = budget.max_memory_bytes;
+  advice_budget.max_resident_bytes = budget.max_resident_bytes;
   advice_budget.interrupt = budget.interrupt;
 
   return with_completable_states(

@@ -122,7 +122,8 @@ void RunControl::add_options(CLI::App& command) {
   const std::string group = "Budgets";
   command
       .add_option("--max-memory", max_memory_,
-                  "Stop cleanly before the engine's data passes SIZE (e.g. 512M, 8G); default 60% "
+                  "Stop cleanly before the process's resident memory passes SIZE (e.g. 512M, 8G); "
+                  "default 60% "
                   "of physical memory")
       ->group(group);
   command.add_option("--time-limit", time_limit_seconds_, "Stop cleanly after SECONDS (0: none)")
@@ -156,6 +157,7 @@ std::size_t RunControl::max_memory_bytes() const {
 Budget RunControl::budget() const {
   Budget b;
   b.max_memory_bytes = max_memory_bytes();
+  b.max_resident_bytes = b.max_memory_bytes;
   if (time_limit_seconds_ > 0.0) {
     b.deadline = std::chrono::steady_clock::now() +
                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -97,3 +97,17 @@ if(TARGET trussplan_web)
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}")
   set_tests_properties(install.RunsFromItsPrefix PROPERTIES LABELS unit)
 endif()
+
+# The budgets' promises, end to end on the release binary (a sanitizer's shadow memory and
+# slowdown are not what a user runs): --max-memory caps resident memory, --time-limit stops
+# within half a second. Each runs alone, so that the other tests' load does not skew its clock.
+if(NOT TRUSSPLAN_SANITIZE AND NOT TRUSSPLAN_FUZZ)
+  add_test(NAME budgets.MemoryCapBoundsResidentMemory
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/memory_cap_test.sh" $<TARGET_FILE:trussplan>
+                   "${PROJECT_SOURCE_DIR}/data" 24 96)
+  add_test(NAME budgets.TimeLimitStopsWithinHalfASecond
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/time_limit_test.sh" $<TARGET_FILE:trussplan>
+                   "${PROJECT_SOURCE_DIR}/data" 2)
+  set_tests_properties(budgets.MemoryCapBoundsResidentMemory budgets.TimeLimitStopsWithinHalfASecond
+                       PROPERTIES LABELS unit RUN_SERIAL TRUE TIMEOUT 300)
+endif()

@@ -61,7 +61,13 @@ struct TaskAdvisor<W>::Impl {
     std::optional<PieceId> restriction;
     if (key != kNone) restriction = key;
     // The cost-to-go table refers to the graph: give the graph its final place first.
-    table.emplace(Table{AliveGraph<W>::build(rules, completable, restriction), nullptr});
+    table.emplace(
+        Table{AliveGraph<W>::build(rules, completable, restriction, budget, held_bytes), nullptr});
+    if (table->graph.status() != RunStatus::Complete) {
+      const RunStatus status = table->graph.status();
+      table.reset();
+      throw AdvisorStopped(status);
+    }
     table_key = key;
     table->values =
         std::make_unique<CostToGoTable<W>>(rules, table->graph, model, key == kNone ? first : key);

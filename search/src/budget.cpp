@@ -1,7 +1,10 @@
 #include "trussplan/search/budget.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -26,6 +29,45 @@ RunStatus Budget::check_time() const {
     return RunStatus::Interrupted;
   if (deadline && std::chrono::steady_clock::now() > *deadline) return RunStatus::OutOfTime;
   return RunStatus::Complete;
+}
+
+bool Budget::memory_exceeded(std::size_t counted, std::size_t planned) const {
+  if (max_memory_bytes != 0 && counted + planned > max_memory_bytes) return true;
+  if (max_resident_bytes == 0) return false;
+  return current_resident_bytes(planned != 0) + planned > max_resident_bytes;
+}
+
+namespace {
+
+std::size_t read_resident_bytes() {
+  static const int fd = open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+  static const long page_size = sysconf(_SC_PAGESIZE);
+  if (fd < 0 || page_size <= 0) return 0;
+  char text[128];
+  const ssize_t n = pread(fd, text, sizeof text - 1, 0);
+  if (n <= 0) return 0;
+  text[n] = '\0';
+  // "size resident shared ...", in pages.
+  char* at = text;
+  std::strtoull(at, &at, 10);
+  return static_cast<std::size_t>(std::strtoull(at, nullptr, 10)) *
+         static_cast<std::size_t>(page_size);
+}
+
+}  // namespace
+
+std::size_t current_resident_bytes(bool fresh) {
+  static std::atomic<std::int64_t> read_at_ns{0};
+  static std::atomic<std::size_t> last{0};
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch())
+                               .count();
+  if (!fresh && now - read_at_ns.load(std::memory_order_relaxed) < 1'000'000)
+    return last.load(std::memory_order_relaxed);
+  const std::size_t bytes = read_resident_bytes();
+  last.store(bytes, std::memory_order_relaxed);
+  read_at_ns.store(now, std::memory_order_relaxed);
+  return bytes;
 }
 
 std::size_t default_memory_budget() {

@@ -10,30 +10,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "budget_poll.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/state_graph.hpp"
 
 namespace trussplan::detail {
-
-// Every engine polls the budget every kPollInterval units of work (states valued, nodes
-// expanded, greedy steps): often enough that a stop lands within milliseconds even when each unit
-// pays a few stability analyses (10-30 us each), rarely enough to cost nothing.
-inline constexpr std::uint64_t kPollInterval = 64;
-
-/// Complete while time remains, no interruption was asked for and `bytes` fit the budget.
-inline RunStatus budget_status(const Budget& budget, std::size_t bytes) {
-  const RunStatus status = budget.check_time();
-  if (status != RunStatus::Complete) return status;
-  return budget.memory_exceeded(bytes) ? RunStatus::OutOfMemory : RunStatus::Complete;
-}
-
-/// The budget's verdict, else `work`'s: how some work the engine relies on (the completion
-/// oracle's searches) ended.
-inline RunStatus budget_status(const Budget& budget, std::size_t bytes, RunStatus work) {
-  const RunStatus own = budget_status(budget, bytes);
-  return own != RunStatus::Complete ? own : work;
-}
 
 template <int W>
 class CostToGoTable {

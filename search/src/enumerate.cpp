@@ -124,6 +124,11 @@ LayeredStates<W> enumerate_backward(const RuleTables<W>& rules, const Enumeratio
         expander.expand_layer("back " + std::to_string(layer) + "/" + std::to_string(tasks),
                               current, below, into_below, held + below.memory_bytes(), expand);
     if (result.summary.status != RunStatus::Complete) break;
+    // The layer is kept as one array: a copy, which the budget must allow first.
+    const std::size_t copy_bytes = below.size() * sizeof(Bits<W>);
+    result.summary.status = detail::budget_status(
+        options.budget, held + below.memory_bytes() + expander.resident_bytes(), copy_bytes);
+    if (result.summary.status != RunStatus::Complete) break;
     auto& lower = result.layers[static_cast<std::size_t>(layer) - 1];
     lower = below.flatten();
     result.summary.layers[static_cast<std::size_t>(layer) - 1].edges = into_below.edges;

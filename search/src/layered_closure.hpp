@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "budget_poll.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/huge_page_allocator.hpp"
@@ -168,25 +169,10 @@ class LayerExpander {
 
     const auto phase2_start = std::chrono::steady_clock::now();
     phase_seconds_[0] += std::chrono::duration<double>(phase2_start - phase1_start).count();
-    std::atomic<std::size_t> next_bucket{0};
-    run_on_threads(threads_, [&](int t) {
-      FlatStateSet<W>& seen = dedup_[static_cast<std::size_t>(t)];
-      while (true) {
-        const std::size_t b = next_bucket.fetch_add(1, std::memory_order_relaxed);
-        if (b >= kBuckets) break;
-        std::size_t total = 0;
-        for (const auto& per_thread : buckets_)
-          total += per_thread[b].size();
-        StateBuffer<W>& out = unique_[b];
-        out.clear();
-        seen.reset(total);
-        for (const auto& per_thread : buckets_)
-          seen.insert_all(per_thread[b], [&out](const State& s) { out.push_back(s); });
-        if (sorted_output_) std::sort(out.begin(), out.end());
-      }
-    });
+    const RunStatus deduplicated = deduplicate(held_bytes);
     phase_seconds_[1] +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - phase2_start).count();
+    if (deduplicated != RunStatus::Complete) return deduplicated;
     // The buckets become the next layer; the next layer's old buffers are reused next time.
     next.segments.resize(kBuckets);
     next.segments.swap(unique_);
@@ -218,6 +204,51 @@ class LayerExpander {
   }
 
  private:
+  /// Phase 2: each bucket gathered from every thread and deduplicated into unique_. Polls the
+  /// budget before each bucket, with the bytes that bucket's table and output may allocate, so
+  /// that neither the deadline nor the memory cap is passed by a whole phase.
+  RunStatus deduplicate(std::size_t held_bytes) {
+    std::size_t counted = held_bytes + resident_bytes();
+    for (const auto& per_thread : buckets_)
+      for (const auto& bucket : per_thread)
+        counted += bucket.capacity() * sizeof(State);
+    std::atomic<std::size_t> grown{0};  // bytes the tables and outputs took in this phase
+    std::atomic<std::size_t> next_bucket{0};
+    std::atomic<int> stop{static_cast<int>(RunStatus::Complete)};
+    run_on_threads(threads_, [&](int t) {
+      FlatStateSet<W>& seen = dedup_[static_cast<std::size_t>(t)];
+      while (stop.load(std::memory_order_relaxed) == static_cast<int>(RunStatus::Complete)) {
+        const std::size_t b = next_bucket.fetch_add(1, std::memory_order_relaxed);
+        if (b >= kBuckets) break;
+        std::size_t total = 0;
+        for (const auto& per_thread : buckets_)
+          total += per_thread[b].size();
+        StateBuffer<W>& out = unique_[b];
+        // The output holds at most `total` states; it grows by doubling, so this bounds it.
+        const std::size_t planned =
+            seen.reset_growth_bytes(total) + (total > out.capacity() ? total * sizeof(State) : 0);
+        RunStatus status = budget_.check_time();
+        if (status == RunStatus::Complete &&
+            budget_.memory_exceeded(counted + grown.load(std::memory_order_relaxed), planned)) {
+          status = RunStatus::OutOfMemory;
+        }
+        if (status != RunStatus::Complete) {
+          stop.store(static_cast<int>(status));
+          break;
+        }
+        const std::size_t before = seen.memory_bytes() + out.capacity() * sizeof(State);
+        out.clear();
+        seen.reset(total);
+        for (const auto& per_thread : buckets_)
+          seen.insert_all(per_thread[b], [&out](const State& s) { out.push_back(s); });
+        if (sorted_output_) std::sort(out.begin(), out.end());
+        grown += seen.memory_bytes() + out.capacity() * sizeof(State) - before;
+      }
+    });
+    peak_bytes_ = std::max(peak_bytes_, counted + grown.load());
+    return static_cast<RunStatus>(stop.load());
+  }
+
   int threads_;
   Budget budget_;
   ProgressObserver* progress_;

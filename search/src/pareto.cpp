@@ -304,7 +304,12 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
   std::vector<ParetoPoint> all;
   CompletionOracle<W> oracle(rules, backward);  // one completable set for every first piece
   for (const auto& first : runs) {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first);
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first, options.budget);
+    if (g.status() != RunStatus::Complete) {
+      result.run_status = g.status();
+      all.clear();
+      break;
+    }
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
     ParetoStatistics pass_stats;
     RunStatus status = RunStatus::Complete;

@@ -132,7 +132,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Budgets: every engine polls them every kPollInterval units of work (cost_to_go.hpp). After a
+// Budgets: every engine polls them every kPollInterval units of work (budget_poll.hpp). After a
 // stop the engines still complete a plan greedily (below) for the upper bound; that extra work is
 // capped by kCompletionSeconds so that a stopped run reports within a fraction of a second.
 
@@ -300,14 +300,17 @@ double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& c
 }
 
 /// What a stopped engine's last completions may spend: kCompletionSeconds from now, whatever
-/// stopped it (an interrupt included), so that the oracle answers them exactly again.
+/// stopped it (an interrupt included), so that the oracle answers them exactly again; within
+/// the resident-memory cap of the stopped run.
 template <int W>
-std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& oracle) {
+std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& oracle,
+                                                        const Budget& stopped) {
   const auto until = std::chrono::steady_clock::now() +
                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                          std::chrono::duration<double>(kCompletionSeconds));
   Budget budget;
   budget.deadline = until;
+  budget.max_resident_bytes = stopped.max_resident_bytes;  // the process's cap still holds
   oracle.set_budget(budget);
   return until;
 }
@@ -409,7 +412,7 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
       result.run_status = status;
       // The plans of the first pieces done so far, or a greedy completion.
       partial = {result.tasks, best};
-      const auto until = start_completions(oracle);
+      const auto until = start_completions(oracle, options.budget);
       const auto completable = [&oracle](const Bits<W>& s) { return oracle.can_complete(s); };
       Completion c = complete_from_empty(
           rules, model, completable,
@@ -550,7 +553,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   if (outcome.run_status != RunStatus::Complete) {
     // The best plan so far: the incumbent, or a dive from one of the best open nodes.
     result.run_status = outcome.run_status;
-    const auto until = start_completions(oracle);
+    const auto until = start_completions(oracle, options.budget);
     for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
       if (tried > 0 && std::chrono::steady_clock::now() > until) break;
       const auto id = search.take_best_open();
@@ -665,8 +668,16 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 
 template <int W>
 PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
-                         const CostEvaluator& costs, const PlanOptions& options) {
+                         const CostEvaluator& costs, const PlanOptions& caller_options) {
   const auto start = std::chrono::steady_clock::now();
+  // The engines stop kCompletionSeconds before the caller's deadline, so that the completions
+  // after a stop end by it, not after it.
+  PlanOptions options = caller_options;
+  if (options.budget.deadline) {
+    const auto completions = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(kCompletionSeconds));
+    options.budget.deadline = std::max(start, *options.budget.deadline - completions);
+  }
   oracle.set_budget(options.budget);
   PlanResult result;
   switch (options.method) {

@@ -119,15 +119,18 @@ struct RestructurePlanner<W>::Impl {
     return rules.rule(install_rule(fixture, true)).adds;
   }
 
-  const FlatStateSet<W>& alive_set(PieceId fixture) {
+  /// The alive states with `fixture` first; null when the budget stopped their graph (they only
+  /// prune, and the search then stops at its own poll).
+  const FlatStateSet<W>* alive_set(PieceId fixture, const Budget& budget) {
     auto it = alive_from.find(fixture);
-    if (it != alive_from.end()) return it->second;
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, fixture);
+    if (it != alive_from.end()) return &it->second;
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, fixture, budget);
+    if (g.status() != RunStatus::Complete) return nullptr;
     FlatStateSet<W> set;
     set.reset(g.size());
     for (typename AliveGraph<W>::Id id = 0; id < g.size(); ++id)
       set.insert(g.state(id));
-    return alive_from.emplace(fixture, std::move(set)).first->second;
+    return &alive_from.emplace(fixture, std::move(set)).first->second;
   }
 
   bool holds_strut(const State& s, StrutId strut) const {
@@ -285,7 +288,7 @@ struct RestructurePlanner<W>::Impl {
     // The alive states only prune; the lazy oracle's engines do without them on trusses past one
     // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring).
     const bool filter = job.stay_alive && (!oracle.lazy() || rules.layout().word_count() == 1);
-    const FlatStateSet<W>* alive = filter ? &alive_set(job.fixture) : nullptr;
+    const FlatStateSet<W>* alive = filter ? alive_set(job.fixture, budget) : nullptr;
     const std::uint64_t analyses_before = model.analyses();
 
     Search search(1 << 16);

@@ -60,7 +60,13 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
   // One completable set for the alive graph and every term's plan.
   CompletionOracle<W> oracle(rules, backward);
   {
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, options.first_piece);
+    const AliveGraph<W> g =
+        AliveGraph<W>::build(rules, oracle, options.first_piece, options.budget, held);
+    if (g.status() != RunStatus::Complete) {
+      out.status = g.status();
+      out.stopped_in = "alive graph";
+      return;
+    }
     out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
     out.assemblable = g.feasible();
     out.alive_states = g.size();

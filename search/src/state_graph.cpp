@@ -9,9 +9,10 @@ namespace trussplan {
 
 template <int W>
 AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
-                                   std::optional<PieceId> first_piece) {
+                                   std::optional<PieceId> first_piece, const Budget& budget,
+                                   std::size_t held_bytes) {
   CompletionOracle<W> oracle(rules, backward);
-  return build(rules, oracle, first_piece);
+  return build(rules, oracle, first_piece, budget, held_bytes);
 }
 
 template <int W>
@@ -31,6 +32,12 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
     std::size_t total = 0;
     for (const auto& layer : backward->layers)
       total += layer.size();
+    const std::size_t registry_bytes = total * (sizeof(State) + 2 * sizeof(Id));
+    if (budget.memory_exceeded(oracle.memory_bytes() + held_bytes, registry_bytes)) {
+      AliveGraph stopped = no_states();
+      stopped.status_ = RunStatus::OutOfMemory;
+      return stopped;
+    }
     g.registry_.reserve(total);
   }
   g.registry_.intern(State{});
@@ -51,11 +58,27 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
       }
       const State s = g.registry_.state(id);
       if (k < tasks) {
+        bool out_of_memory = false;
         rules.for_each_successor(s, [&](int rule, const State& next, unsigned dirs) {
-          if (first && k == 0 && next != *first) return;
+          if (out_of_memory || (first && k == 0 && next != *first)) return;
           if (!oracle.can_complete(next)) return;
+          // A rehash or a doubling takes its bytes at once: the cap must allow them first.
+          const std::size_t growth =
+              g.registry_.next_growth_bytes() +
+              (g.edges_.size() == g.edges_.capacity() ? g.edges_.capacity() * sizeof(Edge) : 0);
+          if (growth > (std::size_t{1} << 20) &&
+              budget.memory_exceeded(g.memory_bytes() + oracle.memory_bytes() + held_bytes,
+                                     growth)) {
+            out_of_memory = true;
+            return;
+          }
           g.edges_.push_back({g.registry_.intern(next), rule, dirs});
         });
+        if (out_of_memory) {
+          AliveGraph stopped = no_states();
+          stopped.status_ = RunStatus::OutOfMemory;
+          return stopped;
+        }
       }
       g.edge_begin_.push_back(g.edges_.size());
     }

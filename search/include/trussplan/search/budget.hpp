@@ -16,18 +16,31 @@ const char* to_string(RunStatus status);
 
 /// What an engine may spend. Checked between chunks of work, never inside the innermost loop.
 struct Budget {
-  /// Bytes the engine's own data may take; 0 means no limit.
+  /// Bytes the engine's own data may take, as the engine counts them; 0 means no limit. Callers
+  /// that hold data of their own hand an engine a smaller one.
   std::size_t max_memory_bytes = 0;
+  /// The cap on the whole process's resident memory (what `--max-memory` promises); 0 means no
+  /// cap. Never split or reduced for a part of the work: the process is measured whole. It
+  /// catches what the engines' own counts miss (allocator overhead, buffers freed but kept,
+  /// tables of other parts).
+  std::size_t max_resident_bytes = 0;
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Set asynchronously (for example by a signal handler) to ask the engine to stop.
   const std::atomic<bool>* interrupt = nullptr;
 
   /// Complete while time remains and no interruption was asked for.
   RunStatus check_time() const;
-  bool memory_exceeded(std::size_t bytes) const {
-    return max_memory_bytes != 0 && bytes > max_memory_bytes;
-  }
+  /// True when the engine's `counted` bytes, or the process's resident memory, would pass the
+  /// budget after `planned` more bytes are allocated and touched. Engines pass `planned` before
+  /// an allocation that grows at once (a table sized for a whole layer, a rehash), so that the
+  /// cap holds during it and not only after.
+  bool memory_exceeded(std::size_t counted, std::size_t planned = 0) const;
 };
+
+/// The resident memory of this process now (/proc/self/statm), 0 when unknown. Re-read at most
+/// every millisecond unless `fresh`: the read is a system call (3-4 us), and the engines poll
+/// every few hundred microseconds.
+std::size_t current_resident_bytes(bool fresh = false);
 
 /// A default memory budget: 60% of physical memory, so that the engine stops with a message
 /// before the operating system kills it.

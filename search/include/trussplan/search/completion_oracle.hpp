@@ -104,7 +104,7 @@ class CompletionOracle {
     while (!stack_.empty()) {
       Frame& top = stack_.back();
       if (top.next == top.end) {
-        dead_.insert(state_of(stack_.size() - 1, start));
+        remember(dead_, state_of(stack_.size() - 1, start));
         successors_.resize(top.first);
         stack_.pop_back();
         continue;
@@ -112,7 +112,7 @@ class CompletionOracle {
       const State next = successors_[top.next++];
       if (next == rules_.complete_state() || completable_.contains(next)) {
         for (std::size_t k = 0; k < stack_.size(); ++k)
-          completable_.insert(state_of(k, start));
+          remember(completable_, state_of(k, start));
         return true;
       }
       if (test_.dead(next) || dead_.contains(next)) continue;
@@ -127,6 +127,17 @@ class CompletionOracle {
       push(next);
     }
     return false;
+  }
+
+  /// Adds `s` to a memo unless the table's doubling would pass the budget: the memo only saves
+  /// searches, so a full one stops growing (and the oracle reports the stop) but stays exact.
+  void remember(FlatStateSet<W>& memo, const State& s) {
+    const std::size_t growth = memo.next_growth_bytes();
+    if (growth > (std::size_t{1} << 20) && budget_.memory_exceeded(memory_bytes(), growth)) {
+      status_ = RunStatus::OutOfMemory;
+      return;
+    }
+    memo.insert(s);
   }
 
   /// The state of stack frame k (frame 0 is the start; frame k > 0 was entered through path_).

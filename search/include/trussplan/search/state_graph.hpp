@@ -32,9 +32,10 @@ class AliveGraph {
     std::uint32_t directions;
   };
 
-  /// `backward` must be a complete backward enumeration of the same rules.
+  /// `backward` must be a complete backward enumeration of the same rules. The budget as below.
   static AliveGraph build(const RuleTables<W>& rules, const LayeredStates<W>& backward,
-                          std::optional<PieceId> first_piece = std::nullopt);
+                          std::optional<PieceId> first_piece = std::nullopt,
+                          const Budget& budget = {}, std::size_t held_bytes = 0);
   /// The same from any completion oracle of the same rules: the forward pass enters the states
   /// it accepts. Under `budget` (its memory counts the graph, the oracle and `held_bytes`) the
   /// build can stop: status() says why, and the partial graph is not feasible().

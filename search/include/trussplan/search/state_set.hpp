@@ -22,7 +22,7 @@ class FlatStateSet {
 
   /// Empties the set and sizes it for `expected` states without rehashing.
   void reset(std::size_t expected) {
-    const std::size_t want = std::bit_ceil(std::max<std::size_t>(16, expected * 2));
+    const std::size_t want = slots_for(expected);
     if (slots_.size() != want) {
       slots_.assign(want, State{});
     } else {
@@ -31,6 +31,20 @@ class FlatStateSet {
     mask_ = want - 1;
     size_ = 0;
     has_zero_ = false;
+  }
+
+  /// The bytes that reset(expected) allocates beyond what the table holds already.
+  std::size_t reset_growth_bytes(std::size_t expected) const {
+    const std::size_t want = slots_for(expected);
+    return want > slots_.capacity() ? want * sizeof(State) : 0;
+  }
+
+  /// The bytes that inserting one more state allocates at once (the table's doubling), 0 when
+  /// it fits: what a budget must allow before it.
+  std::size_t next_growth_bytes() const {
+    return (size_ + 1) * 2 > slots_.size()
+               ? slots_for(std::max<std::size_t>(16, slots_.size())) * sizeof(State)
+               : 0;
   }
 
   /// True when `s` was not yet present.
@@ -105,6 +119,11 @@ class FlatStateSet {
   // filling the table (docs/performance.md).
   using Slots = std::vector<State, detail::HugePageAllocator<State>>;
 
+  /// Half full at most: `expected` states, at least 16 slots, a power of two.
+  static std::size_t slots_for(std::size_t expected) {
+    return std::bit_ceil(std::max<std::size_t>(16, expected * 2));
+  }
+
   void grow() {
     Slots old;
     old.swap(slots_);
@@ -171,6 +190,15 @@ class StateRegistry {
   const std::vector<State>& states() const { return states_; }
   std::size_t memory_bytes() const {
     return states_.capacity() * sizeof(State) + table_.capacity() * sizeof(Id);
+  }
+  /// The bytes that interning one more new state allocates at once (a rehash, the state array's
+  /// doubling), 0 when it fits: what a budget must allow before it.
+  std::size_t next_growth_bytes() const {
+    std::size_t bytes = 0;
+    if ((states_.size() + 1) * 2 > table_.size())
+      bytes += std::max<std::size_t>(16, table_.size() * 2) * sizeof(Id);
+    if (states_.size() == states_.capacity()) bytes += states_.capacity() * sizeof(State);
+    return bytes;
   }
 
  private:
