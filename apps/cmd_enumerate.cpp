@@ -76,6 +76,11 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options, Repor
   const auto alive_start = std::chrono::steady_clock::now();
   const AliveGraph<W> alive = AliveGraph<W>::build(rules, backward, options.first_piece);
   report.alive_seconds = seconds_since(alive_start);
+  if (alive.status() != RunStatus::Complete) {  // more alive states than its ids number
+    report.status = alive.status();
+    report.stopped_in = "the alive graph";
+    return;
+  }
   report.alive_counted = true;
   report.alive_states = alive.size();
   report.alive_edges = alive.edge_count();

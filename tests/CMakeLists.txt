@@ -48,6 +48,12 @@ trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussp
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
+# Every cost-to-go bound at every (state, pose) pair against the exact cost to go, and the guards
+# that stop an engine before its ids wrap; both reach into the engine's own headers (search/src).
+trussplan_add_test(bounds_test bounds_test.cpp LIBS trussplan::io)
+trussplan_add_test(id_limits_test id_limits_test.cpp LIBS trussplan::search)
+target_include_directories(bounds_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
+target_include_directories(id_limits_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 trussplan_add_test(advisor_test advisor_test.cpp LIBS trussplan::search)
 trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen)
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)

@@ -291,6 +291,38 @@ TEST(PlannerBudget, APassedDeadlineStopsEveryEngineWithStability) {
                          RunStatus::OutOfTime);
 }
 
+// Issue 18: ids are 32 bits, and a search that would need more stops as out of memory, with what
+// it has, before an id wraps. The budget's id limit stands in for 2^31 - 1 and 2^32 - 1 (it is
+// what those guards compare with), set below the ids the run needs.
+TEST(PlannerBudget, AStarAndDynamicProgrammingStopAsOutOfMemoryBeforeTheirIdsRunOut) {
+  const Structure s = generate::parallelogram(4, 4);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Rotation);
+  const PlanResult astar = plan(s, costs, w, PlanMethod::AStar);
+  const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
+  ASSERT_EQ(astar.status, PlanStatus::Optimal);
+  // A* expands some nodes before it stops: the limit leaves room for several expansions.
+  Budget budget;
+  budget.max_ids = astar.stats.states_generated / 2;
+  ASSERT_GT(budget.max_ids, 4000u);
+  const PlanResult stopped_astar = plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget);
+  // The alive graph's registry: DP needs an id per alive state.
+  budget.max_ids = dp.stats.alive_states / 2;
+  const PlanResult stopped_dp =
+      plan(s, costs, w, PlanMethod::DynamicProgramming, std::nullopt, budget);
+  for (const PlanResult* r : {&stopped_astar, &stopped_dp}) {
+    SCOPED_TRACE(r->method);
+    EXPECT_EQ(r->run_status, RunStatus::OutOfMemory);
+    EXPECT_EQ(r->status, PlanStatus::Incomplete);
+    ASSERT_FALSE(r->tasks.empty());
+    expect_valid(s, costs, w, *r);
+    EXPECT_GE(r->upper_bound, astar.objective - 1e-9);
+    EXPECT_LE(r->lower_bound, astar.objective + 1e-9);
+  }
+  EXPECT_GT(stopped_astar.stats.states_expanded, 0u);
+  EXPECT_LE(stopped_astar.stats.states_generated, astar.stats.states_generated / 2);
+}
+
 TEST(PlanChecker, RejectsCorruptedPlans) {
   const Structure s = generate::parallelogram(3, 3);
   const CostEvaluator costs(s, default_facility());

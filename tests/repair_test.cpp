@@ -295,5 +295,41 @@ TEST(Restructure, NasaTrussRepairsAndDisassembles) {
   }
 }
 
+// Issue 18: the restructuring search's node ids stop as out of memory before they run out, with
+// a proven lower bound (it keeps no incumbent). The budget's id limit stands in for 2^31 - 1.
+TEST(Restructure, RepairStopsAsOutOfMemoryBeforeItsNodeIdsRunOut) {
+  const Structure s = generate::parallelogram(4, 4);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Rotation);
+  SmallEngine e(s, costs, w);
+  const PieceId fixture = e.planner.default_fixture();
+  ASSERT_NE(fixture, kNone);
+  // The repair that needs the most nodes among struts the fixture does not hold.
+  const auto& held = s.piece(fixture).struts;
+  PlanResult hardest;
+  StrutId strut = kNone;
+  for (StrutId k = 0; k < static_cast<StrutId>(s.struts().size()); ++k) {
+    if (std::find(held.begin(), held.end(), k) != held.end()) continue;
+    PlanResult r = e.planner.repair(k, fixture, Budget{});
+    if (strut == kNone || r.stats.states_generated > hardest.stats.states_generated) {
+      hardest = std::move(r);
+      strut = k;
+    }
+  }
+  ASSERT_EQ(hardest.status, PlanStatus::Optimal);
+  Budget budget;
+  budget.max_ids = hardest.stats.states_generated / 2;
+  ASSERT_GT(budget.max_ids, 1000u);
+  const PlanResult stopped = e.planner.repair(strut, fixture, budget);
+  EXPECT_EQ(stopped.run_status, RunStatus::OutOfMemory);
+  EXPECT_EQ(stopped.status, PlanStatus::Incomplete);
+  EXPECT_GT(stopped.stats.states_expanded, 0u);
+  EXPECT_LE(stopped.stats.states_generated, budget.max_ids);
+  EXPECT_GT(stopped.lower_bound, 0.0);
+  EXPECT_LE(stopped.lower_bound, hardest.objective + 1e-9);
+  // The same planner, the limit lifted, still finds the optimum.
+  EXPECT_NEAR(e.planner.repair(strut, fixture, Budget{}).objective, hardest.objective, 1e-9);
+}
+
 }  // namespace
 }  // namespace trussplan

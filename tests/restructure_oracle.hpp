@@ -30,13 +30,18 @@ class BruteForceRestructure {
   BruteForceRestructure(const Structure& s, const CostEvaluator& costs, const CostWeights& weights)
       : s_(s), costs_(costs), weights_(weights), replay_(s) {}
 
+  /// The cheapest plan of `job` from `start` after a task at `previous` (none: the first task pays
+  /// nothing). What it memoised is kept while the job, the fixture and the strut stay the same.
   double run(Job job, const std::vector<PieceId>& start, PieceId fixture, StrutId strut = kNone,
              std::optional<Pose> previous = std::nullopt) {
+    if (fixture != fixture_ || !removals_memoised_ || job != job_ || strut != strut_) {
+      memo_.clear();
+      deflection_.clear();
+    }
+    removals_memoised_ = true;
     job_ = job;
     fixture_ = fixture;
     strut_ = strut;
-    memo_.clear();
-    deflection_.clear();
     replay_ = AssemblyReplay(s_);
     for (PieceId p : start)
       replay_.install(p);
@@ -51,6 +56,7 @@ class BruteForceRestructure {
     if (fixture != fixture_) {
       memo_.clear();
       deflection_.clear();
+      removals_memoised_ = false;
     }
     fixture_ = fixture;
     replay_ = AssemblyReplay(s_);
@@ -170,6 +176,7 @@ class BruteForceRestructure {
   Job job_ = Job::Disassemble;
   PieceId fixture_ = kNone;
   StrutId strut_ = kNone;
+  bool removals_memoised_ = false;  // memo_'s removing entries are job_'s (fixture_, strut_)
   std::map<MemoKey, double> memo_;
   std::map<std::string, double> deflection_;
   std::map<std::string, bool> completable_;

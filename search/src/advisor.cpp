@@ -62,6 +62,11 @@ struct TaskAdvisor<W>::Impl {
     if (key != kNone) restriction = key;
     // The cost-to-go table refers to the graph: give the graph its final place first.
     table.emplace(Table{AliveGraph<W>::build(rules, completable, restriction), nullptr});
+    if (table->graph.status() != RunStatus::Complete) {  // more states than its ids number
+      const RunStatus stopped = table->graph.status();
+      table.reset();
+      throw AdvisorStopped(stopped);
+    }
     table_key = key;
     table->values =
         std::make_unique<CostToGoTable<W>>(rules, table->graph, model, key == kNone ? first : key);

@@ -60,8 +60,12 @@ class BestFirstSearch {
     double lower_bound = 0.0;
   };
 
-  /// `expected`: the nodes the search is likely to reach, to size the table once.
-  explicit BestFirstSearch(std::size_t expected) : nodes_(expected) {}
+  /// `expected`: the nodes the search is likely to reach, to size the table once;
+  /// `max_successors`: the most nodes one expansion offers (successor_bound()); `budget`'s id
+  /// limit caps the node ids.
+  BestFirstSearch(std::size_t expected, std::size_t max_successors, const Budget& budget)
+      : nodes_(expected, budget.id_limit(NodeTable<Node>::kMaxNodes)),
+        max_successors_(max_successors) {}
 
   /// Offers the node (state, pose, tag) reached from `parent` (-1: a start) at cost g through
   /// `rule` in direction `slot`, with the given progress; bound() gives its h, asked only when
@@ -118,8 +122,9 @@ class BestFirstSearch {
         out.lower_bound = node.g;
         return out;
       }
-      // Ids are int32: a search that would need more stops as out of memory, never wraps.
-      const bool ids_left = nodes_.size() + kMaxSuccessors < NodeTable<Node>::kMaxNodes;
+      // Ids are int32 (or fewer, under the budget's id limit): a search that could need more
+      // in this expansion stops as out of memory, before the table would refuse a node.
+      const bool ids_left = nodes_.size() + max_successors_ <= nodes_.id_limit();
       if (++expansions_ % kPollInterval == 0 || !ids_left) {
         out.run_status =
             budget_status(budget, memory_bytes() + planner.memory_bytes(), planner.status());
@@ -176,9 +181,6 @@ class BestFirstSearch {
   std::size_t memory_bytes() const { return nodes_.memory_bytes() + open_.size() * sizeof(Entry); }
 
  private:
-  // At most this many nodes are offered by one expansion (every rule in each of six directions).
-  static constexpr std::size_t kMaxSuccessors = 1 << 16;
-
   struct Entry {
     double f;
     std::int32_t progress;
@@ -191,11 +193,19 @@ class BestFirstSearch {
   };
 
   NodeTable<Node> nodes_;
+  std::size_t max_successors_;
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open_;
   Completion incumbent_;
   std::uint64_t expansions_ = 0;
   std::uint64_t generated_ = 0;
 };
+
+/// The most nodes one expansion over `rules` can offer: a node per rule and direction (each rule
+/// gives a state at most one successor or predecessor), and a phase switch.
+template <int W>
+std::size_t successor_bound(const RuleTables<W>& rules) {
+  return rules.rules().size() * 6 + 1;
+}
 
 /// Offers `to`, what rule `rule_index` makes of node `from_id`'s state, once for each direction in
 /// `dirs` whose pose the facility reaches: at g = from's g + `paid` + the motion from from's pose

@@ -107,6 +107,8 @@ class CostToGoTable {
     return RunStatus::Complete;
   }
 
+  /// The poses of the tasks that lead into `id`, ascending: where value() is defined.
+  const std::vector<int>& entry_poses(Id id) const { return entry_[id]; }
   /// V(id, pose); +inf when no task at `pose` leads into `id`.
   double value(Id id, int pose) const {
     const auto& poses = entry_[id];

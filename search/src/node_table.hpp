@@ -6,10 +6,12 @@
 // only on a hash match: a rehash is one pass over the table, not a random read of every node.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -24,12 +26,16 @@ class NodeTable {
   /// Ids are non-negative int32 (-1 means "none" in the nodes' parent links).
   static constexpr std::size_t kMaxNodes = std::numeric_limits<Id>::max();
 
-  explicit NodeTable(std::size_t expected) {
+  /// `id_limit`: the most nodes the table may hold (at most kMaxNodes; a test of the guard
+  /// against running out of ids sets it small).
+  explicit NodeTable(std::size_t expected, std::size_t id_limit = kMaxNodes)
+      : id_limit_(std::min(id_limit, kMaxNodes)) {
     slots_.assign(std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * expected)), kEmpty);
   }
 
   /// The id of the node whose key `same` recognises (hash `hash`), adding `fresh` when there is
-  /// none; true when it was added. The caller keeps size() below kMaxNodes.
+  /// none; true when it was added. The caller keeps size() below id_limit(): past it the table
+  /// throws std::length_error rather than hand out an id that wraps.
   template <typename Same>
   std::pair<Id, bool> find_or_add(std::uint64_t hash, const Node& fresh, Same&& same) {
     if ((size_ + 1) * 2 > slots_.size()) grow();
@@ -43,6 +49,7 @@ class NodeTable {
       }
       at = (at + 1) & (slots_.size() - 1);
     }
+    if (size_ >= id_limit_) throw std::length_error("NodeTable: more nodes than its ids number");
     const Id id = static_cast<Id>(size_);
     slots_[at] = (tag << 32) | static_cast<std::uint64_t>(id);
     if (size_ % kChunk == 0) {
@@ -57,6 +64,7 @@ class NodeTable {
   Node& operator[](Id id) { return chunks_[chunk_of(id)][offset_of(id)]; }
   const Node& operator[](Id id) const { return chunks_[chunk_of(id)][offset_of(id)]; }
   std::size_t size() const { return size_; }
+  std::size_t id_limit() const { return id_limit_; }
   std::size_t memory_bytes() const {
     return chunks_.size() * kChunk * sizeof(Node) + slots_.size() * sizeof(std::uint64_t);
   }
@@ -87,6 +95,7 @@ class NodeTable {
   std::vector<Chunk> chunks_;
   std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>> slots_;
   std::size_t size_ = 0;
+  std::size_t id_limit_;
 };
 
 }  // namespace trussplan::detail

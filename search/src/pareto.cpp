@@ -307,9 +307,12 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
     const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first);
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
     ParetoStatistics pass_stats;
-    RunStatus status = RunStatus::Complete;
-    PassOutcome<W> pass =
-        pareto_on_graph(rules, g, model_a, model_b, first.value_or(0), options, pass_stats, status);
+    // Complete unless the graph had more states than its ids number.
+    RunStatus status = g.status();
+    PassOutcome<W> pass;
+    if (status == RunStatus::Complete)
+      pass = pareto_on_graph(rules, g, model_a, model_b, first.value_or(0), options, pass_stats,
+                             status);
     result.stats.nodes += pass_stats.nodes;
     result.stats.labels += pass_stats.labels;
     result.stats.max_labels = std::max(result.stats.max_labels, pass_stats.max_labels);

@@ -540,7 +540,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
   // Sized from the completable states up front where they are known: growing (rehashing,
   // first-touch page faults) was a third of the search time on the NASA truss.
-  BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16);
+  BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
+                            successor_bound(rules), options.budget);
   AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
   search.offer(Bits<W>{}, -1, -1, 0.0, -1, -1, -1, 0, [] { return 0.0; });
   const auto outcome = search.run(assembly, options.budget);

@@ -119,15 +119,17 @@ struct RestructurePlanner<W>::Impl {
     return rules.rule(install_rule(fixture, true)).adds;
   }
 
-  const FlatStateSet<W>& alive_set(PieceId fixture) {
+  /// The alive states from `fixture`, or none when their graph's build stopped under `budget`.
+  const FlatStateSet<W>* alive_set(PieceId fixture, const Budget& budget) {
     auto it = alive_from.find(fixture);
-    if (it != alive_from.end()) return it->second;
-    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, fixture);
+    if (it != alive_from.end()) return &it->second;
+    const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, fixture, budget);
+    if (g.status() != RunStatus::Complete) return nullptr;
     FlatStateSet<W> set;
     set.reset(g.size());
     for (typename AliveGraph<W>::Id id = 0; id < g.size(); ++id)
       set.insert(g.state(id));
-    return alive_from.emplace(fixture, std::move(set)).first->second;
+    return &alive_from.emplace(fixture, std::move(set)).first->second;
   }
 
   bool holds_strut(const State& s, StrutId strut) const {
@@ -283,12 +285,13 @@ struct RestructurePlanner<W>::Impl {
     result.scenario.replaced_strut = job.strut;
     oracle.set_budget(budget);
     // The alive states only prune; the lazy oracle's engines do without them on trusses past one
-    // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring).
+    // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring), and so does
+    // a run whose budget stopped their build (the search then stops on its own polls).
     const bool filter = job.stay_alive && (!oracle.lazy() || rules.layout().word_count() == 1);
-    const FlatStateSet<W>* alive = filter ? &alive_set(job.fixture) : nullptr;
+    const FlatStateSet<W>* alive = filter ? alive_set(job.fixture, budget) : nullptr;
     const std::uint64_t analyses_before = model.analyses();
 
-    Search search(1 << 16);
+    Search search(1 << 16, detail::successor_bound(rules), budget);
     Planner planner{*this, job, search, alive, fixture_bits(job.fixture)};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
@@ -373,6 +376,30 @@ PieceId RestructurePlanner<W>::default_fixture() const {
 template <int W>
 bool RestructurePlanner<W>::completable(const std::vector<PieceId>& installed) const {
   return impl_->oracle.can_complete(impl_->state_of(installed));
+}
+
+template <int W>
+double RestructurePlanner<W>::removal_bound(Job job, const std::vector<PieceId>& installed,
+                                            const PlannedTask& last, StrutId strut) const {
+  typename Impl::Job bounded;
+  switch (job) {
+    case Job::Disassemble:
+      bounded.when = Impl::Switch::Never;
+      break;
+    case Job::Repair:
+      bounded.when = Impl::Switch::StrutFree;
+      break;
+    case Job::TeardownAndRebuild:
+      bounded.when = Impl::Switch::Empty;
+      break;
+    case Job::Resume:
+      bounded.when = Impl::Switch::Completable;
+      break;
+  }
+  bounded.strut = strut;
+  const int pose =
+      static_cast<int>(impl_->structure().piece(last.piece).unit) * 6 + last.direction.index();
+  return impl_->removal_bound(bounded, impl_->state_of(installed), pose);
 }
 
 template <int W>

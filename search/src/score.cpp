@@ -62,6 +62,11 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
   {
     const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, options.first_piece);
     out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
+    if (g.status() != RunStatus::Complete) {  // more alive states than its ids number
+      out.status = g.status();
+      out.stopped_in = "alive graph";
+      return;
+    }
     out.assemblable = g.feasible();
     out.alive_states = g.size();
     out.complete_sequences = g.count_sequences().str();

@@ -20,6 +20,7 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
                                    std::size_t held_bytes) {
   constexpr Id kPollInterval = 4096;
   AliveGraph g;
+  g.registry_ = StateRegistry<W>(budget.id_limit(kAbsent));
   const int tasks = rules.task_count();
   g.layer_begin_.push_back(0);
   g.edge_begin_.push_back(0);
@@ -40,9 +41,14 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
     g.layer_begin_.push_back(end);
     if (begin == end) break;
     for (Id id = begin; id < end; ++id) {
-      if (id % kPollInterval == 0) {
+      // A state has at most one successor per rule: where they might not all get an id, the
+      // build stops as out of memory, before the registry would refuse one.
+      const bool ids_left =
+          k == tasks || g.registry_.size() + rules.rules().size() <= g.registry_.id_limit();
+      if (id % kPollInterval == 0 || !ids_left) {
         g.status_ = detail::budget_status(
             budget, g.memory_bytes() + oracle.memory_bytes() + held_bytes, oracle.status());
+        if (!ids_left) g.status_ = RunStatus::OutOfMemory;
         if (g.status_ != RunStatus::Complete) {
           AliveGraph stopped = no_states();
           stopped.status_ = g.status_;

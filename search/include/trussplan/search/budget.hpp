@@ -1,6 +1,7 @@
 // Termination conditions and progress reporting shared by every engine.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -21,11 +22,20 @@ struct Budget {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Set asynchronously (for example by a signal handler) to ask the engine to stop.
   const std::atomic<bool>* interrupt = nullptr;
+  /// The most entries one table of an engine may number: A* nodes, alive states; 0 means as many
+  /// as its ids can (2^31 - 1 node ids; 2^32 - 1 state ids, the absent marker being the next).
+  /// An engine that would pass it stops as out of memory before an id wraps. Only the tests of
+  /// that guard set it, small, so that they reach it.
+  std::size_t max_ids = 0;
 
   /// Complete while time remains and no interruption was asked for.
   RunStatus check_time() const;
   bool memory_exceeded(std::size_t bytes) const {
     return max_memory_bytes != 0 && bytes > max_memory_bytes;
+  }
+  /// How many ids a table whose id type numbers `type_limit` may hand out under this budget.
+  std::size_t id_limit(std::size_t type_limit) const {
+    return max_ids == 0 ? type_limit : std::min(max_ids, type_limit);
   }
 };
 

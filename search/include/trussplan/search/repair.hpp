@@ -17,6 +17,7 @@
 // are the fixed ones of every stability analysis.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -68,6 +69,15 @@ class RestructurePlanner {
 
   /// Whether `installed` can still be completed by installations alone.
   bool completable(const std::vector<PieceId>& installed) const;
+
+  /// The jobs above, as the search's bound tells them apart (a repair whose fixture holds the
+  /// strut is a teardown and rebuild).
+  enum class Job : std::uint8_t { Disassemble, Repair, TeardownAndRebuild, Resume };
+  /// The admissible bound the search puts on the rest of `job`'s plan at a node of its removing
+  /// phase: the pieces `installed` (in an installable order) after the task `last`, `strut` a
+  /// repair's faulty strut. What bounds_test holds below the optimum of every such node.
+  double removal_bound(Job job, const std::vector<PieceId>& installed, const PlannedTask& last,
+                       StrutId strut = kNone) const;
 
  private:
   struct Impl;

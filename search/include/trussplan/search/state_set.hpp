@@ -131,6 +131,11 @@ class StateRegistry {
   using Id = std::uint32_t;
   static constexpr Id kAbsent = std::numeric_limits<Id>::max();
 
+  /// `id_limit`: the most states it may hold, at most kAbsent (ids 0 to 2^32 - 2); a test of the
+  /// guard against running out of ids sets it small.
+  explicit StateRegistry(std::size_t id_limit = kAbsent)
+      : id_limit_(std::min<std::size_t>(id_limit, kAbsent)) {}
+
   void reserve(std::size_t n) {
     states_.reserve(n);
     if (table_.size() < n * 2) rehash(std::bit_ceil(std::max<std::size_t>(16, n * 2)));
@@ -144,9 +149,10 @@ class StateRegistry {
     while (true) {
       const Id id = table_[at];
       if (id == kAbsent) {
-        // Never silently: past 2^32 - 1 states the ids would wrap onto earlier states.
-        if (states_.size() >= kAbsent)
-          throw std::length_error("StateRegistry: more than 2^32 - 1 states");
+        // Never silently: past 2^32 - 1 states the ids would wrap onto earlier states (and the
+        // last would be the absent marker). Callers stop before: this is the last line.
+        if (states_.size() >= id_limit_)
+          throw std::length_error("StateRegistry: more states than its ids number");
         table_[at] = static_cast<Id>(states_.size());
         states_.push_back(s);
         return table_[at];
@@ -168,6 +174,7 @@ class StateRegistry {
 
   const State& state(Id id) const { return states_[id]; }
   std::size_t size() const { return states_.size(); }
+  std::size_t id_limit() const { return id_limit_; }
   const std::vector<State>& states() const { return states_; }
   std::size_t memory_bytes() const {
     return states_.capacity() * sizeof(State) + table_.capacity() * sizeof(Id);
@@ -186,6 +193,7 @@ class StateRegistry {
 
   std::vector<State> states_;
   std::vector<Id> table_;
+  std::size_t id_limit_;
 };
 
 }  // namespace trussplan

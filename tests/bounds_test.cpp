@@ -1,0 +1,494 @@
+// The engines' cost-to-go bounds tested directly (issue 18): at every (state, pose) pair a search
+// can reach, the bound h it uses is at most V, the least cost still to pay from there. The planner
+// tests compare optima only, so a bound that overestimates in states the optimal path avoids
+// would pass them; these check every pair.
+//
+// V comes from two places. On every truss, the dynamic programme over the alive graph
+// (cost_to_go.hpp), at every alive state and every pose of a task that leads into it: the pairs
+// A* meets. On small trusses, the independent recursion of restructure_oracle.hpp (rules from
+// AssemblyReplay, costs from CostEvaluator), at every completable state and every reachable pose
+// (the installing phases of repair and resumption meet states no assembly reaches), and at every
+// node of the removing phase of a disassembly, a repair, a teardown and a resumption. The same
+// recursion checks the programme's V on the alive pairs, so the large trusses' V is trusted too.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cost_to_go.hpp"  // search/src: the exact V of every alive pair
+#include "restructure_oracle.hpp"
+#include "task_cost_model.hpp"  // search/src: the arguments the engines give the bound
+#include "trussplan/core/structure.hpp"
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/completion_oracle.hpp"
+#include "trussplan/search/enumerate.hpp"
+#include "trussplan/search/heuristics.hpp"
+#include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/repair.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan {
+namespace {
+
+// Every truss here fits one state word (the 102-strut truss needs 61 bits).
+using Rules = RuleTables<1>;
+using State = Bits<1>;
+using Oracle = oracle::BruteForceRestructure;
+
+/// The bound may exceed V by rounding only.
+bool exceeds(double h, double v) {
+  return h > v + 1e-9 * (1.0 + v);
+}
+
+/// The objectives: each assembly term alone and two weighted sums (stability's bound is 0).
+const char* const kObjectives[] = {"rotation", "translation",         "time",
+                                   "energy",   "1*rotation+0.5*time", "2*translation+energy"};
+
+const std::vector<CostWeights>& objectives() {
+  static const std::vector<CostWeights> out = [] {
+    std::vector<CostWeights> weights;
+    for (const char* objective : kObjectives)
+      weights.push_back(parse_cost_expression(objective));
+    return weights;
+  }();
+  return out;
+}
+
+/// The reference facility, and with the turntable limited to 30 degrees either way (two hours
+/// of six reachable) and to 90 (four). The facility model has no carriage or base range.
+struct FacilityCase {
+  const char* name;
+  std::optional<double> travel_limit_degrees;
+  Facility facility() const {
+    Facility f = default_facility();
+    f.turntable_travel_limit_degrees = travel_limit_degrees;
+    return f;
+  }
+};
+void PrintTo(const FacilityCase& f, std::ostream* out) {
+  *out << f.name;
+}
+const FacilityCase kFacilities[] = {{"free", std::nullopt}, {"30deg", 30.0}, {"90deg", 90.0}};
+
+/// How the bound compared with V over a set of pairs.
+struct Tally {
+  std::uint64_t pairs = 0;    // with a finite V
+  std::uint64_t no_plan = 0;  // V infinite: no plan on from there (a travel limit's doing)
+  std::uint64_t tight = 0;    // h equal to V (to rounding) where V > 0
+  std::uint64_t over = 0;     // h above V: inadmissible
+  double worst_ratio = 0.0;
+  std::string first_over;
+
+  /// `where()` names the pair, asked only of the first one over.
+  template <typename Where>
+  void add(double h, double v, Where&& where) {
+    if (v == std::numeric_limits<double>::infinity()) {
+      ++no_plan;
+      return;
+    }
+    ++pairs;
+    if (v > 0.0) {
+      worst_ratio = std::max(worst_ratio, h / v);
+      if (!exceeds(v, h)) ++tight;
+    }
+    if (exceeds(h, v)) {
+      if (over++ == 0)
+        first_over = where() + ": h " + std::to_string(h) + " > V " + std::to_string(v);
+    }
+  }
+  /// One line for the log (docs/reliability.md quotes these counts).
+  void report(const std::string& what) const {
+    std::printf("%-58s %8llu pairs, %5.1f%% tight, max h/V %.4f, %llu without a plan\n",
+                what.c_str(), static_cast<unsigned long long>(pairs),
+                pairs ? 100.0 * tight / pairs : 0.0, worst_ratio,
+                static_cast<unsigned long long>(no_plan));
+  }
+};
+
+void expect_admissible(const Tally& t, const std::string& what) {
+  t.report(what);
+  EXPECT_GT(t.pairs + t.no_plan, 0u) << what;
+  EXPECT_EQ(t.over, 0u) << what << ": " << t.first_over;
+}
+
+/// AssemblyReplay's key (a byte per unit) of a packed state.
+std::string replay_key(const Rules& rules, const State& s) {
+  const Structure& st = rules.structure();
+  std::string key(st.units().size(), '\0');
+  for (std::size_t u = 0; u < st.units().size(); ++u) {
+    const int offset = rules.layout().offset(static_cast<UnitId>(u));
+    if (st.units()[u].kind != UnitKind::Octahedron) {
+      key[u] = s.test(offset) ? 1 : 0;
+      continue;
+    }
+    const unsigned code = s.field6(offset);
+    key[u] = static_cast<char>(code == 0 ? 0 : code == 63u ? 7 : 1 + kApexSlotOfHalfCode[code]);
+  }
+  return key;
+}
+
+/// The pieces installed in the state of AssemblyReplay key `key`, in an order that installs them
+/// (a full octahedron as its halves P12, then P6).
+std::vector<PieceId> pieces_of(const Structure& st, const std::string& key) {
+  std::vector<PieceId> pieces;
+  std::vector<PieceId> second_halves;
+  for (std::size_t u = 0; u < st.units().size(); ++u) {
+    const auto unit = static_cast<UnitId>(u);
+    const int code = key[u];
+    if (code == 0) continue;
+    if (st.units()[u].kind != UnitKind::Octahedron) {
+      pieces.push_back(st.piece_of(unit, st.units()[u].apex));
+    } else if (code == 7) {
+      pieces.push_back(st.piece_of(unit, Hour::from_index(0)));
+      second_halves.push_back(st.piece_of(unit, Hour::from_index(3)));
+    } else {
+      pieces.push_back(st.piece_of(unit, Hour::from_index(code - 1)));
+    }
+  }
+  pieces.insert(pieces.end(), second_halves.begin(), second_halves.end());
+  return pieces;
+}
+
+/// The rule tables, the backward enumeration and the alive graph of one truss: what every
+/// facility and objective share.
+struct TrussTables {
+  explicit TrussTables(const Structure& s)
+      : structure(s),
+        rules(s),
+        backward(enumerate_backward(rules, EnumerationOptions{})),
+        oracle(rules, backward),
+        graph(AliveGraph<1>::build(rules, oracle)) {}
+
+  const Structure& structure;
+  const Rules rules;
+  const LayeredStates<1> backward;
+  CompletionOracle<1> oracle;
+  const AliveGraph<1> graph;
+};
+
+/// The engines' cost model and bound on one truss for one facility and objective.
+struct EngineModel {
+  EngineModel(const TrussTables& t, const Facility& facility, const CostWeights& w)
+      : tables(t),
+        structure(t.structure),
+        rules(t.rules),
+        backward(t.backward),
+        costs(structure, facility),
+        weights(w),
+        model(rules, costs, weights),
+        bound(rules, costs, weights) {}
+
+  /// What A* and the installing phases bound the node (s, pose) by: the bound with the inertia of
+  /// `s` and the struts it still lacks.
+  double assembly_bound(const State& s, int pose) {
+    int installed = 0;
+    for (std::uint64_t word : model.present(s))
+      installed += std::popcount(word);
+    const int missing = static_cast<int>(structure.struts().size()) - installed;
+    return bound.lower_bound(s, pose, model.inertia(s), missing);
+  }
+
+  const TrussTables& tables;
+  const Structure& structure;
+  const Rules& rules;
+  const LayeredStates<1>& backward;
+  const CostEvaluator costs;
+  const CostWeights weights;
+  detail::TaskCostModel<1> model;
+  const RemainingCostBound<1> bound;
+};
+
+std::string where(const EngineModel& engine, const State& s, int pose) {
+  const Pose p = engine.model.pose(pose);
+  return "state " + std::to_string(s.count()) + " bits (hash " + std::to_string(s.hash()) +
+         "), pose (" + std::to_string(p.cell.i) + ", " + std::to_string(p.cell.j) + ") " +
+         to_string(p.direction);
+}
+
+/// h <= V at every alive state and every reachable pose of a task that leads into it, V from the
+/// dynamic programme; with `brute` set, the programme's V is checked against the recursion too.
+Tally check_alive_pairs(EngineModel& engine, Oracle* brute) {
+  const AliveGraph<1>& graph = engine.tables.graph;
+  Tally tally;
+  if (!graph.feasible()) return tally;
+  detail::CostToGoTable<1> table(engine.rules, graph, engine.model, 0);
+  EXPECT_EQ(table.build(Budget{}, 0), RunStatus::Complete);
+  for (AliveGraph<1>::Id id = 0; id < graph.size(); ++id) {
+    if (id == graph.source()) continue;  // only the first task has no pose before it: h = 0
+    const State& s = graph.state(id);
+    for (int pose : table.entry_poses(id)) {
+      if (!engine.model.reachable(pose)) continue;  // no node of A* has it
+      const double v = table.value(id, pose);
+      tally.add(engine.assembly_bound(s, pose), v, [&] { return where(engine, s, pose); });
+      if (brute != nullptr) {
+        const double expected = brute->completion(
+            pieces_of(engine.structure, replay_key(engine.rules, s)), 0, engine.model.pose(pose));
+        if (std::isinf(expected)) {
+          EXPECT_EQ(v, expected) << where(engine, s, pose);
+        } else {
+          EXPECT_NEAR(v, expected, 1e-9 * (1.0 + expected)) << where(engine, s, pose);
+        }
+      }
+    }
+  }
+  return tally;
+}
+
+std::string truss_path(const std::string& name) {
+  return std::string(TRUSSPLAN_DATA_DIR) + "/" + name + ".json";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every alive pair of the shipped trusses and of generated shapes on both large faces.
+
+struct TrussCase {
+  std::string name;
+  Structure (*make)();
+};
+void PrintTo(const TrussCase& t, std::ostream* out) {
+  *out << t.name;
+}
+
+const TrussCase kAliveTrusses[] = {
+    {"hexagon-1.json", [] { return io::read_truss_file(truss_path("hexagon-1")); }},
+    {"rhombus-3x3.json", [] { return io::read_truss_file(truss_path("rhombus-3x3")); }},
+    {"nasa-102.json", [] { return io::read_truss_file(truss_path("nasa-102")); }},
+    // Larger than the small trusses below, whose alive pairs the recursion checks too.
+    {"parallelogram4x4_top", [] { return generate::parallelogram(4, 4, LargeFace::Top); }},
+    {"parallelogram4x4_bottom", [] { return generate::parallelogram(4, 4, LargeFace::Bottom); }},
+    {"triangle4_top", [] { return generate::triangle(4, LargeFace::Top); }},
+    {"triangle4_bottom", [] { return generate::triangle(4, LargeFace::Bottom); }},
+};
+
+class AssemblyBoundAtAlivePairs
+    : public testing::TestWithParam<std::tuple<TrussCase, FacilityCase, const char*>> {};
+
+TEST_P(AssemblyBoundAtAlivePairs, NeverExceedsTheOptimalCostToGo) {
+  const auto& [truss, facility, objective] = GetParam();
+  const Structure s = truss.make();
+  ASSERT_EQ(StateLayout(s).word_count(), 1);
+  const TrussTables tables(s);
+  ASSERT_TRUE(tables.graph.feasible());
+  EngineModel engine(tables, facility.facility(), parse_cost_expression(objective));
+  expect_admissible(check_alive_pairs(engine, nullptr),
+                    truss.name + " " + facility.name + " " + objective);
+}
+
+/// The test's name for a (truss, facility, objective).
+std::string alive_case_name(
+    const testing::TestParamInfo<std::tuple<TrussCase, FacilityCase, const char*>>& info) {
+  std::string name = std::get<0>(info.param).name + "_" + std::get<1>(info.param).name + "_" +
+                     std::get<2>(info.param);
+  std::replace_if(
+      name.begin(), name.end(), [](char c) { return !std::isalnum(c); }, '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Bounds, AssemblyBoundAtAlivePairs,
+                         testing::Combine(testing::ValuesIn(kAliveTrusses),
+                                          testing::ValuesIn(kFacilities),
+                                          testing::ValuesIn(kObjectives)),
+                         alive_case_name);
+// The 3 x 8 strip's programme takes a second or two a run: on the free table only (the travel
+// limits are checked on the NASA truss and on every truss above).
+INSTANTIATE_TEST_SUITE_P(Strip, AssemblyBoundAtAlivePairs,
+                         testing::Combine(testing::Values(TrussCase{"strip-3x8.json",
+                                                                    [] {
+                                                                      return io::read_truss_file(
+                                                                          truss_path("strip-3x8"));
+                                                                    }}),
+                                          testing::Values(kFacilities[0]),
+                                          testing::ValuesIn(kObjectives)),
+                         alive_case_name);
+
+// ---------------------------------------------------------------------------------------------
+// Small trusses, V from the independent recursion: every completable state at every reachable
+// pose, and every node of the removing phases.
+
+const TrussCase kSmallTrusses[] = {
+    {"hexagon1_top", [] { return generate::hexagon(1, LargeFace::Top); }},
+    {"hexagon1_bottom", [] { return generate::hexagon(1, LargeFace::Bottom); }},
+    {"parallelogram3x3_top", [] { return generate::parallelogram(3, 3, LargeFace::Top); }},
+    {"parallelogram3x3_bottom", [] { return generate::parallelogram(3, 3, LargeFace::Bottom); }},
+    {"triangle3_top", [] { return generate::triangle(3, LargeFace::Top); }},
+    {"triangle3_bottom", [] { return generate::triangle(3, LargeFace::Bottom); }},
+};
+
+class BoundsOnSmallTrusses : public testing::TestWithParam<std::tuple<TrussCase, FacilityCase>> {};
+
+TEST_P(BoundsOnSmallTrusses, InstallingBoundNeverExceedsTheOptimumAtAnyCompletableState) {
+  const auto& [truss, facility] = GetParam();
+  const Structure s = truss.make();
+  ASSERT_EQ(StateLayout(s).word_count(), 1);
+  const TrussTables tables(s);
+  for (const CostWeights& w : objectives()) {
+    const std::string what = truss.name + " " + facility.name + " " + w.expression;
+    EngineModel engine(tables, facility.facility(), w);
+    Oracle brute(s, engine.costs, engine.weights);
+    // The programme's V at the alive pairs equals the recursion's (checked inside).
+    check_alive_pairs(engine, &brute);
+    Tally tally;
+    const int poses = static_cast<int>(engine.model.pose_count());
+    for (const auto& layer : engine.backward.layers) {
+      for (const State& state : layer) {
+        // From the empty state only a teardown installs after a pose: checked below.
+        if (state.none()) continue;
+        const std::vector<PieceId> pieces = pieces_of(s, replay_key(engine.rules, state));
+        for (int pose = 0; pose < poses; ++pose) {
+          if (!engine.model.reachable(pose)) continue;
+          tally.add(engine.assembly_bound(state, pose),
+                    brute.completion(pieces, 0, engine.model.pose(pose)),
+                    [&] { return where(engine, state, pose); });
+        }
+      }
+    }
+    // A teardown rebuilds from its fixture after the last removal's pose.
+    RestructurePlanner<1> planner(engine.rules, engine.backward, engine.costs, engine.weights);
+    const PieceId fixture = planner.default_fixture();
+    ASSERT_NE(fixture, kNone);
+    for (int pose = 0; pose < poses; ++pose) {
+      if (!engine.model.reachable(pose)) continue;
+      tally.add(engine.assembly_bound(State{}, pose),
+                brute.completion({}, fixture, engine.model.pose(pose)),
+                [&] { return where(engine, State{}, pose); });
+    }
+    expect_admissible(tally, what + " installing");
+  }
+}
+
+/// A node of a removing phase: what is installed after the removal `last`.
+struct RemovalNode {
+  std::string key;
+  PlannedTask last;
+};
+
+/// Every node the removals from `start` reach (the fixture stays unless it is the last piece),
+/// with every reachable pose of a removal that leads there.
+std::vector<RemovalNode> removal_nodes(const Structure& s, const CostEvaluator& costs,
+                                       const std::vector<PieceId>& start, PieceId fixture) {
+  AssemblyReplay replay(s);
+  for (PieceId p : start)
+    replay.install(p);
+  std::vector<RemovalNode> nodes;
+  std::set<std::string> seen = {replay.key()};
+  std::vector<std::string> frontier = {replay.key()};
+  while (!frontier.empty()) {
+    const std::string key = frontier.back();
+    frontier.pop_back();
+    AssemblyReplay at(s);
+    for (PieceId p : pieces_of(s, key))
+      at.install(p);
+    for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+      if (!at.installed(p)) continue;
+      at.remove(p);
+      const AssemblyReplay::Verdict verdict = at.check(p);
+      if ((at.installed(fixture) || at.empty()) && verdict.feasible()) {
+        for (Hour d : verdict.directions) {
+          if (!costs.reachable({s.piece(p).cell, d})) continue;
+          PlannedTask last{p, verdict.role, d, TaskAction::Remove};
+          nodes.push_back({at.key(), last});
+        }
+        if (seen.insert(at.key()).second) frontier.push_back(at.key());
+      }
+      at.install(p);
+    }
+  }
+  return nodes;
+}
+
+/// h <= V at every node of `job`'s removing phase from `start`.
+void check_removal_nodes(Tally& tally, const Structure& s, EngineModel& engine,
+                         const RestructurePlanner<1>& planner, Oracle& brute,
+                         RestructurePlanner<1>::Job job, Oracle::Job brute_job,
+                         const std::vector<PieceId>& start, PieceId fixture,
+                         StrutId strut = kNone) {
+  for (const RemovalNode& node : removal_nodes(s, engine.costs, start, fixture)) {
+    const std::vector<PieceId> installed = pieces_of(s, node.key);
+    const Pose pose{s.piece(node.last.piece).cell, node.last.direction};
+    tally.add(planner.removal_bound(job, installed, node.last, strut),
+              brute.run(brute_job, installed, fixture, strut, pose), [&] {
+                return "after removing piece " + std::to_string(node.last.piece) + " from " +
+                       to_string(node.last.direction) + ", " + std::to_string(installed.size()) +
+                       " pieces left";
+              });
+  }
+}
+
+/// States to resume from, as pieces, as a depth-first walk of the assembly from `fixture` meets
+/// them: up to `count` dead ends (states that can no longer be completed, one task past one that
+/// can; a resumption removes pieces first) and up to `count` states that can be completed.
+std::vector<std::vector<PieceId>> resume_starts(EngineModel& engine, PieceId fixture,
+                                                std::size_t count) {
+  CompletionOracle<1> oracle(engine.rules, engine.backward);
+  std::vector<std::vector<PieceId>> dead_ends, completable;
+  std::set<State> seen;
+  std::vector<State> frontier = {first_piece_state(engine.rules, fixture)};
+  while (!frontier.empty() && (dead_ends.size() < count || completable.size() < count)) {
+    const State s = frontier.back();
+    frontier.pop_back();
+    engine.rules.for_each_successor(s, [&](int, const State& next, unsigned) {
+      if (!seen.insert(next).second) return;
+      const bool alive = oracle.can_complete(next);
+      auto& out = alive ? completable : dead_ends;
+      if (out.size() < count && next != engine.rules.complete_state())
+        out.push_back(pieces_of(engine.structure, replay_key(engine.rules, next)));
+      if (alive) frontier.push_back(next);
+    });
+  }
+  dead_ends.insert(dead_ends.end(), completable.begin(), completable.end());
+  return dead_ends;
+}
+
+TEST_P(BoundsOnSmallTrusses, RemovalBoundsNeverExceedTheOptimumOfRepairAndResume) {
+  using Job = RestructurePlanner<1>::Job;
+  const auto& [truss, facility] = GetParam();
+  const Structure s = truss.make();
+  ASSERT_EQ(StateLayout(s).word_count(), 1);
+  const TrussTables tables(s);
+  for (const CostWeights& w : objectives()) {
+    const std::string what = truss.name + " " + facility.name + " " + w.expression;
+    EngineModel engine(tables, facility.facility(), w);
+    Oracle brute(s, engine.costs, engine.weights);
+    RestructurePlanner<1> planner(engine.rules, engine.backward, engine.costs, engine.weights);
+    const PieceId fixture = planner.default_fixture();
+    ASSERT_NE(fixture, kNone);
+    const std::vector<PieceId> complete = s.complete_piece_list();
+    const auto& held = s.piece(fixture).struts;
+
+    Tally disassembly, repair, teardown, resume;
+    check_removal_nodes(disassembly, s, engine, planner, brute, Job::Disassemble,
+                        Oracle::Job::Disassemble, complete, fixture);
+    check_removal_nodes(teardown, s, engine, planner, brute, Job::TeardownAndRebuild,
+                        Oracle::Job::Teardown, complete, fixture);
+    // Every strut the fixture does not hold (the others are a teardown's).
+    for (StrutId strut = 0; strut < static_cast<StrutId>(s.struts().size()); ++strut) {
+      if (std::find(held.begin(), held.end(), strut) != held.end()) continue;
+      check_removal_nodes(repair, s, engine, planner, brute, Job::Repair, Oracle::Job::Repair,
+                          complete, fixture, strut);
+    }
+    const std::vector<std::vector<PieceId>> starts = resume_starts(engine, fixture, 16);
+    for (const std::vector<PieceId>& start : starts)
+      check_removal_nodes(resume, s, engine, planner, brute, Job::Resume, Oracle::Job::Resume,
+                          start, fixture);
+    expect_admissible(disassembly, what + " disassembly");
+    expect_admissible(repair, what + " repair");
+    expect_admissible(teardown, what + " teardown");
+    expect_admissible(resume, what + " resume");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bounds, BoundsOnSmallTrusses,
+                         testing::Combine(testing::ValuesIn(kSmallTrusses),
+                                          testing::ValuesIn(kFacilities)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param).name + "_" +
+                                  std::string(std::get<1>(info.param).name);
+                         });
+
+}  // namespace
+}  // namespace trussplan
