@@ -319,18 +319,28 @@ const TrussCase kSmallTrusses[] = {
     {"triangle3_bottom", [] { return generate::triangle(3, LargeFace::Bottom); }},
 };
 
-class BoundsOnSmallTrusses : public testing::TestWithParam<std::tuple<TrussCase, FacilityCase>> {};
+class BoundsOnSmallTrusses : public testing::TestWithParam<std::tuple<TrussCase, FacilityCase>> {
+ protected:
+  /// Calls f(engine, brute, what) for each objective on the truss and facility of the run, with
+  /// the recursion `brute` on the same costs, `what` naming the three.
+  template <typename F>
+  void for_each_objective(F&& f) {
+    const auto& [truss, facility] = GetParam();
+    const Structure s = truss.make();
+    ASSERT_EQ(StateLayout(s).word_count(), 1);
+    const TrussTables tables(s);
+    for (const CostWeights& w : objectives()) {
+      EngineModel engine(tables, facility.facility(), w);
+      Oracle brute(s, engine.costs, engine.weights);
+      f(engine, brute, truss.name + " " + facility.name + " " + w.expression);
+    }
+  }
+};
 
 TEST_P(BoundsOnSmallTrusses, InstallingBoundNeverExceedsTheOptimumAtAnyCompletableState) {
-  const auto& [truss, facility] = GetParam();
-  const Structure s = truss.make();
-  ASSERT_EQ(StateLayout(s).word_count(), 1);
-  const TrussTables tables(s);
-  for (const CostWeights& w : objectives()) {
-    const std::string what = truss.name + " " + facility.name + " " + w.expression;
-    EngineModel engine(tables, facility.facility(), w);
-    Oracle brute(s, engine.costs, engine.weights);
-    // The programme's V at the alive pairs equals the recursion's (checked inside).
+  for_each_objective([](EngineModel& engine, Oracle& brute, const std::string& what) {
+    // The programme's V at the alive pairs equals the recursion's (checked inside); their h <= V
+    // is part of the tally below, over every completable state and reachable pose.
     check_alive_pairs(engine, &brute);
     Tally tally;
     const int poses = static_cast<int>(engine.model.pose_count());
@@ -338,7 +348,8 @@ TEST_P(BoundsOnSmallTrusses, InstallingBoundNeverExceedsTheOptimumAtAnyCompletab
       for (const State& state : layer) {
         // From the empty state only a teardown installs after a pose: checked below.
         if (state.none()) continue;
-        const std::vector<PieceId> pieces = pieces_of(s, replay_key(engine.rules, state));
+        const std::vector<PieceId> pieces =
+            pieces_of(engine.structure, replay_key(engine.rules, state));
         for (int pose = 0; pose < poses; ++pose) {
           if (!engine.model.reachable(pose)) continue;
           tally.add(engine.assembly_bound(state, pose),
@@ -358,7 +369,7 @@ TEST_P(BoundsOnSmallTrusses, InstallingBoundNeverExceedsTheOptimumAtAnyCompletab
                 [&] { return where(engine, State{}, pose); });
     }
     expect_admissible(tally, what + " installing");
-  }
+  });
 }
 
 /// A node of a removing phase: what is installed after the removal `last`.
@@ -446,14 +457,8 @@ std::vector<std::vector<PieceId>> resume_starts(EngineModel& engine, PieceId fix
 
 TEST_P(BoundsOnSmallTrusses, RemovalBoundsNeverExceedTheOptimumOfRepairAndResume) {
   using Job = RestructurePlanner<1>::Job;
-  const auto& [truss, facility] = GetParam();
-  const Structure s = truss.make();
-  ASSERT_EQ(StateLayout(s).word_count(), 1);
-  const TrussTables tables(s);
-  for (const CostWeights& w : objectives()) {
-    const std::string what = truss.name + " " + facility.name + " " + w.expression;
-    EngineModel engine(tables, facility.facility(), w);
-    Oracle brute(s, engine.costs, engine.weights);
+  for_each_objective([](EngineModel& engine, Oracle& brute, const std::string& what) {
+    const Structure& s = engine.structure;
     RestructurePlanner<1> planner(engine.rules, engine.backward, engine.costs, engine.weights);
     const PieceId fixture = planner.default_fixture();
     ASSERT_NE(fixture, kNone);
@@ -479,7 +484,7 @@ TEST_P(BoundsOnSmallTrusses, RemovalBoundsNeverExceedTheOptimumOfRepairAndResume
     expect_admissible(repair, what + " repair");
     expect_admissible(teardown, what + " teardown");
     expect_admissible(resume, what + " resume");
-  }
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Bounds, BoundsOnSmallTrusses,
