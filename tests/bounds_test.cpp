@@ -257,7 +257,6 @@ void PrintTo(const TrussCase& t, std::ostream* out) {
 const TrussCase kAliveTrusses[] = {
     {"hexagon-1.json", [] { return io::read_truss_file(truss_path("hexagon-1")); }},
     {"rhombus-3x3.json", [] { return io::read_truss_file(truss_path("rhombus-3x3")); }},
-    {"nasa-102.json", [] { return io::read_truss_file(truss_path("nasa-102")); }},
     // Larger than the small trusses below, whose alive pairs the recursion checks too.
     {"parallelogram4x4_top", [] { return generate::parallelogram(4, 4, LargeFace::Top); }},
     {"parallelogram4x4_bottom", [] { return generate::parallelogram(4, 4, LargeFace::Bottom); }},
@@ -294,15 +293,19 @@ INSTANTIATE_TEST_SUITE_P(Bounds, AssemblyBoundAtAlivePairs,
                                           testing::ValuesIn(kFacilities),
                                           testing::ValuesIn(kObjectives)),
                          alive_case_name);
-// The 3 x 8 strip's programme takes a second or two a run: on the free table only (the travel
-// limits are checked on the NASA truss and on every truss above).
+// The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
+// free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
+// have none), the 3 x 8 strip on the free table (the travel limits are checked above too).
+const TrussCase kNasa{"nasa-102.json", [] { return io::read_truss_file(truss_path("nasa-102")); }};
+const TrussCase kStrip{"strip-3x8.json",
+                       [] { return io::read_truss_file(truss_path("strip-3x8")); }};
+INSTANTIATE_TEST_SUITE_P(Large, AssemblyBoundAtAlivePairs,
+                         testing::Combine(testing::Values(kNasa),
+                                          testing::Values(kFacilities[0], kFacilities[2]),
+                                          testing::ValuesIn(kObjectives)),
+                         alive_case_name);
 INSTANTIATE_TEST_SUITE_P(Strip, AssemblyBoundAtAlivePairs,
-                         testing::Combine(testing::Values(TrussCase{"strip-3x8.json",
-                                                                    [] {
-                                                                      return io::read_truss_file(
-                                                                          truss_path("strip-3x8"));
-                                                                    }}),
-                                          testing::Values(kFacilities[0]),
+                         testing::Combine(testing::Values(kStrip), testing::Values(kFacilities[0]),
                                           testing::ValuesIn(kObjectives)),
                          alive_case_name);
 
