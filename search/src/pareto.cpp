@@ -305,16 +305,14 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
   CompletionOracle<W> oracle(rules, backward);  // one completable set for every first piece
   for (const auto& first : runs) {
     const AliveGraph<W> g = AliveGraph<W>::build(rules, oracle, first, options.budget);
-    if (g.status() != RunStatus::Complete) {
-      result.run_status = g.status();
-      all.clear();
-      break;
-    }
     result.stats.alive_states = std::max<std::uint64_t>(result.stats.alive_states, g.size());
     ParetoStatistics pass_stats;
-    RunStatus status = RunStatus::Complete;
-    PassOutcome<W> pass =
-        pareto_on_graph(rules, g, model_a, model_b, first.value_or(0), options, pass_stats, status);
+    // Complete unless the budget stopped the graph, or it had more states than its ids number.
+    RunStatus status = g.status();
+    PassOutcome<W> pass;
+    if (status == RunStatus::Complete)
+      pass = pareto_on_graph(rules, g, model_a, model_b, first.value_or(0), options, pass_stats,
+                             status);
     result.stats.nodes += pass_stats.nodes;
     result.stats.labels += pass_stats.labels;
     result.stats.max_labels = std::max(result.stats.max_labels, pass_stats.max_labels);

@@ -62,12 +62,13 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
   {
     const AliveGraph<W> g =
         AliveGraph<W>::build(rules, oracle, options.first_piece, options.budget, held);
+    out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
+    // Stopped by the budget, or by more alive states than its ids number.
     if (g.status() != RunStatus::Complete) {
       out.status = g.status();
       out.stopped_in = "alive graph";
       return;
     }
-    out.peak_bytes = std::max(out.peak_bytes, held + g.memory_bytes());
     out.assemblable = g.feasible();
     out.alive_states = g.size();
     out.complete_sequences = g.count_sequences().str();
