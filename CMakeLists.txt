@@ -23,6 +23,8 @@ set(TRUSSPLAN_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=
 # libFuzzer targets from tests/fuzz/fuzz_*.cpp (scripts/fuzz.sh); needs clang. Every target is then
 # built with coverage instrumentation (-fsanitize=fuzzer-no-link).
 option(TRUSSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# `import trussplan` (python/, docs/python.md): built when Python 3 and pybind11 are found.
+option(TRUSSPLAN_PYTHON "Build the Python module when Python 3 and pybind11 are found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -77,6 +79,9 @@ endif()
 # the regression inputs.
 if(TRUSSPLAN_FUZZ OR TRUSSPLAN_BUILD_TESTS)
   add_subdirectory(tests/fuzz)
+endif()
+if(TRUSSPLAN_PYTHON)
+  add_subdirectory(python)  # after enable_testing: it registers the pytest suite
 endif()
 if(TRUSSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -21,103 +21,19 @@ struct RepairOptions : RestructureOptions {
   bool all_struts = false;
 };
 
-std::string strut_ends(const Structure& s, StrutId id) {
-  const Strut& st = s.strut(id);
-  return to_string(s.node(st.a).cell) + "-" + to_string(s.node(st.b).cell);
-}
-
-/// "17" (a strut id, as plan files and `info --json` give them) or "I,J-K,L" (the cells of its
-/// two nodes, in either order).
-StrutId parse_strut(const Structure& s, const std::string& spec) {
-  const std::string where = "--strut " + spec;
-  const int count = static_cast<int>(s.struts().size());
-  int id = 0;
-  if (parse_int(spec, id)) {
-    if (id < 0 || id >= count) {
-      throw UsageError(
-          fmt::format("{}: no such strut: the truss has struts 0 to {}", where, count - 1));
-    }
-    return static_cast<StrutId>(id);
-  }
-  std::string text = spec;
-  std::erase_if(text, [](char c) { return c == '(' || c == ')' || c == ' '; });
-  // The dash between the nodes: the first '-' that follows a digit (a cell may be negative).
-  std::size_t dash = std::string::npos;
-  for (std::size_t k = 1; k < text.size(); ++k) {
-    if (text[k] == '-' && std::isdigit(static_cast<unsigned char>(text[k - 1]))) {
-      dash = k;
-      break;
-    }
-  }
-  Cell ends[2];
-  bool ok = dash != std::string::npos;
-  const std::string parts[2] = {ok ? text.substr(0, dash) : "", ok ? text.substr(dash + 1) : ""};
-  for (int k = 0; k < 2 && ok; ++k) {
-    const std::size_t comma = parts[k].find(',');
-    ok = comma != std::string::npos && parse_int(parts[k].substr(0, comma), ends[k].i) &&
-         parse_int(parts[k].substr(comma + 1), ends[k].j);
-  }
-  if (!ok) {
-    throw UsageError(where + ": expected a strut id (0 to " + std::to_string(count - 1) +
-                     ") or the cells of its two nodes, such as 0,0-2,0");
-  }
-  for (StrutId k = 0; k < static_cast<StrutId>(count); ++k) {
-    const Strut& st = s.strut(k);
-    const Cell a = s.node(st.a).cell;
-    const Cell b = s.node(st.b).cell;
-    if ((a == ends[0] && b == ends[1]) || (a == ends[1] && b == ends[0])) return k;
-  }
-  throw UsageError(where + ": the truss has no strut between nodes " + to_string(ends[0]) +
-                   " and " + to_string(ends[1]));
-}
-
-/// A repair's cost split into its phases.
-struct RepairPhases {
-  int removed = 0;
-  double removal = 0.0;
-  double replacement = 0.0;
-  double reinstallation = 0.0;
-};
-
-RepairPhases phases_of(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
-                       const PlanResult& r) {
-  RepairPhases out;
-  out.removed = PlanScenario::removals_before_install(r.tasks);
-  const std::vector<CostVector> per_task = task_cost_breakdown(s, costs, r.tasks, r.scenario);
-  for (std::size_t k = 0; k < per_task.size(); ++k) {
-    (static_cast<int>(k) < out.removed ? out.removal : out.reinstallation) +=
-        w.combine(per_task[k]);
-  }
-  out.replacement = w.combine(replacement_costs(costs, r.scenario));
-  return out;
-}
-
-nlohmann::ordered_json phases_json(const RepairPhases& p) {
-  return {{"pieces_removed", p.removed},
-          {"removal", p.removal},
-          {"replacement", p.replacement},
-          {"reinstallation", p.reinstallation}};
-}
-
 template <int W>
 ExitCode repair_one(const RepairOptions& options, RestructureSession<W>& session) {
   const Structure& s = session.structure;
-  const StrutId strut = parse_strut(s, options.strut);
-  const PlanResult result = session.planner.repair(strut, session.fixture, session.budget);
+  const StrutId strut = parse_strut(s, "--strut", options.strut);
+  const RepairRun run = repair_strut(session, strut);
+  const PlanResult& result = run.result;
   if (result.status != PlanStatus::Optimal) {
     emit_plan(s, session.costs, session.weights, result, nullptr, "", options.json);
     return exit_code_of(result);
   }
-  const PlanResult teardown =
-      session.planner.teardown_and_rebuild(strut, session.fixture, session.budget);
-  const RepairPhases phases = phases_of(s, session.costs, session.weights, result);
-  nlohmann::ordered_json j = io::plan_json(s, session.costs, session.weights, result);
-  j["phases"] = phases_json(phases);
-  if (teardown.status == PlanStatus::Optimal) {
-    j["teardown"] = {{"objective", teardown.objective},
-                     {"saving", teardown.objective - result.objective}};
-  }
-  const std::string text = j.dump(2) + "\n";
+  const PlanResult& teardown = *run.teardown;
+  const RepairPhases& phases = *run.phases;
+  const std::string& text = run.file_text;
   if (!options.output.empty()) write_output(options.output, text);
   if (options.json || is_stdout(options.output)) {
     if (!is_stdout(options.output)) std::cout << text;

@@ -24,50 +24,6 @@ struct ResumeOptions : RestructureOptions {
   std::optional<int> steps;  // of --plan's tasks done; all when not given
 };
 
-struct StartingPoint {
-  std::shared_ptr<const Structure> structure;
-  std::optional<Facility> facility;  // a plan's
-  std::optional<std::string> cost;   // a plan's
-  std::vector<PieceId> installed;
-  std::optional<PlannedTask> previous;
-  PieceId fixture = kNone;  // a plan's
-  std::string described;
-};
-
-StartingPoint from_plan(const ResumeOptions& options) {
-  const io::PlanDocument plan = io::read_plan_file(options.plan_file);
-  StartingPoint start;
-  start.structure = plan.structure;
-  start.facility = plan.facility;
-  start.cost = plan.weights.expression;
-  const int total = static_cast<int>(plan.tasks.size());
-  const int steps = options.steps.value_or(total);
-  if (steps > total) {
-    throw UsageError(fmt::format("--steps {}: {} has {} tasks", steps, options.plan_file, total));
-  }
-  const std::vector<PlannedTask> done(plan.tasks.begin(), plan.tasks.begin() + steps);
-  if (const auto v = find_violation(*plan.structure, done, plan.scenario); v && v->step <= steps) {
-    throw io::InputError(
-        options.plan_file, fmt::format("tasks[{}]", v->step - 1),
-        "the plan breaks a rule before step " + std::to_string(steps) + ": " + v->problem);
-  }
-  AssemblyReplay replay(*plan.structure);
-  for (PieceId p : plan.scenario.start)
-    replay.install(p);
-  for (const PlannedTask& t : done) {
-    if (t.action == TaskAction::Install) {
-      replay.install(t.piece);
-    } else {
-      replay.remove(t.piece);
-    }
-  }
-  start.installed = installed_pieces(*plan.structure, replay);
-  if (steps > 0) start.previous = done.back();
-  start.fixture = plan.scenario.fixture_of(plan.tasks);
-  start.described = fmt::format("the first {} of {} tasks of {}", steps, total, options.plan_file);
-  return start;
-}
-
 StartingPoint starting_point(const ResumeOptions& options) {
   const int sources = (options.plan_file.empty() ? 0 : 1) + (options.state_file.empty() ? 0 : 1) +
                       (options.installed.empty() ? 0 : 1);
@@ -75,26 +31,12 @@ StartingPoint starting_point(const ResumeOptions& options) {
     throw UsageError("give one of --state FILE, --installed PIECE... or --plan FILE");
   if (options.steps && options.plan_file.empty())
     throw UsageError("--steps counts the tasks of --plan FILE");
-  if (!options.plan_file.empty()) return from_plan(options);
-  StartingPoint start;
-  start.structure = std::make_shared<const Structure>(options.source.load());
-  const Structure& s = *start.structure;
-  if (!options.state_file.empty()) {
-    start.installed = io::read_state_file(options.state_file, s);
-    start.described = options.state_file;
-  } else {
-    start.installed = parse_piece_specs(s, "--installed", options.installed);
-    start.described = "the pieces given";
+  if (!options.plan_file.empty()) {
+    return starting_point_from_plan(io::read_plan_file(options.plan_file), options.plan_file,
+                                    options.steps);
   }
-  PlanScenario check;
-  check.kind = PlanKind::Resume;
-  check.start = start.installed;
-  if (const auto v = find_violation(s, {}, check); v && v->step == 0) {
-    if (!options.state_file.empty())
-      throw io::InputError(options.state_file, "installed", v->problem);
-    throw UsageError("--installed: " + v->problem);
-  }
-  return start;
+  return starting_point_from_pieces(std::make_shared<const Structure>(options.source.load()),
+                                    options.state_file, options.installed, "--installed");
 }
 
 ExitCode run_resume(const ResumeOptions& options) {
@@ -108,26 +50,7 @@ ExitCode run_resume(const ResumeOptions& options) {
   const CostEvaluator costs(s, facility);
   // The fixture: the plan's, else the first listed piece an assembly can start with.
   return with_restructure_session(options, s, costs, weights, start.fixture, [&](auto& session) {
-    PieceId fixture = session.fixture;
-    if (options.fixture.empty() && start.fixture == kNone && !start.installed.empty()) {
-      fixture = start.installed.front();
-      for (PieceId p : start.installed) {
-        if (session.planner.can_start_assembly(p)) {
-          fixture = p;
-          break;
-        }
-      }
-    }
-    if (!start.installed.empty()) {
-      // Installed in the state: listed, or (a half octahedron) held by its full octahedron.
-      AssemblyReplay replay(s);
-      for (PieceId p : start.installed)
-        replay.install(p);
-      if (!replay.installed(fixture)) {
-        throw UsageError("--fixture " + options.fixture + ": " + piece_label(s.piece(fixture)) +
-                         " is not installed in " + start.described);
-      }
-    }
+    const PieceId fixture = resume_fixture(session, start, "--fixture", options.fixture);
     const PlanResult result =
         session.planner.resume(start.installed, start.previous, fixture, session.budget);
     emit_plan(s, costs, weights, result, nullptr, options.output, options.json);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <charconv>
 
-#include "subcommands.hpp"
+#include "usage_error.hpp"
 
 namespace trussplan::apps {
 namespace {

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "output_file.hpp"
+#include "plan_run.hpp"
 #include "run_control.hpp"
 #include "subcommands.hpp"
 #include "trussplan/io/atomic_write.hpp"
@@ -44,7 +45,7 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
   const bool to_file = !output.empty() && !is_stdout(output) && has_plan;
   json = json || is_stdout(output);
   if (to_file || json) {
-    const std::string text = io::plan_json(s, costs, weights, result, compare).dump(2) + "\n";
+    const std::string text = plan_file_text(s, costs, weights, result, compare);
     // Atomic: an interruption or a full disk never leaves a half-written plan file.
     if (to_file) io::write_file_atomically(output, text);
     if (json) std::cout << text;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "byte_size.hpp"
 #include "exit_codes.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/enumerate.hpp"
@@ -64,10 +65,5 @@ ExitCode with_completable_states(const RunControl& control, const Structure& s,
     return body(words, rules, backward);
   });
 }
-
-/// "8G", "512MB", "1.5GiB", "100000" -> bytes (binary units, any case); throws UsageError naming
-/// the option on anything else.
-std::size_t parse_byte_size(const std::string& option, const std::string& text);
-std::string format_bytes(std::size_t bytes);
 
 }  // namespace trussplan::apps

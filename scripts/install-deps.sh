@@ -12,9 +12,11 @@ packages=(
   clang libclang-rt-14-dev
   libcpp-httplib-dev chromium
   dpkg-dev curl
+  pybind11-dev python3-dev python3-pytest python3-numpy python3-pandas python3-matplotlib
 )
 # dpkg-dev: dpkg-shlibdeps, which cpack uses for the Debian package's dependencies; curl: the
-# install test fetches the installed server's page.
+# install test fetches the installed server's page. pybind11, python3-dev and the rest: the Python
+# package (python/, docs/python.md), its tests and its worked study.
 # node and npm build the viewer page (web/) and run the browser tests; any node 18 or later does,
 # so Debian's are installed only when there is none.
 if ! command -v npm >/dev/null 2>&1; then

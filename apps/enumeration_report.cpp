@@ -1,0 +1,130 @@
+#include "enumeration_report.hpp"
+
+#include "trussplan/search/rule_kernel.hpp"
+#include "trussplan/search/state_graph.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int W>
+void enumerate_with(const Structure& s, const EnumerationOptions& options,
+                    EnumerationReport& report) {
+  const RuleTables<W> rules(s);
+  // Backward first: it is small, and alive states and sequence counts are exact even when the
+  // forward pass later runs out of budget.
+  const LayeredStates<W> backward = enumerate_backward(rules, options);
+  report.backward_seconds = backward.summary.seconds;
+  report.completable_per_layer.assign(backward.summary.layers.size(), std::nullopt);
+  // The pass counts layer k before expanding it, from the top down; a stopped pass leaves the
+  // layers below the one it stopped in uncounted (0).
+  for (std::size_t k = backward.summary.layers.size(); k-- > 0;) {
+    const std::uint64_t n = backward.summary.layers[k].states;
+    if (n == 0 && backward.summary.status != RunStatus::Complete) break;
+    report.completable_per_layer[k] = n;
+  }
+  report.peak_bytes = backward.summary.peak_bytes;
+  if (backward.summary.status != RunStatus::Complete) {
+    report.status = backward.summary.status;
+    report.stopped_in = "the backward pass";
+    return;
+  }
+  const auto alive_start = std::chrono::steady_clock::now();
+  const AliveGraph<W> alive = AliveGraph<W>::build(rules, backward, options.first_piece);
+  report.alive_seconds = seconds_since(alive_start);
+  report.alive_counted = true;
+  report.alive_states = alive.size();
+  report.alive_edges = alive.edge_count();
+  report.sequences = alive.count_sequences().str();
+  report.alive_per_layer.assign(static_cast<std::size_t>(s.task_count()) + 1, 0);
+  for (int k = 0; k < alive.layer_count(); ++k) {
+    report.alive_per_layer[static_cast<std::size_t>(k)] =
+        alive.layer_begin(k + 1) - alive.layer_begin(k);
+  }
+  EnumerationOptions forward_options = options;
+  forward_options.budget.max_memory_bytes =
+      options.budget.max_memory_bytes > alive.memory_bytes()
+          ? options.budget.max_memory_bytes - alive.memory_bytes()
+          : 1;
+  report.forward = enumerate_forward(rules, forward_options);
+  report.status = report.forward.status;
+  if (report.status != RunStatus::Complete) {
+    report.stopped_in = "forward layer " + std::to_string(report.forward.layers.size());
+  }
+  report.peak_bytes = std::max(report.forward.peak_bytes + alive.memory_bytes(),
+                               backward.summary.peak_bytes + alive.memory_bytes());
+}
+
+}  // namespace
+
+EnumerationReport enumerate_structure(const Structure& s, const EnumerationOptions& options,
+                                      const std::string& first_piece,
+                                      std::chrono::steady_clock::time_point start) {
+  EnumerationReport report;
+  report.structure = s.name().empty() ? "(unnamed structure)" : s.name();
+  report.tasks = s.task_count();
+  report.budget_bytes = options.budget.max_memory_bytes;
+  if (options.first_piece) report.first_piece = first_piece;
+  dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+    enumerate_with<decltype(words)::value>(s, options, report);
+  });
+  report.total_seconds = seconds_since(start);
+  return report;
+}
+
+nlohmann::ordered_json enumeration_json(const EnumerationReport& r) {
+  nlohmann::ordered_json j;
+  j["structure"] = r.structure;
+  j["tasks"] = r.tasks;
+  j["first_piece"] =
+      r.first_piece.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.first_piece);
+  j["status"] = to_string(r.status);
+  if (!r.stopped_in.empty()) j["stopped_in"] = r.stopped_in;
+  auto& layers = j["layers"] = nlohmann::ordered_json::array();
+  std::uint64_t dead = 0;
+  for (std::size_t k = 0; k < r.forward.layers.size(); ++k) {
+    const LayerCounts& c = r.forward.layers[k];
+    const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k] : 0;
+    dead += c.states - alive;
+    layers.push_back({{"layer", k},
+                      {"reachable", c.states},
+                      {"edges", c.edges},
+                      {"alive", alive},
+                      {"dead_ends", c.states - alive}});
+  }
+  // What a stop left uncounted is null, never 0.
+  const auto counted = [](bool yes, const auto& value) {
+    return yes ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
+  };
+  const bool forward_complete = r.alive_counted && r.status == RunStatus::Complete;
+  const std::uint64_t reachable = r.forward.total_states();
+  auto& completable = j["completable_by_layer"] = nlohmann::ordered_json::array();
+  for (const auto& n : r.completable_per_layer)
+    completable.push_back(counted(n.has_value(), n.value_or(0)));
+  j["reachable_states"] = counted(forward_complete, reachable);
+  j["edges"] = counted(forward_complete, r.forward.total_edges());
+  j["alive_states"] = counted(r.alive_counted, r.alive_states);
+  j["alive_edges"] = counted(r.alive_counted, r.alive_edges);
+  j["dead_ends"] = counted(forward_complete, dead);
+  j["dead_end_fraction"] =
+      counted(forward_complete,
+              reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable));
+  // A decimal string: it passes 2^64.
+  j["complete_sequences"] = counted(r.alive_counted, r.sequences);
+  j["seconds"] = {{"total", r.total_seconds},
+                  {"backward", r.backward_seconds},
+                  {"alive_graph", r.alive_seconds},
+                  {"forward", r.forward.seconds},
+                  {"forward_expanding", r.forward.phase_seconds[0]},
+                  {"forward_deduplicating", r.forward.phase_seconds[1]}};
+  j["peak_resident_bytes"] = peak_resident_bytes();
+  j["kernel"] = to_string(active_rule_kernel());
+  j["engine_peak_bytes"] = r.peak_bytes;
+  j["memory_budget_bytes"] = r.budget_bytes;
+  return j;
+}
+
+}  // namespace trussplan::apps

@@ -1,0 +1,39 @@
+// How `trussplan plan` plans an assembly, shared with the Python module: the engine `--method`
+// names (auto's choice), the optimum and, beside it, the greedy preference it is compared with,
+// and the plan file's text.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "trussplan/core/structure.hpp"
+#include "trussplan/costs/cost_expression.hpp"
+#include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/planner.hpp"
+
+namespace trussplan::apps {
+
+/// "auto", "dp", "astar" or "greedy" (UsageError naming `option` otherwise). Auto is A* where its
+/// bounds are informative (rotation and translation alone), DP otherwise, but only where DP's
+/// alive graph fits: trusses of one state word (the NASA truss: 239,958 alive states); past
+/// that (the 3-ring: some 10^8) A*, which at a budget stop still has a plan and a bound. Both
+/// are exact; docs/performance.md has the measurements behind the choice.
+PlanMethod choose_plan_method(const std::string& option, const std::string& name,
+                              const CostWeights& weights, const Structure& structure);
+
+struct AssemblyPlanRun {
+  PlanResult result;
+  /// The greedy preference, beside a proven optimum only (and only when its run finished).
+  std::optional<PlanResult> greedy;
+};
+
+/// The plan of `options` (dead ends recognised lazily), and greedy's beside an optimum.
+AssemblyPlanRun plan_with_greedy_comparison(const Structure& structure, const CostEvaluator& costs,
+                                            const PlanOptions& options);
+
+/// The plan file (docs/plan-format.md) as written: io::plan_json indented by 2, a final newline.
+std::string plan_file_text(const Structure& structure, const CostEvaluator& costs,
+                           const CostWeights& weights, const PlanResult& result,
+                           const PlanResult* greedy = nullptr);
+
+}  // namespace trussplan::apps

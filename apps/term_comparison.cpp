@@ -1,0 +1,282 @@
+#include "term_comparison.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "byte_size.hpp"
+#include "plan_run.hpp"
+#include "trussplan/search/pareto.hpp"
+#include "trussplan/search/reference_rules.hpp"
+
+namespace trussplan::apps {
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+CostVector totals_of(const Structure& s, const CostEvaluator& costs,
+                     const std::vector<PlannedTask>& tasks) {
+  CostVector totals{};
+  for (const CostVector& c : task_cost_breakdown(s, costs, tasks)) {
+    for (std::size_t t = 0; t < totals.size(); ++t)
+      totals[t] += c[t];
+  }
+  return totals;
+}
+
+ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? ordered_json(v) : ordered_json();
+}
+
+ordered_json tasks_json(const Structure& s, const std::vector<PlannedTask>& tasks) {
+  ordered_json out = ordered_json::array();
+  for (const PlannedTask& t : tasks) {
+    out.push_back({{"piece", piece_label(s.piece(t.piece))},
+                   {"role", to_string(t.role)},
+                   {"direction", t.direction.clock()}});
+  }
+  return out;
+}
+
+/// "T^(0,0)@12 P8(1,1)@2 ...": piece and approach hour of every task.
+std::string tasks_line(const Structure& s, const std::vector<PlannedTask>& tasks) {
+  std::string out;
+  for (const PlannedTask& t : tasks) {
+    if (!out.empty()) out += ' ';
+    out += piece_label(s.piece(t.piece)) + "@" + std::to_string(t.direction.clock());
+  }
+  return out;
+}
+
+std::string format_cost(double v) {
+  return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("inf");
+}
+
+template <int W>
+void compare_with(const Structure& s, const CostEvaluator& costs, const ComparisonRequest& request,
+                  TermComparison& out) {
+  const std::optional<PieceId>& first = request.first_piece;
+  const std::pair<CostTerm, CostTerm>& pair = request.pareto;
+  const RuleTables<W> rules(s);
+  const LayeredStates<W> backward = enumerate_backward(rules, request.enumeration);
+  if (backward.summary.status != RunStatus::Complete) {
+    out.status = backward.summary.status;
+    out.stopped_before_plans = true;
+    out.text = std::string("stopped while finding the states that can still be completed: ") +
+               to_string(backward.summary.status) + "\n";
+    return;
+  }
+  CompletionOracle<W> oracle(rules, backward);  // one completable set for every term's plan
+  ordered_json j;
+  j["structure"] = s.name();
+  j["tasks"] = s.task_count();
+  j["first_piece"] = first ? ordered_json(request.first_text) : ordered_json();
+  std::ostringstream text;
+  text << (s.name().empty() ? "(unnamed structure)" : s.name()) << ": " << s.task_count()
+       << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
+
+  // 1. The optimum of each term, and each optimal plan's totals under every term.
+  std::vector<OptimalPlan>& plans = out.plans;
+  RunStatus stopped = RunStatus::Complete;
+  for (CostTerm term : request.terms) {
+    PlanOptions plan;
+    plan.weights = single_term_weights(term);
+    plan.method = term == CostTerm::Rotation || term == CostTerm::Translation
+                      ? PlanMethod::AStar
+                      : PlanMethod::DynamicProgramming;
+    plan.first_piece = first;
+    plan.budget = request.enumeration.budget;
+    plan.progress = request.enumeration.progress;
+    OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
+    if (p.result.status == PlanStatus::Infeasible) {
+      out.infeasible = true;
+      out.text = text.str() + "no complete assembly exists\n";
+      return;
+    }
+    if (p.result.status != PlanStatus::Optimal) {
+      stopped = p.result.run_status;
+      text << "stopped while optimising " << to_string(term) << ": " << to_string(stopped) << "\n";
+      break;
+    }
+    p.totals = totals_of(s, costs, p.result.tasks);
+    plans.push_back(std::move(p));
+  }
+  // A term has many optimal plans in general; each row is the one that costs least in the
+  // other terms, their totals summed relative to their optima: the lexicographic minimum of
+  // (the row's term, that sum), by the Pareto engine keeping one label per node.
+  for (OptimalPlan& p : plans) {
+    if (stopped != RunStatus::Complete) break;
+    CostWeights others;
+    for (const OptimalPlan& o : plans) {
+      const double optimum = o.totals[index_of(o.term)];
+      if (o.term != p.term && std::isfinite(optimum) && optimum > 0.0) {
+        others.weights[index_of(o.term)] = 1.0 / optimum;
+      }
+    }
+    if (std::none_of(others.weights.begin(), others.weights.end(),
+                     [](double w) { return w > 0.0; })) {
+      continue;
+    }
+    ParetoOptions lex;
+    lex.first_weights = single_term_weights(p.term);
+    lex.second_weights = others;
+    lex.lexicographic = true;
+    lex.first_piece = first;
+    lex.budget = request.enumeration.budget;
+    const ParetoResult best = pareto_front(rules, backward, costs, lex);
+    if (best.run_status != RunStatus::Complete) {
+      stopped = best.run_status;
+      text << "stopped while choosing among the plans optimal under " << to_string(p.term) << ": "
+           << to_string(stopped) << "\n";
+      break;
+    }
+    if (best.points.empty()) throw std::logic_error("no lexicographic optimum of a feasible truss");
+    const CostVector totals = totals_of(s, costs, best.points.front().tasks);
+    const double optimum = p.totals[index_of(p.term)];
+    if (std::abs(totals[index_of(p.term)] - optimum) > 1e-6 * std::max(1.0, std::abs(optimum))) {
+      throw std::logic_error(std::string("the lexicographic plan is not optimal under ") +
+                             to_string(p.term));
+    }
+    p.result.tasks = best.points.front().tasks;
+    p.totals = totals;
+  }
+  for (const OptimalPlan& p : plans) {
+    out.plan_files.emplace_back(std::string("min-") + to_string(p.term) + ".json",
+                                plan_file_text(s, costs, single_term_weights(p.term), p.result));
+  }
+  auto& plans_json = j["plans"] = ordered_json::array();
+  text << "\nThe optimal plan under each term (rows) and its total under every term (columns);\n"
+          "of a term's optimal plans, the row is the one whose other --terms totals, each\n"
+          "divided by its optimum, sum least. In brackets: the total divided by the column\n"
+          "term's optimum.\n";
+  text << fmt::format("{:<18}", "plan");
+  for (CostTerm t : kAllCostTerms)
+    text << fmt::format("{:>24}", term_heading(t));
+  text << "\n";
+  for (const OptimalPlan& p : plans) {
+    text << fmt::format("{:<18}", std::string("min ") + to_string(p.term));
+    ordered_json totals;
+    ordered_json relative;
+    for (CostTerm t : kAllCostTerms) {
+      const double v = p.totals[index_of(t)];
+      std::string cell = format_cost(v);
+      totals[to_string(t)] = number_or_null(v);
+      for (const OptimalPlan& column : plans) {
+        if (column.term != t) continue;
+        const double optimum = column.totals[index_of(t)];
+        const double ratio = optimum > 0.0 ? v / optimum : (v <= 0.0 ? 1.0 : INFINITY);
+        cell += " [" + (std::isfinite(ratio) ? fmt::format("{:.3f}", ratio) : "inf") + "]";
+        relative[to_string(t)] = number_or_null(ratio);
+      }
+      text << fmt::format("{:>24}", cell);
+    }
+    text << "\n";
+    plans_json.push_back({{"optimised", to_string(p.term)},
+                          {"method", p.result.method},
+                          {"seconds", p.result.stats.seconds},
+                          {"totals", totals},
+                          {"relative_to_optimum", relative},
+                          {"tasks", tasks_json(s, p.result.tasks)}});
+  }
+
+  // 2. The Pareto front of the two chosen terms.
+  std::optional<ParetoResult>& front = out.front;
+  if (stopped == RunStatus::Complete) {
+    ParetoOptions po;
+    po.first_term = pair.first;
+    po.second_term = pair.second;
+    po.first_piece = first;
+    po.budget = request.enumeration.budget;
+    po.progress = request.enumeration.progress;
+    front = pareto_front(rules, backward, costs, po);
+    ordered_json pj;
+    pj["terms"] = {to_string(pair.first), to_string(pair.second)};
+    pj["status"] = to_string(front->run_status);
+    pj["seconds"] = front->stats.seconds;
+    pj["labels"] = front->stats.labels;
+    pj["max_labels_per_node"] = front->stats.max_labels;
+    pj["nodes"] = front->stats.nodes;
+    pj["memory_bytes"] = front->stats.memory_bytes;
+    auto& points = pj["points"] = ordered_json::array();
+    text << "\nPareto front of " << term_heading(pair.first) << " and " << term_heading(pair.second)
+         << ": ";
+    if (front->run_status != RunStatus::Complete) {
+      stopped = front->run_status;
+      text << "incomplete (" << to_string(stopped) << ") after " << front->stats.labels
+           << " labels (" << fmt::format("{:.2f}", front->stats.seconds) << " s)\n";
+    } else {
+      text << front->points.size() << " plans, exact ("
+           << fmt::format("{:.3f} s, {} labels on {} (state, pose) nodes, at most {} on one, {}",
+                          front->stats.seconds, front->stats.labels, front->stats.nodes,
+                          front->stats.max_labels, format_bytes(front->stats.memory_bytes))
+           << ")\n";
+      text << fmt::format("{:>4} {:>18} {:>18}  {}\n", "#", term_heading(pair.first),
+                          term_heading(pair.second), "plan (piece@approach hour)");
+      for (std::size_t k = 0; k < front->points.size(); ++k) {
+        const ParetoPoint& p = front->points[k];
+        // Every point is checked: its plan replays and its recomputed totals are the point.
+        if (const auto v = find_violation(s, p.tasks)) {
+          throw std::logic_error("Pareto point " + std::to_string(k + 1) +
+                                 " does not replay: " + v->problem);
+        }
+        const CostVector totals = totals_of(s, costs, p.tasks);
+        const auto off = [](double x, double y) {
+          return std::abs(x - y) > 1e-6 * std::max(1.0, std::abs(y));
+        };
+        if (off(totals[index_of(pair.first)], p.first) ||
+            off(totals[index_of(pair.second)], p.second)) {
+          throw std::logic_error("Pareto point " + std::to_string(k + 1) +
+                                 ": the replayed plan costs differ from the point");
+        }
+        text << fmt::format("{:>4} {:>18} {:>18}  {}\n", k + 1, format_cost(p.first),
+                            format_cost(p.second), tasks_line(s, p.tasks));
+        ordered_json point;
+        point[to_string(pair.first)] = p.first;
+        point[to_string(pair.second)] = p.second;
+        ordered_json all;
+        for (CostTerm t : kAllCostTerms)
+          all[to_string(t)] = number_or_null(totals[index_of(t)]);
+        point["totals"] = all;
+        point["tasks"] = tasks_json(s, p.tasks);
+        points.push_back(std::move(point));
+        // The plan file's words: the engine is dynamic programming (bi-objective), and the
+        // plan is Pareto-optimal, which the file's single objective cannot say: "feasible".
+        PlanResult r;
+        r.status = PlanStatus::Feasible;
+        r.method = "dp";
+        r.tasks = p.tasks;
+        r.objective = r.upper_bound = p.first;
+        r.lower_bound = p.first;
+        out.plan_files.emplace_back(fmt::format("pareto-{:03}.json", k + 1),
+                                    plan_file_text(s, costs, single_term_weights(pair.first), r));
+      }
+      text << "every point's plan replays, and its totals recomputed from the plan are the "
+              "point\n";
+    }
+    j["pareto"] = pj;
+  }
+  j["status"] = to_string(stopped);
+  out.status = stopped;
+  out.json = std::move(j);
+  out.text = text.str();
+}
+
+}  // namespace
+
+std::string term_heading(CostTerm t) {
+  return std::string(to_string(t)) + " (" + unit_of(t) + ")";
+}
+
+TermComparison compare_terms(const Structure& s, const CostEvaluator& costs,
+                             const ComparisonRequest& request) {
+  TermComparison out;
+  dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+    compare_with<decltype(words)::value>(s, costs, request, out);
+  });
+  return out;
+}
+
+}  // namespace trussplan::apps
