@@ -91,9 +91,9 @@ class ProgressRelay final : public ProgressObserver {
 class Run {
  public:
   explicit Run(const RunSettings& settings) : progress_callback_(settings.progress) {
-    budget_.max_memory_bytes =
-        settings.max_memory ? apps::parse_byte_size("max_memory", *settings.max_memory)
-                            : default_memory_budget();
+    budget_.max_memory_bytes = settings.max_memory
+                                   ? apps::parse_byte_size("max_memory", *settings.max_memory)
+                                   : default_memory_budget();
     if (settings.time_limit_seconds) {
       const double seconds = *settings.time_limit_seconds;
       if (!(seconds >= 0.0) || seconds > 1e9) {
@@ -337,7 +337,8 @@ py::dict compare(const Structure& s, const std::string& terms, const std::string
   request.terms = apps::parse_term_list("terms", terms);
   const std::vector<CostTerm> pair = apps::parse_term_list("pareto", pareto);
   if (pair.size() != 2) {
-    throw UsageError("pareto " + pareto + ": expected two different terms, e.g. rotation,translation");
+    throw UsageError("pareto " + pareto +
+                     ": expected two different terms, e.g. rotation,translation");
   }
   request.pareto = {pair[0], pair[1]};
   const CostEvaluator costs(s, facility_of(facility_file));
@@ -345,7 +346,8 @@ py::dict compare(const Structure& s, const std::string& terms, const std::string
   request.first_text = first.value_or("");
   Run run(settings);
   request.enumeration = run.enumeration_options();
-  const apps::TermComparison comparison = run([&] { return apps::compare_terms(s, costs, request); });
+  const apps::TermComparison comparison =
+      run([&] { return apps::compare_terms(s, costs, request); });
   py::dict d = outcome(comparison.status, run);
   d["infeasible"] = comparison.infeasible;
   d["stopped_before_plans"] = comparison.stopped_before_plans;
@@ -381,13 +383,12 @@ py::dict disassemble(const Structure& s, const std::string& cost,
                      const std::optional<std::string>& fixture,
                      const std::optional<std::string>& facility_file, const RunSettings& settings) {
   const CostWeights weights = cost_weights(cost);
-  return restructure(s, weights, facility_of(facility_file), fixture, kNone, settings,
-                     [&](auto& session) {
-                       session.require_fixture_can_hold_the_truss();
-                       const PlanResult r =
-                           session.planner.disassemble(session.fixture, session.budget);
-                       return std::pair(r, apps::plan_file_text(s, session.costs, weights, r));
-                     });
+  return restructure(
+      s, weights, facility_of(facility_file), fixture, kNone, settings, [&](auto& session) {
+        session.require_fixture_can_hold_the_truss();
+        const PlanResult r = session.planner.disassemble(session.fixture, session.budget);
+        return std::pair(r, apps::plan_file_text(s, session.costs, weights, r));
+      });
 }
 
 py::dict repair(const Structure& s, const std::string& strut, const std::string& cost,
@@ -395,16 +396,15 @@ py::dict repair(const Structure& s, const std::string& strut, const std::string&
                 const std::optional<std::string>& facility_file, const RunSettings& settings) {
   const CostWeights weights = cost_weights(cost);
   const StrutId id = apps::parse_strut(s, "strut", strut);
-  return restructure(s, weights, facility_of(facility_file), fixture, kNone, settings,
-                     [&](auto& session) {
-                       session.require_fixture_can_hold_the_truss();
-                       apps::RepairRun r = apps::repair_strut(session, id);
-                       std::string text = r.file_text.empty()
-                                              ? apps::plan_file_text(s, session.costs, weights,
-                                                                     r.result)
-                                              : r.file_text;
-                       return std::pair(std::move(r.result), std::move(text));
-                     });
+  return restructure(
+      s, weights, facility_of(facility_file), fixture, kNone, settings, [&](auto& session) {
+        session.require_fixture_can_hold_the_truss();
+        apps::RepairRun r = apps::repair_strut(session, id);
+        std::string text = r.file_text.empty()
+                               ? apps::plan_file_text(s, session.costs, weights, r.result)
+                               : r.file_text;
+        return std::pair(std::move(r.result), std::move(text));
+      });
 }
 
 /// Resumes from a plan's text (`plan_text`, read as `plan_source`) after `steps` tasks, or from
@@ -419,7 +419,8 @@ py::dict resume(std::shared_ptr<const Structure> structure,
   const int sources = (plan_text ? 1 : 0) + (state ? 1 : 0) + (installed.empty() ? 0 : 1);
   if (sources != 1) throw UsageError("give one of state=FILE, installed=[PIECE, ...] or plan=PLAN");
   if (steps && !plan_text) throw UsageError("steps counts the tasks of plan=PLAN");
-  if (steps && *steps < 0) throw UsageError("steps " + std::to_string(*steps) + ": expected 0 or more");
+  if (steps && *steps < 0)
+    throw UsageError("steps " + std::to_string(*steps) + ": expected 0 or more");
   const apps::StartingPoint start =
       plan_text ? apps::starting_point_from_plan(io::read_plan_string(*plan_text, plan_source),
                                                  plan_source, steps)
@@ -431,20 +432,21 @@ py::dict resume(std::shared_ptr<const Structure> structure,
       start.facility && !facility_file ? *start.facility : facility_of(facility_file);
   return restructure(s, weights, facility, fixture, start.fixture, settings, [&](auto& session) {
     const PieceId chosen = apps::resume_fixture(session, start, "fixture", fixture.value_or(""));
-    const PlanResult r = session.planner.resume(start.installed, start.previous, chosen,
-                                                session.budget);
+    const PlanResult r =
+        session.planner.resume(start.installed, start.previous, chosen, session.budget);
     return std::pair(r, apps::plan_file_text(s, session.costs, weights, r));
   });
 }
 
-std::shared_ptr<const Structure> from_nodes(const std::vector<std::tuple<int, int, std::string>>& nodes,
-                                            const std::string& name, const std::string& notes) {
+std::shared_ptr<const Structure> from_nodes(
+    const std::vector<std::tuple<int, int, std::string>>& nodes, const std::string& name,
+    const std::string& notes) {
   std::vector<Node> built;
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const auto& [i, j, layer] = nodes[k];
     if (layer != "top" && layer != "bottom") {
-      throw UsageError("nodes[" + std::to_string(k) + "].layer: expected \"top\" or \"bottom\", got \"" +
-                       layer + "\"");
+      throw UsageError("nodes[" + std::to_string(k) +
+                       "].layer: expected \"top\" or \"bottom\", got \"" + layer + "\"");
     }
     built.push_back({Cell{i, j}, layer == "top" ? Layer::Top : Layer::Bottom});
   }
@@ -498,32 +500,39 @@ PYBIND11_MODULE(_native, m) {
            py::arg("threads") = py::none(), py::arg("progress") = py::none());
 
   py::class_<Structure, std::shared_ptr<Structure>>(m, "Structure")
-      .def_static("from_file", [](const std::string& path) {
-        return std::const_pointer_cast<Structure>(
-            std::make_shared<const Structure>(io::read_truss_file(path)));
-      })
-      .def_static("from_json", [](const std::string& text, const std::string& source) {
-        return std::make_shared<Structure>(io::read_truss_string(text, source));
-      })
-      .def_static("hexagon", [](int rings, const std::string& face) {
-        return std::const_pointer_cast<Structure>(generated(
-            "hexagon(" + std::to_string(rings) + ")",
-            [&] { return generate::hexagon(rings, large_face_of(face)); }));
-      })
-      .def_static("parallelogram", [](int width, int length, const std::string& face) {
-        return std::const_pointer_cast<Structure>(generated(
-            "parallelogram(" + std::to_string(width) + ", " + std::to_string(length) + ")",
-            [&] { return generate::parallelogram(width, length, large_face_of(face)); }));
-      })
-      .def_static("triangle", [](int side, const std::string& face) {
-        return std::const_pointer_cast<Structure>(generated(
-            "triangle(" + std::to_string(side) + ")",
-            [&] { return generate::triangle(side, large_face_of(face)); }));
-      })
-      .def_static("from_nodes", [](const std::vector<std::tuple<int, int, std::string>>& nodes,
-                                   const std::string& name, const std::string& notes) {
-        return std::const_pointer_cast<Structure>(from_nodes(nodes, name, notes));
-      })
+      .def_static("from_file",
+                  [](const std::string& path) {
+                    return std::const_pointer_cast<Structure>(
+                        std::make_shared<const Structure>(io::read_truss_file(path)));
+                  })
+      .def_static("from_json",
+                  [](const std::string& text, const std::string& source) {
+                    return std::make_shared<Structure>(io::read_truss_string(text, source));
+                  })
+      .def_static("hexagon",
+                  [](int rings, const std::string& face) {
+                    return std::const_pointer_cast<Structure>(
+                        generated("hexagon(" + std::to_string(rings) + ")",
+                                  [&] { return generate::hexagon(rings, large_face_of(face)); }));
+                  })
+      .def_static(
+          "parallelogram",
+          [](int width, int length, const std::string& face) {
+            return std::const_pointer_cast<Structure>(generated(
+                "parallelogram(" + std::to_string(width) + ", " + std::to_string(length) + ")",
+                [&] { return generate::parallelogram(width, length, large_face_of(face)); }));
+          })
+      .def_static("triangle",
+                  [](int side, const std::string& face) {
+                    return std::const_pointer_cast<Structure>(
+                        generated("triangle(" + std::to_string(side) + ")",
+                                  [&] { return generate::triangle(side, large_face_of(face)); }));
+                  })
+      .def_static("from_nodes",
+                  [](const std::vector<std::tuple<int, int, std::string>>& nodes,
+                     const std::string& name, const std::string& notes) {
+                    return std::const_pointer_cast<Structure>(from_nodes(nodes, name, notes));
+                  })
       .def_property_readonly("name", &Structure::name)
       .def_property_readonly("task_count", &Structure::task_count)
       .def("info_json", [](const Structure& s) { return io::summary_json(s).dump(); })
@@ -536,15 +545,15 @@ PYBIND11_MODULE(_native, m) {
   m.def("compare", &compare);
   m.def("disassemble", &disassemble);
   m.def("repair", &repair);
-  m.def("resume", [](std::shared_ptr<Structure> s, const std::vector<std::string>& installed,
-                     const std::optional<std::string>& state,
-                     const std::optional<std::string>& plan_text, const std::string& plan_source,
-                     std::optional<int> steps, const std::optional<std::string>& cost,
-                     const std::optional<std::string>& fixture,
-                     const std::optional<std::string>& facility, const RunSettings& settings) {
-    return resume(std::move(s), installed, state, plan_text, plan_source, steps, cost, fixture,
-                  facility, settings);
-  });
+  m.def("resume",
+        [](std::shared_ptr<Structure> s, const std::vector<std::string>& installed,
+           const std::optional<std::string>& state, const std::optional<std::string>& plan_text,
+           const std::string& plan_source, std::optional<int> steps,
+           const std::optional<std::string>& cost, const std::optional<std::string>& fixture,
+           const std::optional<std::string>& facility, const RunSettings& settings) {
+          return resume(std::move(s), installed, state, plan_text, plan_source, steps, cost,
+                        fixture, facility, settings);
+        });
   m.def("read_plan", [](const std::string& text, const std::string& source) {
     io::read_plan_string(text, source);
   });
@@ -552,4 +561,10 @@ PYBIND11_MODULE(_native, m) {
     io::write_file_atomically(path, text);
   });
   m.def("rule_kernel", [] { return std::string(to_string(active_rule_kernel())); });
+  m.def("cost_units", [] {
+    py::dict units;
+    for (CostTerm t : kAllCostTerms)
+      units[to_string(t)] = unit_of(t);
+    return units;
+  });
 }

@@ -52,8 +52,8 @@ def plot_front(comparison: trussplan.Comparison, truss_name: str, png: Path) -> 
     axes.plot(xs, ys, "o", color="tab:blue", label=f"{len(xs)} Pareto-optimal plans")
     for k, (x, y) in enumerate(zip(xs, ys), start=1):
         axes.annotate(str(k), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=8)
-    axes.set_xlabel(f"{first} total")
-    axes.set_ylabel(f"{second} total")
+    axes.set_xlabel(f"{first} ({trussplan.COST_UNITS[first]})")
+    axes.set_ylabel(f"{second} ({trussplan.COST_UNITS[second]})")
     axes.set_title(f"Pareto front of {first} and {second}: {truss_name}")
     axes.legend()
     figure.tight_layout()

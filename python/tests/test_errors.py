@@ -44,7 +44,7 @@ def test_bad_arguments_name_the_argument_and_the_problem(data):
         (lambda: trussplan.compare(nasa, pareto=("rotation",)), "pareto rotation: expected two"),
         (lambda: trussplan.repair(nasa, strut=999), "strut 999: no such strut"),
         (lambda: trussplan.resume(nasa), "give one of state=FILE"),
-        (lambda: trussplan.resume(nasa, installed=["1,1:P8", "1,1:P8"]), "installed: "),
+        (lambda: trussplan.resume(nasa, installed=["1,1:P8", "1,1:P8"]), "installed 1,1:P8: given twice"),
         (lambda: trussplan.Plan.load(data / "nasa-102.json"), "nasa-102.json: format: "),
     ]
     for call, start in cases:

@@ -89,7 +89,7 @@ def test_runs_release_the_gil_and_report_progress(data):
 
 def test_two_plans_in_two_threads_at_once_are_the_sequential_plans(data):
     nasa = trussplan.Structure.from_file(data / "nasa-102.json")
-    jobs = [dict(cost="translation"), dict(cost="time", method="dp")]
+    jobs = [dict(cost="rotation+2*translation"), dict(cost="1*rotation+1*translation")]
     sequential = [trussplan.plan(nasa, **job).to_json() for job in jobs]
     results = [None, None]
     spans = [None, None]

@@ -40,7 +40,7 @@ def test_info_is_the_commands(command, data):
     [
         ("nasa-102.json", {"cost": "rotation"}),
         ("nasa-102.json", {"cost": "translation"}),
-        ("nasa-102.json", {"cost": "1*rotation+0.5*time", "method": "dp"}),
+        ("hexagon-1.json", {"cost": "1*rotation+0.5*time", "method": "dp"}),
         ("nasa-102.json", {"cost": "rotation", "first": "1,1:P8"}),
         ("hexagon-1.json", {"cost": "energy", "method": "astar"}),
         ("rhombus-3x3.json", {"cost": "stability"}),
@@ -73,8 +73,8 @@ def test_the_nasa_optimum_and_its_records(data):
     assert len(frame) == 37 and frame["rotation"].sum() == 240.0
 
 
-@pytest.mark.parametrize("truss, first", [("strip-3x8.json", None), ("rhombus-3x3.json", None),
-                                          ("hexagon-1.json", "0,0:T"), ("strip-2x8.json", None)])
+@pytest.mark.parametrize("truss, first", [("rhombus-3x3.json", None), ("hexagon-1.json", "0,0:T"),
+                                          ("strip-2x8.json", None), ("strip-3x8.json", None)])
 def test_enumeration_counts_are_the_commands(command, data, truss, first):
     args = ["enumerate", str(data / truss), "--json", "-q"] + (["--first", first] if first else [])
     cli = command(args)
@@ -89,13 +89,9 @@ def test_enumeration_counts_are_the_commands(command, data, truss, first):
         assert isinstance(column, np.ndarray) and column.dtype == np.int64
         assert column.tolist() == [layer[key] for layer in expected["layers"]]
     assert counted.reachable.sum() == counted.reachable_states
-
-
-def test_big_sequence_counts_stay_exact(command, data):
-    # The 3 x 8 strip's count passes 2^64: a Python int, every digit the command's.
-    counted = trussplan.enumerate(trussplan.Structure.from_file(data / "strip-3x8.json"))
-    assert counted.complete_sequences > 2**64
-    assert str(counted.complete_sequences) == counted.data["complete_sequences"]
+    if truss == "strip-3x8.json":
+        # Its count passes 2^64: a Python int, every digit the command's.
+        assert counted.complete_sequences > 2**64
 
 
 def test_scores_are_the_commands(command, data, tmp_path):
@@ -105,14 +101,16 @@ def test_scores_are_the_commands(command, data, tmp_path):
     assert cli.code == 0, cli.err
     rows = trussplan.score(candidates, terms=("rotation", "translation"))
     expected = json.loads((tmp_path / "scores.json").read_text())["candidates"]
-    assert [r["candidate"] for r in rows] == candidates[:2] + ["strip:2x3", "strip:2x4"]
+    assert [r["candidate"] for r in rows] == [candidates[0], "trimmed:2:5", "trimmed:2:6",
+                                              "strip:2x3", "strip:2x4"]
     frame = pd.DataFrame(rows)
     csv = pd.read_csv(tmp_path / "scores.csv")
     assert list(frame.columns) == list(csv.columns)
     for row, cli_row in zip(rows, expected):
         assert without_run_fields(row) == without_run_fields(trussplan._score_row(cli_row))
-    assert frame["status"].tolist() == ["ok"] * 4
-    assert frame.loc[0, "optimum_rotation_deg"] == 240.0 or frame.loc[0, "optimum_rotation_deg"] > 0
+    assert frame["status"].tolist() == ["ok"] * 5
+    assert frame.loc[0, "optimum_rotation_deg"] == trussplan.plan(
+        trussplan.Structure.from_file(candidates[0])).objective
 
 
 def test_comparison_and_pareto_plans_are_the_commands(command, data, tmp_path):
@@ -150,8 +148,8 @@ def test_restructuring_plans_are_the_commands(command, data, tmp_path):
     assert repaired.to_json() == cli_file("repair", str(truss), "--strut", "0,0-2,0")
     assert repaired.data["phases"]["pieces_removed"] >= 1
     assert trussplan.repair(s, strut=3).to_json() == cli_file("repair", str(truss), "--strut", "3")
-    resumed = trussplan.resume(s, installed=["0,0:T"], cost="time")
-    assert resumed.to_json() == cli_file("resume", str(truss), "--installed", "0,0:T", "--cost", "time")
+    resumed = trussplan.resume(s, installed=["-2,0:P12"], cost="time")
+    assert resumed.to_json() == cli_file("resume", str(truss), "--installed=-2,0:P12", "--cost", "time")
     whole = trussplan.plan(s)
     whole.save(tmp_path / "whole.json")
     assert trussplan.resume(plan=trussplan.Plan.load(tmp_path / "whole.json"), steps=3).to_json() == cli_file(

@@ -50,11 +50,15 @@ __all__ = [
     "InvalidPlan",
     "Interrupted",
     "COST_TERMS",
+    "COST_UNITS",
     "rule_kernel",
 ]
 
 #: The five cost terms, as cost expressions and ``terms`` name them.
 COST_TERMS: Tuple[str, ...] = ("rotation", "translation", "time", "energy", "stability")
+
+#: Each term's unit ("deg", "m", ...), as the command's tables and CSV columns give it.
+COST_UNITS: Dict[str, str] = dict(_native.cost_units())
 
 PathLike = Union[str, "os.PathLike[str]"]
 #: ``progress(phase, done, total)``: called about ten times a second while a run works.
@@ -670,9 +674,12 @@ def enumerate(
 
 def _score_row(candidate: Dict[str, Any]) -> Dict[str, Any]:
     """A candidate of ``score --json`` as a flat row, the CSV's columns, with Python values."""
-    row = {k: v for k, v in candidate.items() if k != "optimum"}
-    for key, value in candidate["optimum"].items():
-        row["optimum_" + key] = value
+    row: Dict[str, Any] = {}
+    for key, value in candidate.items():
+        if key == "optimum":
+            row.update({"optimum_" + term: optimum for term, optimum in value.items()})
+        else:
+            row[key] = value
     if row.get("complete_sequences") is not None:
         row["complete_sequences"] = int(row["complete_sequences"])
     return row
