@@ -235,9 +235,9 @@ LargeFace large_face_of(const std::string& word) {
 
 /// The generators' bounds as the package's message: "hexagon(0): PROBLEM".
 template <typename Generate>
-std::shared_ptr<const Structure> generated(const std::string& call, Generate&& generate) {
+std::shared_ptr<Structure> generated(const std::string& call, Generate&& generate) {
   try {
-    return std::make_shared<const Structure>(generate());
+    return std::make_shared<Structure>(generate());
   } catch (const ModelError& e) {
     throw UsageError(call + ": " + e.problem());
   }
@@ -351,7 +351,6 @@ py::dict compare(const Structure& s, const std::string& terms, const std::string
   py::dict d = outcome(comparison.status, run);
   d["infeasible"] = comparison.infeasible;
   d["stopped_before_plans"] = comparison.stopped_before_plans;
-  d["message"] = comparison.text;
   d["text"] = comparison.json.is_null() ? std::string("null") : comparison.json.dump();
   d["table"] = comparison.text;
   py::list files;
@@ -410,8 +409,8 @@ py::dict repair(const Structure& s, const std::string& strut, const std::string&
 /// Resumes from a plan's text (`plan_text`, read as `plan_source`) after `steps` tasks, or from
 /// `structure` with a state file or installed pieces. `cost` and `facility` default to the
 /// plan's.
-py::dict resume(std::shared_ptr<const Structure> structure,
-                const std::vector<std::string>& installed, const std::optional<std::string>& state,
+py::dict resume(std::shared_ptr<Structure> structure, const std::vector<std::string>& installed,
+                const std::optional<std::string>& state,
                 const std::optional<std::string>& plan_text, const std::string& plan_source,
                 std::optional<int> steps, const std::optional<std::string>& cost,
                 const std::optional<std::string>& fixture,
@@ -438,9 +437,8 @@ py::dict resume(std::shared_ptr<const Structure> structure,
   });
 }
 
-std::shared_ptr<const Structure> from_nodes(
-    const std::vector<std::tuple<int, int, std::string>>& nodes, const std::string& name,
-    const std::string& notes) {
+std::shared_ptr<Structure> from_nodes(const std::vector<std::tuple<int, int, std::string>>& nodes,
+                                      const std::string& name, const std::string& notes) {
   std::vector<Node> built;
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const auto& [i, j, layer] = nodes[k];
@@ -454,7 +452,7 @@ std::shared_ptr<const Structure> from_nodes(
   options.name = name;
   options.notes = notes;
   try {
-    return std::make_shared<const Structure>(Structure::build(std::move(built), options));
+    return std::make_shared<Structure>(Structure::build(std::move(built), options));
   } catch (const ModelError& e) {
     throw UsageError("nodes: " + e.item() + ": " + e.problem());
   }
@@ -502,8 +500,7 @@ PYBIND11_MODULE(_native, m) {
   py::class_<Structure, std::shared_ptr<Structure>>(m, "Structure")
       .def_static("from_file",
                   [](const std::string& path) {
-                    return std::const_pointer_cast<Structure>(
-                        std::make_shared<const Structure>(io::read_truss_file(path)));
+                    return std::make_shared<Structure>(io::read_truss_file(path));
                   })
       .def_static("from_json",
                   [](const std::string& text, const std::string& source) {
@@ -511,28 +508,22 @@ PYBIND11_MODULE(_native, m) {
                   })
       .def_static("hexagon",
                   [](int rings, const std::string& face) {
-                    return std::const_pointer_cast<Structure>(
-                        generated("hexagon(" + std::to_string(rings) + ")",
-                                  [&] { return generate::hexagon(rings, large_face_of(face)); }));
+                    return generated("hexagon(" + std::to_string(rings) + ")",
+                                     [&] { return generate::hexagon(rings, large_face_of(face)); });
                   })
       .def_static(
           "parallelogram",
           [](int width, int length, const std::string& face) {
-            return std::const_pointer_cast<Structure>(generated(
+            return generated(
                 "parallelogram(" + std::to_string(width) + ", " + std::to_string(length) + ")",
-                [&] { return generate::parallelogram(width, length, large_face_of(face)); }));
+                [&] { return generate::parallelogram(width, length, large_face_of(face)); });
           })
       .def_static("triangle",
                   [](int side, const std::string& face) {
-                    return std::const_pointer_cast<Structure>(
-                        generated("triangle(" + std::to_string(side) + ")",
-                                  [&] { return generate::triangle(side, large_face_of(face)); }));
+                    return generated("triangle(" + std::to_string(side) + ")",
+                                     [&] { return generate::triangle(side, large_face_of(face)); });
                   })
-      .def_static("from_nodes",
-                  [](const std::vector<std::tuple<int, int, std::string>>& nodes,
-                     const std::string& name, const std::string& notes) {
-                    return std::const_pointer_cast<Structure>(from_nodes(nodes, name, notes));
-                  })
+      .def_static("from_nodes", &from_nodes)
       .def_property_readonly("name", &Structure::name)
       .def_property_readonly("task_count", &Structure::task_count)
       .def("info_json", [](const Structure& s) { return io::summary_json(s).dump(); })
@@ -545,15 +536,7 @@ PYBIND11_MODULE(_native, m) {
   m.def("compare", &compare);
   m.def("disassemble", &disassemble);
   m.def("repair", &repair);
-  m.def("resume",
-        [](std::shared_ptr<Structure> s, const std::vector<std::string>& installed,
-           const std::optional<std::string>& state, const std::optional<std::string>& plan_text,
-           const std::string& plan_source, std::optional<int> steps,
-           const std::optional<std::string>& cost, const std::optional<std::string>& fixture,
-           const std::optional<std::string>& facility, const RunSettings& settings) {
-          return resume(std::move(s), installed, state, plan_text, plan_source, steps, cost,
-                        fixture, facility, settings);
-        });
+  m.def("resume", &resume);
   m.def("read_plan", [](const std::string& text, const std::string& source) {
     io::read_plan_string(text, source);
   });

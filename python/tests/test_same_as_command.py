@@ -4,6 +4,7 @@ byte, on the shipped trusses."""
 from __future__ import annotations
 
 import json
+import pickle
 
 import numpy as np
 import pandas as pd
@@ -32,6 +33,10 @@ def test_info_is_the_commands(command, data):
     cli = command(["info", "--parallelogram", "3x5", "--large-face", "bottom", "--json"])
     assert trussplan.Structure.parallelogram(3, 5, large_face="bottom").info() == json.loads(cli.out)
     assert trussplan.Structure.hexagon(2).info()["tasks"] == 37
+    nasa = trussplan.Structure.from_file(data / "nasa-102.json")
+    assert pickle.loads(pickle.dumps(nasa)).info() == nasa.info()
+    assert trussplan.Structure.from_nodes([(0, 0, "top"), (2, 0, "bottom"), (-1, 1, "bottom"),
+                                           (-1, -1, "bottom")]).task_count == 1
     assert trussplan.Structure.triangle(4).info() == json.loads(command(["info", "--triangle", "4", "--json"]).out)
 
 

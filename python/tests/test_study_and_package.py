@@ -53,3 +53,17 @@ def test_every_public_name_is_documented_and_the_native_stub_matches():
     native = {n for n in dir(trussplan._native) if not n.startswith("_")}
     assert stubbed == native
     assert (Path(trussplan.__file__).parent / "py.typed").exists()
+
+
+def test_the_readmes_three_lines_run(capsys):
+    readme = (PYTHON.parent / "README.md").read_text()
+    section = readme[readme.index("## Python"):]
+    code = section[section.index("```python\n") + 10 : section.index("```\n", section.index("```python"))]
+    assert len(code.strip().splitlines()) == 3
+    cwd = os.getcwd()
+    os.chdir(PYTHON.parent)
+    try:
+        exec(compile(code, "README.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    assert capsys.readouterr().out.split() == ["240.0", "37"]

@@ -251,6 +251,10 @@ class Structure:
         """The truss as a truss file's text."""
         return self._native.truss_json()
 
+    def __reduce__(self) -> Tuple[Any, ...]:
+        # Pickled as its truss file, so that structures pass to other processes.
+        return (Structure.from_json, (self.to_json(), self.name or "<structure>"))
+
     def __repr__(self) -> str:
         return f"<trussplan.Structure {self.name or '(unnamed)'!r}: {self.task_count} tasks>"
 
@@ -326,7 +330,10 @@ class Plan:
         return json.loads(self._text)
 
     def save(self, path: PathLike) -> None:
-        """Writes the plan file atomically (a half-written file is never left)."""
+        """Writes the plan file atomically (a half-written file is never left). A run stopped
+        before it found any plan has nothing to write, as ``plan -o`` then writes nothing."""
+        if self.status == "incomplete" and len(self) == 0:
+            raise ValueError(f"{os.fspath(path)}: no plan yet: the run stopped before it found one")
         _native.write_file(os.fspath(path), self._text)
 
     @property
