@@ -54,6 +54,15 @@ def test_bad_arguments_name_the_argument_and_the_problem(data):
         assert "\n" not in str(raised.value)
 
 
+def test_an_unwritable_plan_file_is_an_os_error(data, tmp_path):
+    plan = trussplan.plan(trussplan.Structure.from_file(data / "hexagon-1.json"))
+    target = tmp_path / "no-such-folder" / "plan.json"
+    with pytest.raises(OSError) as raised:
+        plan.save(target)
+    assert str(raised.value).startswith(f"{target}: cannot write: ")
+    assert not target.parent.exists()
+
+
 def test_the_first_pieces_message_is_the_commands(command, data):
     cli = command(["plan", str(data / "nasa-102.json"), "--first", "0,0:P8", "-q"])
     with pytest.raises(ValueError) as raised:
