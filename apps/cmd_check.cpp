@@ -3,16 +3,12 @@
 // drives too). A violation is reported as one line naming the step and the piece; exit code 12.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include "plan_verdict.hpp"
 #include "subcommands.hpp"

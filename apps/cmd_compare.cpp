@@ -3,13 +3,11 @@
 // point; as a table, JSON, plan files and charts.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "output_file.hpp"
 #include "piece_spec.hpp"
@@ -21,9 +19,6 @@
 #include "trussplan/io/atomic_write.hpp"
 #include "trussplan/io/charts.hpp"
 #include "trussplan/io/facility_file.hpp"
-#include "trussplan/io/plan_file.hpp"
-#include "trussplan/search/pareto.hpp"
-#include "trussplan/search/planner.hpp"
 
 namespace trussplan::apps {
 namespace {

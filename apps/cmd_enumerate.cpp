@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <optional>
 
 #include "enumeration_report.hpp"
 #include "piece_spec.hpp"
@@ -13,7 +11,6 @@
 #include "structure_source.hpp"
 #include "subcommands.hpp"
 #include "trussplan/search/enumerate.hpp"
-#include "trussplan/search/state_graph.hpp"
 
 namespace trussplan::apps {
 namespace {

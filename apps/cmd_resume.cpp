@@ -8,11 +8,8 @@
 
 #include "output_file.hpp"
 #include "restructure_session.hpp"
-#include "trussplan/io/errors.hpp"
 #include "trussplan/io/plan_file.hpp"
-#include "trussplan/io/state_file.hpp"
 #include "trussplan/io/text_format.hpp"
-#include "trussplan/search/reference_rules.hpp"
 
 namespace trussplan::apps {
 namespace {

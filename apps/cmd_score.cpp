@@ -3,18 +3,13 @@
 // JSON files. docs/scoring.md defines every column and the score.
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <thread>
-#include <type_traits>
 
 #include "candidate_scoring.hpp"
 #include "output_file.hpp"
@@ -23,8 +18,6 @@
 #include "term_list.hpp"
 #include "trussplan/io/facility_file.hpp"
 #include "trussplan/io/text_format.hpp"
-#include "trussplan/io/truss_file.hpp"
-#include "trussplan/search/score.hpp"
 
 namespace trussplan::apps {
 namespace {
