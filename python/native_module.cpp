@@ -150,40 +150,18 @@ class Run {
       done = true;
       finished.notify_all();
     });
-    std::optional<py::error_already_set> raised;
-    std::uint64_t reported = 0;
-    auto last_report = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     while (true) {
       {
         py::gil_scoped_release release;
         std::unique_lock lock(mutex);
-        finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; });
+        finished.wait_for(lock, kPollInterval, [&] { return done; });
         if (done) break;
       }
-      if (raised) continue;  // stopping: wait for the engine to notice
-      if (PyErr_CheckSignals() != 0) {
-        raised.emplace();
-        stop_ = true;
-        continue;
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (!progress_callback_.is_none() && now - last_report >= std::chrono::milliseconds(100)) {
-        const ProgressRelay::Snapshot s = relay_.snapshot();
-        if (s.version != reported) {
-          reported = s.version;
-          last_report = now;
-          try {
-            progress_callback_(s.phase, s.done, s.total);
-          } catch (py::error_already_set& e) {
-            raised.emplace(std::move(e));
-            stop_ = true;
-          }
-        }
-      }
+      poll_python();
     }
     worker.join();
-    if (raised) {
-      if (!raised->matches(PyExc_KeyboardInterrupt)) throw std::move(*raised);
+    if (raised_) {
+      if (!raised_->matches(PyExc_KeyboardInterrupt)) throw std::move(*raised_);
       interrupted_by_signal_ = true;
     }
     if (failure) std::rethrow_exception(failure);
@@ -192,6 +170,33 @@ class Run {
   }
 
  private:
+  static constexpr std::chrono::milliseconds kPollInterval{50};
+  static constexpr std::chrono::milliseconds kProgressInterval{100};
+
+  /// With the GIL held: Python's signal handlers, then the progress callback (at most every
+  /// kProgressInterval, and only when the engine reported something new). Either raising
+  /// stops the engine; what was raised waits in raised_ until the engine has stopped.
+  void poll_python() {
+    if (raised_) return;  // stopping: wait for the engine to notice
+    if (PyErr_CheckSignals() != 0) {
+      raised_.emplace();
+      stop_ = true;
+      return;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (progress_callback_.is_none() || now - last_report_ < kProgressInterval) return;
+    const ProgressRelay::Snapshot s = relay_.snapshot();
+    if (s.version == reported_version_) return;
+    reported_version_ = s.version;
+    last_report_ = now;
+    try {
+      progress_callback_(s.phase, s.done, s.total);
+    } catch (py::error_already_set& e) {
+      raised_.emplace(std::move(e));
+      stop_ = true;
+    }
+  }
+
   /// The last state of the progress, so that a bar ends where the run did.
   void report_final_progress() {
     if (progress_callback_.is_none()) return;
@@ -204,6 +209,9 @@ class Run {
   int threads_ = 1;
   py::object progress_callback_;
   ProgressRelay relay_;
+  std::uint64_t reported_version_ = 0;
+  std::chrono::steady_clock::time_point last_report_{};
+  std::optional<py::error_already_set> raised_;
   bool interrupted_by_signal_ = false;
 };
 
