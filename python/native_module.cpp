@@ -291,15 +291,18 @@ py::dict enumerate_states(const Structure& s, const std::optional<std::string>& 
 }
 
 py::dict check(const std::string& text, const std::string& source) {
-  const io::PlanDocument plan = io::read_plan_string(text, source);
-  const io::PlanVerdict verdict = io::check_plan(plan);
-  std::optional<apps::PlanEnd> end;
+  // The replay recomputes every cost (a stability analysis per task): without the GIL.
+  nlohmann::ordered_json verdict;
   {
     py::gil_scoped_release release;
-    if (!verdict.violation) end = apps::plan_end(plan);
+    const io::PlanDocument plan = io::read_plan_string(text, source);
+    const io::PlanVerdict checked = io::check_plan(plan);
+    std::optional<apps::PlanEnd> end;
+    if (!checked.violation) end = apps::plan_end(plan);
+    verdict = apps::verdict_json(source, plan, checked, end);
   }
   py::dict d;
-  d["text"] = apps::verdict_json(source, plan, verdict, end).dump();
+  d["text"] = verdict.dump();
   return d;
 }
 
