@@ -102,6 +102,8 @@ set(CPACK_PACKAGE_CONTACT "trussplan maintainers <trussplan@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "Exact planner for the robotic assembly of tetrahedral truss structures")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The Python package (python/) is for Debian's python3; NumPy for its enumeration counts.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3, python3-numpy")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 include(CPack)

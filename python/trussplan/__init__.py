@@ -19,11 +19,12 @@ import builtins
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 from . import _native
+
+if TYPE_CHECKING:
+    import numpy as np  # imported where an Enumeration is made: the rest needs no NumPy
 
 __all__ = [
     "Structure",
@@ -630,6 +631,8 @@ class Enumeration:
 
     @classmethod
     def _from_json(cls, data: Dict[str, Any]) -> "Enumeration":
+        import numpy as np
+
         layers = data["layers"]
 
         def column(name: str) -> np.ndarray:
