@@ -23,6 +23,8 @@ set(TRUSSPLAN_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=
 # libFuzzer targets from tests/fuzz/fuzz_*.cpp (scripts/fuzz.sh); needs clang. Every target is then
 # built with coverage instrumentation (-fsanitize=fuzzer-no-link).
 option(TRUSSPLAN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+# `import trussplan` (python/, docs/python.md): built when Python 3 and pybind11 are found.
+option(TRUSSPLAN_PYTHON "Build the Python module when Python 3 and pybind11 are found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -78,6 +80,9 @@ endif()
 if(TRUSSPLAN_FUZZ OR TRUSSPLAN_BUILD_TESTS)
   add_subdirectory(tests/fuzz)
 endif()
+if(TRUSSPLAN_PYTHON)
+  add_subdirectory(python)  # after enable_testing: it registers the pytest suite
+endif()
 if(TRUSSPLAN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
@@ -97,6 +102,8 @@ set(CPACK_PACKAGE_CONTACT "trussplan maintainers <trussplan@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "Exact planner for the robotic assembly of tetrahedral truss structures")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The Python package (python/) is for Debian's python3; NumPy for its enumeration counts.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3, python3-numpy")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 include(CPack)
