@@ -9,6 +9,7 @@
 #include "trussplan/io/plan_file.hpp"
 #include "trussplan/io/text_format.hpp"
 #include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/budget.hpp"
 #include "trussplan/search/reference_rules.hpp"
 
 namespace trussplan::io {
@@ -404,10 +405,13 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
                            r.stats.states_generated);
   // A* works on the completable states directly and builds no alive graph.
   if (r.stats.alive_states > 0) out += fmt::format(", {} alive states", r.stats.alive_states);
+  // The engine's count, and what the process really took (what --max-memory caps).
+  constexpr double kMiB = 1024.0 * 1024.0;
   out +=
-      fmt::format(", {}\nrun: {:.3f} s, {:.1f} MiB of engine data\n",
+      fmt::format(", {}\nrun: {:.3f} s, {:.1f} MiB of engine data, {:.1f} MiB resident at peak\n",
                   counted(r.stats.stability_analyses, "stability analysis", "stability analyses"),
-                  r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / (1024.0 * 1024.0));
+                  r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / kMiB,
+                  static_cast<double>(peak_resident_bytes()) / kMiB);
   return wrap_long_lines(out);
 }
 
