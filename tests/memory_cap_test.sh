@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # --max-memory caps the process's resident memory (README, "Budgets"): every long command, run
-# under a range of small budgets, either finishes or stops with exit 20, and neither its own
-# report of peak resident memory nor /usr/bin/time's exceeds the budget by more than 10 % plus
-# a fixed allowance for the program itself (its code and libraries: about 14 MiB resident
-# before any engine runs).
+# under a range of small budgets, either finishes or stops (exit 20; 21 where a time limit is
+# given), and neither its own report of peak resident memory nor /usr/bin/time's exceeds the
+# budget by more than 10 % plus a fixed allowance for the program itself (its code and
+# libraries: about 14 MiB resident before any engine runs).
 # Usage: memory_cap_test.sh TRUSSPLAN DATA_DIR [BUDGET_MIB...]
 set -uo pipefail
 exe=$1
@@ -39,6 +39,12 @@ for mib in "${budgets[@]}"; do
     rc=$?
     runs=$((runs + 1))
     rss_kib=$(tail -1 "$work/rss")
+    # The command's own report ("N MiB resident at peak"), where it prints one, counts too.
+    reported=$(grep -oE '[0-9.]+ MiB resident at peak' "$work/out" | head -1 | cut -d' ' -f1)
+    if [ -n "$reported" ]; then
+      reported_kib=$(awk -v m="$reported" 'BEGIN { printf "%d", m * 1024 }')
+      if [ "$reported_kib" -gt "$rss_kib" ]; then rss_kib=$reported_kib; fi
+    fi
     if [ "$rc" -ne 0 ] && [ "$rc" -ne 20 ] && [ "$rc" -ne 21 ]; then
       echo "FAIL ($mib MiB) trussplan $command: exit $rc: $(tail -1 "$work/err")"
       failures=$((failures + 1))
