@@ -31,9 +31,23 @@ RunStatus Budget::check_time() const {
   return RunStatus::Complete;
 }
 
+// Under AddressSanitizer the process's resident memory is mostly the sanitizer's (shadow memory,
+// the quarantine of freed blocks): a budget there holds the engines to their own counts only.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kResidentMemoryIsTheProgramsOwn = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kResidentMemoryIsTheProgramsOwn = false;
+#else
+constexpr bool kResidentMemoryIsTheProgramsOwn = true;
+#endif
+#else
+constexpr bool kResidentMemoryIsTheProgramsOwn = true;
+#endif
+
 bool Budget::memory_exceeded(std::size_t counted, std::size_t planned) const {
   if (max_memory_bytes != 0 && counted + planned > max_memory_bytes) return true;
-  if (max_resident_bytes == 0) return false;
+  if (max_resident_bytes == 0 || !kResidentMemoryIsTheProgramsOwn) return false;
   return current_resident_bytes(planned != 0) + planned > max_resident_bytes;
 }
 
