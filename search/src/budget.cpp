@@ -48,7 +48,8 @@ constexpr bool kResidentMemoryIsTheProgramsOwn = true;
 bool Budget::memory_exceeded(std::size_t counted, std::size_t planned) const {
   if (max_memory_bytes != 0 && counted + planned > max_memory_bytes) return true;
   if (max_resident_bytes == 0 || !kResidentMemoryIsTheProgramsOwn) return false;
-  return current_resident_bytes(planned != 0) + planned > max_resident_bytes;
+  // A large allocation reads the size afresh; for a small one the last millisecond's will do.
+  return current_resident_bytes(planned >= (std::size_t{1} << 20)) + planned > max_resident_bytes;
 }
 
 namespace {
