@@ -84,9 +84,7 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
   for (CostTerm term : request.terms) {
     PlanOptions plan;
     plan.weights = single_term_weights(term);
-    plan.method = term == CostTerm::Rotation || term == CostTerm::Translation
-                      ? PlanMethod::AStar
-                      : PlanMethod::DynamicProgramming;
+    plan.method = single_term_method(term);
     plan.first_piece = first;
     plan.budget = request.enumeration.budget;
     plan.progress = request.enumeration.progress;

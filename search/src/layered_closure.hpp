@@ -147,10 +147,7 @@ class LayerExpander {
           total += b.load(std::memory_order_relaxed);
         thread_peak[static_cast<std::size_t>(t)] =
             std::max(thread_peak[static_cast<std::size_t>(t)], total);
-        RunStatus status = budget_.check_time();
-        if (status == RunStatus::Complete && budget_.memory_exceeded(total)) {
-          status = RunStatus::OutOfMemory;
-        }
+        const RunStatus status = budget_status(budget_, total);
         if (status != RunStatus::Complete) stop.store(static_cast<int>(status));
         if (t == 0 && progress_ != nullptr) progress_->advance(chunks[c].done_after);
       }
@@ -227,11 +224,8 @@ class LayerExpander {
         // The output holds at most `total` states; it grows by doubling, so this bounds it.
         const std::size_t planned =
             seen.reset_growth_bytes(total) + (total > out.capacity() ? total * sizeof(State) : 0);
-        RunStatus status = budget_.check_time();
-        if (status == RunStatus::Complete &&
-            budget_.memory_exceeded(counted + grown.load(std::memory_order_relaxed), planned)) {
-          status = RunStatus::OutOfMemory;
-        }
+        const RunStatus status =
+            budget_status(budget_, counted + grown.load(std::memory_order_relaxed), planned);
         if (status != RunStatus::Complete) {
           stop.store(static_cast<int>(status));
           break;

@@ -105,10 +105,7 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
   for (CostTerm term : options.terms) {
     PlanOptions plan;
     plan.weights = single_term_weights(term);
-    // A* where its bounds are informative (rotation, translation), DP otherwise, as `plan` does.
-    plan.method = term == CostTerm::Rotation || term == CostTerm::Translation
-                      ? PlanMethod::AStar
-                      : PlanMethod::DynamicProgramming;
+    plan.method = single_term_method(term);
     plan.first_piece = options.first_piece;
     plan.budget = options.budget;
     if (plan.budget.max_memory_bytes != 0) {

@@ -35,9 +35,7 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
       total += layer.size();
     const std::size_t registry_bytes = total * (sizeof(State) + 2 * sizeof(Id));
     if (budget.memory_exceeded(oracle.memory_bytes() + held_bytes, registry_bytes)) {
-      AliveGraph stopped = no_states();
-      stopped.status_ = RunStatus::OutOfMemory;
-      return stopped;
+      return no_states(RunStatus::OutOfMemory);
     }
     g.registry_.reserve(total);
   }
@@ -57,9 +55,7 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
             budget, g.memory_bytes() + oracle.memory_bytes() + held_bytes, oracle.status());
         if (!ids_left) g.status_ = RunStatus::OutOfMemory;
         if (g.status_ != RunStatus::Complete) {
-          AliveGraph stopped = no_states();
-          stopped.status_ = g.status_;
-          return stopped;
+          return no_states(g.status_);
         }
       }
       const State s = g.registry_.state(id);
@@ -81,9 +77,7 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
           g.edges_.push_back({g.registry_.intern(next), rule, dirs});
         });
         if (out_of_memory) {
-          AliveGraph stopped = no_states();
-          stopped.status_ = RunStatus::OutOfMemory;
-          return stopped;
+          return no_states(RunStatus::OutOfMemory);
         }
       }
       g.edge_begin_.push_back(g.edges_.size());
@@ -99,8 +93,9 @@ AliveGraph<W> AliveGraph<W>::build(const RuleTables<W>& rules, CompletionOracle<
 }
 
 template <int W>
-AliveGraph<W> AliveGraph<W>::no_states() {
+AliveGraph<W> AliveGraph<W>::no_states(RunStatus status) {
   AliveGraph empty;
+  empty.status_ = status;
   empty.layer_begin_ = {0, 0};
   empty.edge_begin_ = {0};
   return empty;

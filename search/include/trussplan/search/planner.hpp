@@ -102,6 +102,13 @@ struct PlanResult {
 
 enum class PlanMethod : std::uint8_t { DynamicProgramming, AStar, Greedy };
 const char* to_string(PlanMethod method);
+/// The method for one cost term alone, as `plan`'s auto picks it where DP's alive graph fits:
+/// A* where its bounds are informative (rotation, translation), DP otherwise.
+inline PlanMethod single_term_method(CostTerm term) {
+  return term == CostTerm::Rotation || term == CostTerm::Translation
+             ? PlanMethod::AStar
+             : PlanMethod::DynamicProgramming;
+}
 
 struct PlanOptions {
   PlanMethod method = PlanMethod::AStar;

@@ -68,7 +68,8 @@ class AliveGraph {
   std::size_t memory_bytes() const;
 
  private:
-  static AliveGraph no_states();
+  /// A graph with no state: infeasible, or (with a status) a build that stopped.
+  static AliveGraph no_states(RunStatus status = RunStatus::Complete);
 
   StateRegistry<W> registry_;
   std::vector<Id> layer_begin_;
