@@ -34,6 +34,7 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   if (!options.first.empty())
     plan_options.first_piece = parse_piece_spec(s, "--first", options.first);
   plan_options.budget = options.control.budget();
+  plan_options.threads = options.control.threads();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   plan_options.progress = progress.get();
   const AssemblyPlanRun run = plan_with_greedy_comparison(s, costs, plan_options);

@@ -88,6 +88,7 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
     plan.first_piece = first;
     plan.budget = request.enumeration.budget;
     plan.progress = request.enumeration.progress;
+    plan.threads = request.enumeration.threads;
     OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
     if (p.result.status == PlanStatus::Infeasible) {
       out.infeasible = true;

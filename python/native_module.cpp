@@ -274,6 +274,7 @@ py::dict plan(const Structure& s, const std::string& cost, const std::string& me
   options.first_piece = piece_of(s, "first", first);
   options.budget = run.budget();
   options.progress = run.progress();
+  options.threads = run.threads();
   const apps::AssemblyPlanRun planned =
       run([&] { return apps::plan_with_greedy_comparison(s, costs, options); });
   py::dict d = outcome(planned.result.run_status, run);

@@ -47,6 +47,8 @@ trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussp
 # The worked numbers and examples of docs/model.md, from the shipped data files.
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
+# The truss's symmetries under gravity: found from the model, they keep the rules and the sag.
+trussplan_add_test(symmetry_test symmetry_test.cpp LIBS trussplan::search)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
 # Every cost-to-go bound at every (state, pose) pair against the exact cost to go, and the guards
 # that stop an engine before its ids wrap; both reach into the engine's own headers (search/src).

@@ -10,6 +10,7 @@
 #include "trussplan/costs/cost_model.hpp"
 #include "trussplan/search/planner.hpp"
 #include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/state_symmetry.hpp"
 
 namespace trussplan {
 namespace {
@@ -184,6 +185,85 @@ TEST(Planner, FirstPieceRestrictionAgreesWithBruteForce) {
     EXPECT_NEAR(astar.objective, expected, 1e-7 * (1 + expected));
     EXPECT_NEAR(dp.objective, expected, 1e-7 * (1 + expected));
     EXPECT_EQ(astar.tasks.front().piece, p);
+  }
+}
+
+/// Each term's total over a plan's tasks.
+CostVector total_costs(const Structure& s, const CostEvaluator& costs,
+                       const std::vector<PlannedTask>& tasks) {
+  CostVector total{};
+  for (const CostVector& v : task_cost_breakdown(s, costs, tasks)) {
+    for (std::size_t k = 0; k < total.size(); ++k)
+      total[k] += v[k];
+  }
+  return total;
+}
+
+/// The 1-ring hexagon with its turntable axis off the centroid: no symmetry keeps the motions.
+Structure hexagon_turning_off_centre() {
+  const Structure s = generate::hexagon(1);
+  StructureOptions options;
+  options.name = "1-ring, turntable off centre";
+  options.turntable_origin = std::array<double, 2>{0.7, 0.3};
+  return Structure::build(std::vector<Node>(s.nodes().begin(), s.nodes().end()), options);
+}
+
+// With stability the first piece is the fixture, and the engines plan one first piece per orbit
+// of the symmetries that keep the cost (first_piece_orbits.hpp): the optimum must still be the
+// least over every first piece, each planned on its own, and brute force's.
+TEST(StabilityOrbits, TheFreeOptimumIsTheLeastFirstPieceOptimum) {
+  for (const Structure& s :
+       {generate::hexagon(1), generate::parallelogram(3, 3), hexagon_turning_off_centre()}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const char* expression : {"stability", "stability+0.0001*rotation",
+                                   "stability+0.001*translation", "1000*stability+energy"}) {
+      const CostWeights w = parse_cost_expression(expression);
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      double least = std::numeric_limits<double>::infinity();
+      for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+        const PlanResult r = plan(s, costs, w, PlanMethod::DynamicProgramming, p);
+        if (r.status == PlanStatus::Optimal) least = std::min(least, r.objective);
+      }
+      for (PlanMethod m : {PlanMethod::DynamicProgramming, PlanMethod::AStar}) {
+        const PlanResult free = plan(s, costs, w, m);
+        ASSERT_EQ(free.status, PlanStatus::Optimal) << to_string(m);
+        EXPECT_NEAR(free.objective, least, 1e-9 * least) << to_string(m);
+        expect_valid(s, costs, w, free);
+      }
+      EXPECT_NEAR(BruteForceOptimum(s, costs, w).run(), least, 1e-9 * least);
+    }
+  }
+}
+
+TEST(StabilityOrbits, AMappedPlanPassesTheCheckerWithTheSameStabilityTotal) {
+  for (const Structure& s : {generate::hexagon(1), generate::hexagon(2)}) {
+    const CostEvaluator costs(s, default_facility());
+    const CostWeights w = parse_cost_expression("stability+0.0001*rotation+0.001*translation");
+    const RuleTables<1> rules(s);
+    // The 2-ring from the NASA plans' usual first piece (one DP), the 1-ring from any.
+    std::optional<PieceId> start;
+    if (s.units().size() > 20) start = s.piece_of(s.unit_at(Cell{1, 1}), Hour::from_clock(12));
+    const PlanResult r = plan(s, costs, w, PlanMethod::DynamicProgramming, start);
+    ASSERT_EQ(r.status, PlanStatus::Optimal);
+    const PieceId first = r.tasks.front().piece;
+    const CostVector totals = total_costs(s, costs, r.tasks);
+    int mapped_plans = 0;
+    for (Symmetry& map : vertical_symmetries(s)) {
+      const StateSymmetry<1> g(rules, std::move(map));
+      SCOPED_TRACE(s.name() + ": rotation " + std::to_string(g.map().rotation_sixths) +
+                   (g.map().reflects ? ", reflected" : ""));
+      PlanResult image = r;
+      image.tasks = g.image(r.tasks);
+      EXPECT_EQ(image.tasks.front().piece, g.map().piece_image[static_cast<std::size_t>(first)]);
+      expect_valid(s, costs, w, image);
+      const CostVector mapped = total_costs(s, costs, image.tasks);
+      for (CostTerm t : kAllCostTerms) {
+        EXPECT_NEAR(mapped[index_of(t)], totals[index_of(t)], 1e-9 * totals[index_of(t)])
+            << to_string(t);
+      }
+      ++mapped_plans;
+    }
+    EXPECT_EQ(mapped_plans, 6);
   }
 }
 

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "budget_poll.hpp"
@@ -35,33 +37,19 @@ class CostToGoTable {
   /// The graph and the model must outlive the table.
   CostToGoTable(const RuleTables<W>& rules, const AliveGraph<W>& graph, TaskCostModel<W>& model,
                 PieceId first)
-      : rules_(rules), graph_(graph), model_(model), first_(first) {}
+      : rules_(rules), graph_(graph), model_(model), first_(first), pose_free_(model.pose_free()) {}
 
   /// Fills the table; stops early (returning why) when `budget` runs out. `held_bytes`: what the
   /// caller holds besides the graph; the budget covers it, the graph, the entry poses, the values
-  /// and the model's memo tables.
-  RunStatus build(const Budget& budget, std::size_t held_bytes) {
+  /// and the model's memo tables. The stability analyses run on `threads` threads.
+  RunStatus build(const Budget& budget, std::size_t held_bytes, int threads = 1) {
     const std::size_t n = graph_.size();
     if (!graph_.feasible()) return RunStatus::Complete;
     bytes_ = held_bytes + graph_.memory_bytes() + 2 * n * sizeof(std::vector<int>);
     RunStatus status = budget_status(budget, bytes_ + model_.memo_bytes());
     if (status != RunStatus::Complete) return status;
-    // Entry poses of each state (poses of the tasks that lead into it), deduplicated.
-    entry_.assign(n, {});
-    for (Id id = 0; id < n; ++id) {
-      for (const auto& e : graph_.out_edges(id)) {
-        const TaskRule<W>& r = rules_.rule(e.rule);
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (e.directions & (1u << d)) entry_[e.target].push_back(model_.pose_of(e.rule, d));
-        }
-      }
-    }
-    for (auto& poses : entry_) {
-      std::sort(poses.begin(), poses.end());
-      poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
-      poses.shrink_to_fit();
-      bytes_ += poses.capacity() * sizeof(int);
-    }
+    fill_entry_poses();
+    if ((status = fill_stability(budget, threads)) != RunStatus::Complete) return status;
     value_.assign(n, {});
     std::vector<Candidate> candidates;
     for (Id id = static_cast<Id>(n); id-- > 0;) {
@@ -93,6 +81,7 @@ class CostToGoTable {
   const std::vector<int>& entry_poses(Id id) const { return entry_[id]; }
   /// V(id, pose); +inf when no task at `pose` leads into `id`.
   double value(Id id, int pose) const {
+    if (pose_free_) return value_[id].empty() ? kInfinity : value_[id][0];
     const auto& poses = entry_[id];
     const auto at = std::lower_bound(poses.begin(), poses.end(), pose);
     if (at == poses.end() || *at != pose) return kInfinity;
@@ -107,7 +96,7 @@ class CostToGoTable {
       const TaskRule<W>& r = rules_.rule(e.rule);
       const double paid = first_task ? 0.0
                                      : model_.install(model_.struts_added(present, e.rule)) +
-                                           model_.stability(graph_.state(e.target), first_);
+                                           stability_of(e.target);
       for (int d = 0; d < r.direction_count; ++d) {
         if (!(e.directions & (1u << d))) continue;
         const int q = model_.pose_of(e.rule, d);
@@ -118,6 +107,8 @@ class CostToGoTable {
     }
   }
   std::uint64_t values_computed() const { return values_; }
+  /// The weighted stability of the state `id` (0 without the stability term).
+  double stability_of(Id id) const { return stability_.empty() ? 0.0 : stability_[id]; }
   /// The peak counted against the budget (without the model's memo tables).
   std::size_t bytes() const { return bytes_; }
 
@@ -125,7 +116,72 @@ class CostToGoTable {
   const RuleTables<W>& rules_;
   const AliveGraph<W>& graph_;
   TaskCostModel<W>& model_;
+  /// Entry poses of each state (poses of the tasks that lead into it), deduplicated. Where no
+  /// term depends on the pose, one placeholder: every entry has the same value.
+  void fill_entry_poses() {
+    const std::size_t n = graph_.size();
+    if (pose_free_) {
+      entry_.assign(n, std::vector<int>{0});
+      bytes_ += n * sizeof(int);
+      return;
+    }
+    entry_.assign(n, {});
+    for (Id id = 0; id < n; ++id) {
+      for (const auto& e : graph_.out_edges(id)) {
+        const TaskRule<W>& r = rules_.rule(e.rule);
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (e.directions & (1u << d)) entry_[e.target].push_back(model_.pose_of(e.rule, d));
+        }
+      }
+    }
+    for (auto& poses : entry_) {
+      std::sort(poses.begin(), poses.end());
+      poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
+      poses.shrink_to_fit();
+      bytes_ += poses.capacity() * sizeof(int);
+    }
+  }
+
+  /// The stability of every state but the empty one, which no task pays for, analysed on
+  /// `threads` threads (each state's own analysis, so the values do not depend on the split).
+  RunStatus fill_stability(const Budget& budget, int threads) {
+    if (!model_.weights().uses(CostTerm::Stability)) return RunStatus::Complete;
+    const std::size_t n = graph_.size();
+    stability_.assign(n, 0.0);
+    bytes_ += n * sizeof(double);
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::uint64_t> analysed{0};
+    std::atomic<RunStatus> stopped{RunStatus::Complete};
+    const auto work = [&] {
+      while (stopped.load(std::memory_order_relaxed) == RunStatus::Complete) {
+        const std::size_t begin = next.fetch_add(kPollInterval);
+        if (begin >= n) return;
+        const RunStatus status = budget.check_time();
+        if (status != RunStatus::Complete) {
+          stopped.store(status);
+          return;
+        }
+        const std::size_t end = std::min(n, begin + kPollInterval);
+        for (std::size_t id = begin; id < end; ++id) {
+          if (id == graph_.source()) continue;
+          stability_[id] = model_.stability_unmemoised(graph_.state(static_cast<Id>(id)), first_);
+          analysed.fetch_add(1, std::memory_order_relaxed);
+        }
+      }
+    };
+    std::vector<std::thread> helpers;
+    for (int t = 1; t < threads && static_cast<std::size_t>(t) * kPollInterval < n; ++t)
+      helpers.emplace_back(work);
+    work();
+    for (std::thread& t : helpers)
+      t.join();
+    model_.count_analyses(analysed.load());
+    return stopped.load();
+  }
+
   PieceId first_;
+  bool pose_free_ = false;
+  std::vector<double> stability_;  // by state id, when the stability term counts
   std::vector<std::vector<int>> entry_;
   std::vector<std::vector<double>> value_;
   std::uint64_t values_ = 0;

@@ -7,6 +7,7 @@
 
 #include "best_first_search.hpp"
 #include "cost_to_go.hpp"
+#include "first_piece_orbits.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -273,6 +274,17 @@ Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& mod
   return best;
 }
 
+/// The first pieces an engine tries: the one asked for; with stability, where the first piece is
+/// the fixture, one per orbit of the symmetries that keep the cost (first_piece_orbits.hpp);
+/// otherwise every one.
+template <int W>
+std::vector<PieceId> planned_first_pieces(const RuleTables<W>& rules, const TaskCostModel<W>& model,
+                                          const PlanOptions& options) {
+  std::vector<PieceId> firsts = first_pieces(rules, options);
+  if (options.first_piece || !options.weights.uses(CostTerm::Stability)) return firsts;
+  return FirstPieceOrbits<W>(rules, model, firsts).representatives();
+}
+
 /// A lower bound on the optimum from the empty state: the first task pays nothing, so the optimum
 /// is at least the least admissible bound on the rest after any allowed first task.
 template <int W>
@@ -341,12 +353,12 @@ struct DpOutcome {
 template <int W>
 DpOutcome<W> dp_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& g,
                          TaskCostModel<W>& model, PieceId first, const Budget& budget,
-                         std::size_t held_bytes, RunStatus& run_status) {
+                         std::size_t held_bytes, int threads, RunStatus& run_status) {
   using Candidate = typename CostToGoTable<W>::Candidate;
   DpOutcome<W> out;
   if (!g.feasible()) return out;
   CostToGoTable<W> table(rules, g, model, first);
-  run_status = table.build(budget, held_bytes);
+  run_status = table.build(budget, held_bytes, threads);
   out.values = table.values_computed();
   out.bytes = table.bytes();
   if (run_status != RunStatus::Complete) return out;
@@ -387,7 +399,7 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   // The stability term depends on the first piece (the fixture): then one DP per first piece.
   std::vector<std::optional<PieceId>> runs;
   if (options.weights.uses(CostTerm::Stability) && !options.first_piece) {
-    for (PieceId p : first_pieces(rules, options))
+    for (PieceId p : planned_first_pieces(rules, model, options))
       runs.push_back(p);
   } else {
     runs.push_back(options.first_piece);
@@ -405,7 +417,7 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     DpOutcome<W> o;
     if (status == RunStatus::Complete)
       o = dp_on_graph(rules, g, model, fixture == kNone ? 0 : fixture, options.budget, held,
-                      status);
+                      options.threads, status);
     result.stats.states_expanded += o.values;
     result.stats.memory_bytes = std::max(result.stats.memory_bytes, std::max(o.bytes, held));
     if (status != RunStatus::Complete) {
@@ -459,7 +471,12 @@ class AssemblySearch {
         heuristic_(heuristic),
         options_(options),
         search_(search),
-        fixture_matters_(options.weights.uses(CostTerm::Stability)) {}
+        fixture_matters_(options.weights.uses(CostTerm::Stability)),
+        firsts_(planned_first_pieces(rules, model, options)),
+        first_allowed_(rules.structure().pieces().size(), 0) {
+    for (const PieceId p : firsts_)
+      first_allowed_[static_cast<std::size_t>(p)] = 1;
+  }
 
   bool is_goal(const Node& n) const { return n.state == rules_.complete_state(); }
   std::size_t memory_bytes() const { return oracle_bytes(oracle_) + model_.memo_bytes(); }
@@ -472,7 +489,7 @@ class AssemblySearch {
     const std::vector<std::uint64_t> present = model_.present(s);
     rules_.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
       const TaskRule<W>& r = rules_.rule(rule_index);
-      if (first_task && options_.first_piece && r.piece != *options_.first_piece) return;
+      if (first_task && !first_allowed_[static_cast<std::size_t>(r.piece)]) return;
       if (!oracle_.may_complete(next)) return;
       const std::int32_t first = fixture_matters_ ? (first_task ? r.piece : node.tag) : -1;
       const double paid = first_task ? 0.0
@@ -493,8 +510,7 @@ class AssemblySearch {
     const auto completable = [this](const State& s) { return oracle_.can_complete(s); };
     const BoundLookahead<W> lookahead{heuristic_, model_};
     if (node.pose < 0) {
-      return complete_from_empty(rules_, model_, completable, first_pieces(rules_, options_), until,
-                                 lookahead);
+      return complete_from_empty(rules_, model_, completable, firsts_, until, lookahead);
     }
     // Both rankings, the better kept: with the bound's look-ahead the dives found the rotation
     // optima; adding the plain cheapest next task cut the 3-ring's translation plan after 20 s
@@ -527,6 +543,8 @@ class AssemblySearch {
   const PlanOptions& options_;
   Search& search_;
   bool fixture_matters_;
+  std::vector<PieceId> firsts_;
+  std::vector<char> first_allowed_;  // by piece
 };
 
 template <int W>

@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "trussplan/core/symmetry.hpp"
 #include "trussplan/costs/cost_model.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/planner.hpp"
@@ -84,6 +85,7 @@ class TaskCostModel {
     install_weight_ = weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(1);
   }
 
+  const CostWeights& weights() const { return weights_; }
   std::size_t pose_count() const { return poses_; }
   Pose pose(int index) const {
     const Unit& u = structure_.unit(static_cast<UnitId>(index / 6));
@@ -100,6 +102,43 @@ class TaskCostModel {
     const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
     return motion_[at] + inertia * per_inertia_[at];
   }
+  /// Whether `g` keeps every weighted motion term and the poses the facility reaches: the cost
+  /// between the images of any two poses is the cost between them (to rounding). Energy also
+  /// needs the turntable axis kept, about which the installed truss's inertia is taken. The
+  /// install and stability terms need nothing: a symmetry keeps every strut and the vertical.
+  bool keeps_motion(const Symmetry& g) const {
+    if (weights_.uses(CostTerm::Energy) && !g.fixes_turntable_axis) return false;
+    std::vector<std::size_t> image(poses_);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      image[p] =
+          static_cast<std::size_t>(g.unit_image[p / 6]) * 6 +
+          static_cast<std::size_t>(g.image(Hour::from_index(static_cast<int>(p % 6))).index());
+      if (reachable_[p] != reachable_[image[p]]) return false;
+    }
+    const auto same = [](double a, double b) {
+      return a == b || (std::isnan(a) && std::isnan(b)) ||
+             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+    };
+    for (std::size_t p = 0; p < poses_; ++p) {
+      for (std::size_t q = 0; q < poses_; ++q) {
+        const std::size_t at = p * poses_ + q;
+        const std::size_t mapped = image[p] * poses_ + image[q];
+        if (!same(motion_[at], motion_[mapped]) || !same(per_inertia_[at], per_inertia_[mapped]))
+          return false;
+      }
+    }
+    return true;
+  }
+  /// True when no weighted term depends on the robot's pose (stability alone): then the cost to
+  /// go of a state is the same whichever task led into it.
+  bool pose_free() const {
+    for (const CostTerm t :
+         {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time, CostTerm::Energy}) {
+      if (weights_.uses(t)) return false;
+    }
+    return true;
+  }
+
   /// Struts installed in `s`, as a bit set over strut ids.
   std::vector<std::uint64_t> present(const State& s) const {
     std::vector<std::uint64_t> bits(strut_words_, 0);
@@ -161,14 +200,19 @@ class TaskCostModel {
     const auto it = memo.find(s);
     if (it != memo.end()) return it->second;
     ++analyses_;
-    const double deflection =
-        costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
-    const double value = std::isinf(deflection)
-                             ? kMechanismCharge
-                             : weights_.weights[index_of(CostTerm::Stability)] * deflection;
+    const double value = stability_unmemoised(s, first);
     memo.emplace(s, value);
     return value;
   }
+  /// The same, not memoised and safe to call from several threads at once; the caller counts
+  /// the analyses (count_analyses).
+  double stability_unmemoised(const State& s, PieceId first) const {
+    const double deflection =
+        costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    return std::isinf(deflection) ? kMechanismCharge
+                                  : weights_.weights[index_of(CostTerm::Stability)] * deflection;
+  }
+  void count_analyses(std::uint64_t n) { analyses_ += n; }
   std::uint64_t analyses() const { return analyses_; }
   /// Drops the memoised deflections with `first` fixed (a caller done with that fixture).
   void forget_stability(PieceId first) { stability_.erase(first); }

@@ -116,6 +116,8 @@ struct PlanOptions {
   std::optional<PieceId> first_piece;
   Budget budget;
   ProgressObserver* progress = nullptr;
+  /// Worker threads for the stability analyses of DP (the values do not depend on the count).
+  int threads = 1;
 };
 
 /// Plans with `options.method`. Every engine recognises dead ends by asking `oracle`, exact
