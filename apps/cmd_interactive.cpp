@@ -388,7 +388,7 @@ ExitCode run_interactive(const InteractiveOptions& options) {
       options.control, s, budget, progress.get(),
       [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
         constexpr int W = decltype(words)::value;
-        TaskAdvisor<W> advisor(rules, backward, costs, weights);
+        TaskAdvisor<W> advisor(rules, backward, costs, weights, options.control.threads());
         Session<W> session(s, costs, weights, advisor, budget, options.menu_size, options.output);
         return session.run();
       });

@@ -312,7 +312,7 @@ ExitCode run_serve(const ServeOptions& options) {
       options.control, s, budget, progress.get(),
       [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
         constexpr int W = decltype(words)::value;
-        TaskAdvisor<W> advisor(rules, backward, costs, weights);
+        TaskAdvisor<W> advisor(rules, backward, costs, weights, options.control.threads());
         std::string plan_body;
         try {
           if (plan) {

@@ -217,6 +217,9 @@ TEST(ParetoFront, StabilityAgainstRotationWithFirstPieceFreeAndFixed) {
   const Structure s = data_file("hexagon-1.json");
   expect_front_matches(s, CostTerm::Stability, CostTerm::Rotation);
   expect_front_matches(s, CostTerm::Translation, CostTerm::Stability, 0);
+  // Free first piece, planned one piece per orbit of the symmetries keeping both costs.
+  expect_front_matches(s, CostTerm::Stability, CostTerm::Translation);
+  expect_front_matches(s, CostTerm::Energy, CostTerm::Stability);
 }
 
 TEST(ParetoFront, GeneratedShapesMatchBruteForce) {

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "cost_to_go.hpp"
+#include "first_piece_orbits.hpp"
 #include "trussplan/search/state_graph.hpp"
 
 namespace trussplan {
@@ -30,8 +31,16 @@ struct TaskAdvisor<W>::Impl {
   };
 
   Impl(const RuleTables<W>& r, const LayeredStates<W>& b, const CostEvaluator& c,
-       const CostWeights& w)
-      : rules(r), backward(b), weights(w), model(r, c, weights), completable(r, b) {
+       const CostWeights& w, int thread_count)
+      : rules(r),
+        backward(b),
+        weights(w),
+        threads(thread_count),
+        model(r, c, weights),
+        completable(r, b) {
+    if (weights.uses(CostTerm::Stability))
+      orbits.emplace(rules, std::initializer_list<const TaskCostModel<W>*>{&model},
+                     first_pieces(rules, PlanOptions{}));
     for (const auto& layer : backward.layers)
       held_bytes += layer.capacity() * sizeof(State);
     held_bytes += completable.memory_bytes();
@@ -40,7 +49,10 @@ struct TaskAdvisor<W>::Impl {
   const RuleTables<W>& rules;
   const LayeredStates<W>& backward;
   const CostWeights weights;  // the model refers to this copy
+  int threads;
   TaskCostModel<W> model;
+  // With stability: the first pieces' orbits, so that the first menu needs one table per orbit.
+  std::optional<FirstPieceOrbits<W>> orbits;
   CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
   std::size_t held_bytes = 0;
   // The table of the first piece in use (kNone: one table for every first piece, when stability
@@ -71,7 +83,7 @@ struct TaskAdvisor<W>::Impl {
     table_key = key;
     table->values =
         std::make_unique<CostToGoTable<W>>(rules, table->graph, model, key == kNone ? first : key);
-    const RunStatus status = table->values->build(budget, held_bytes);
+    const RunStatus status = table->values->build(budget, held_bytes, threads);
     if (status != RunStatus::Complete) {
       table.reset();
       if (key != kNone) model.forget_stability(key);
@@ -80,14 +92,18 @@ struct TaskAdvisor<W>::Impl {
     return *table;
   }
 
-  /// The cost-to-go after the first task (`rule`, `slot`) into `next`.
+  /// The cost-to-go after the first task (`rule`, `slot`) into `next`. With stability, the value
+  /// of its image under the symmetry that takes its piece to its orbit's representative
+  /// (first_piece_orbits.hpp says why they are equal).
   double first_task_value(int rule, int slot, int pose, const State& next, const Budget& budget) {
-    if (!weights.uses(CostTerm::Stability))
-      return value_after(rules.rule(rule).piece, next, pose, budget);
+    const PieceId piece = rules.rule(rule).piece;
+    if (!orbits) return value_after(piece, next, pose, budget);
     const auto key = std::make_pair(rule, slot);
     const auto found = first_task_values.find(key);
     if (found != first_task_values.end()) return found->second;
-    const double value = value_after(rules.rule(rule).piece, next, pose, budget);
+    const StateSymmetry<W>& g = orbits->to_representative(piece);
+    const double value = value_after(orbits->representative(piece), g.image(next),
+                                     TaskCostModel<W>::pose_image(g.map(), pose), budget);
     first_task_values.emplace(key, value);
     return value;
   }
@@ -180,6 +196,15 @@ struct TaskAdvisor<W>::Impl {
     rules.for_each_successor(at.state, [&](int rule, const State& next, unsigned dirs) {
       successors.push_back({rule, next, dirs});
     });
+    if (first_task && orbits) {
+      // The first tasks' values come from their orbit representative's table, and one table is
+      // kept at a time: an orbit's tasks one after another build each table once.
+      std::stable_sort(successors.begin(), successors.end(),
+                       [&](const Successor& a, const Successor& b) {
+                         return orbits->representative(rules.rule(a.rule).piece) <
+                                orbits->representative(rules.rule(b.rule).piece);
+                       });
+    }
     const double inertia = model.inertia(at.state);
     const std::vector<std::uint64_t> present = model.present(at.state);
     for (const Successor& s : successors) {
@@ -221,8 +246,8 @@ struct TaskAdvisor<W>::Impl {
 
 template <int W>
 TaskAdvisor<W>::TaskAdvisor(const RuleTables<W>& rules, const LayeredStates<W>& backward,
-                            const CostEvaluator& costs, const CostWeights& weights)
-    : impl_(std::make_unique<Impl>(rules, backward, costs, weights)) {}
+                            const CostEvaluator& costs, const CostWeights& weights, int threads)
+    : impl_(std::make_unique<Impl>(rules, backward, costs, weights, threads)) {}
 
 template <int W>
 TaskAdvisor<W>::~TaskAdvisor() = default;

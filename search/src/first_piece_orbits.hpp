@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <initializer_list>
 #include <vector>
 
 #include "task_cost_model.hpp"
@@ -21,11 +22,15 @@ template <int W>
 class FirstPieceOrbits {
  public:
   /// The orbits of `firsts` (closed under the symmetries) under the symmetries of the structure
-  /// that keep `model`'s weighted terms.
-  FirstPieceOrbits(const RuleTables<W>& rules, const TaskCostModel<W>& model,
+  /// that keep the weighted terms of every one of `models`.
+  FirstPieceOrbits(const RuleTables<W>& rules,
+                   std::initializer_list<const TaskCostModel<W>*> models,
                    const std::vector<PieceId>& firsts) {
     for (Symmetry& g : vertical_symmetries(rules.structure())) {
-      if (g.is_identity() || model.keeps_motion(g)) symmetries_.emplace_back(rules, std::move(g));
+      const bool kept = std::all_of(models.begin(), models.end(), [&](const TaskCostModel<W>* m) {
+        return g.is_identity() || m->keeps_motion(g);
+      });
+      if (kept) symmetries_.emplace_back(rules, std::move(g));
     }
     const std::size_t pieces = rules.structure().pieces().size();
     to_representative_.assign(pieces, -1);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "first_piece_orbits.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/state_graph.hpp"
 
@@ -295,8 +296,10 @@ ParetoResult pareto_front(const RuleTables<W>& rules, const LayeredStates<W>& ba
       weights_a.uses(CostTerm::Stability) || weights_b.uses(CostTerm::Stability);
   std::vector<std::optional<PieceId>> runs;
   if (fixture_matters && !options.first_piece) {
-    PlanOptions plan_options;
-    for (PieceId p : first_pieces(rules, plan_options))
+    // One first piece per orbit of the symmetries that keep both costs: the images of a front's
+    // plans are plans of the same two costs (first_piece_orbits.hpp).
+    const FirstPieceOrbits<W> orbits(rules, {&model_a, &model_b}, first_pieces(rules, {}));
+    for (PieceId p : orbits.representatives())
       runs.push_back(p);
   } else {
     runs.push_back(options.first_piece);

@@ -282,7 +282,7 @@ std::vector<PieceId> planned_first_pieces(const RuleTables<W>& rules, const Task
                                           const PlanOptions& options) {
   std::vector<PieceId> firsts = first_pieces(rules, options);
   if (options.first_piece || !options.weights.uses(CostTerm::Stability)) return firsts;
-  return FirstPieceOrbits<W>(rules, model, firsts).representatives();
+  return FirstPieceOrbits<W>(rules, {&model}, firsts).representatives();
 }
 
 /// A lower bound on the optimum from the empty state: the first task pays nothing, so the optimum

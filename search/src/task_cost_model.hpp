@@ -110,9 +110,7 @@ class TaskCostModel {
     if (weights_.uses(CostTerm::Energy) && !g.fixes_turntable_axis) return false;
     std::vector<std::size_t> image(poses_);
     for (std::size_t p = 0; p < poses_; ++p) {
-      image[p] =
-          static_cast<std::size_t>(g.unit_image[p / 6]) * 6 +
-          static_cast<std::size_t>(g.image(Hour::from_index(static_cast<int>(p % 6))).index());
+      image[p] = static_cast<std::size_t>(pose_image(g, static_cast<int>(p)));
       if (reachable_[p] != reachable_[image[p]]) return false;
     }
     const auto same = [](double a, double b) {
@@ -128,6 +126,11 @@ class TaskCostModel {
       }
     }
     return true;
+  }
+  /// The pose of the image task: the image unit, from the image direction.
+  static int pose_image(const Symmetry& g, int pose) {
+    return g.unit_image[static_cast<std::size_t>(pose / 6)] * 6 +
+           g.image(Hour::from_index(pose % 6)).index();
   }
   /// True when no weighted term depends on the robot's pose (stability alone): then the cost to
   /// go of a state is the same whichever task led into it.

@@ -55,9 +55,9 @@ template <int W>
 class TaskAdvisor {
  public:
   /// `backward` must be the complete backward enumeration of `rules`; both, and `costs`, must
-  /// outlive the advisor.
+  /// outlive the advisor. The cost-to-go tables' stability analyses run on `threads` threads.
   TaskAdvisor(const RuleTables<W>& rules, const LayeredStates<W>& backward,
-              const CostEvaluator& costs, const CostWeights& weights);
+              const CostEvaluator& costs, const CostWeights& weights, int threads = 1);
   ~TaskAdvisor();
   TaskAdvisor(const TaskAdvisor&) = delete;
   TaskAdvisor& operator=(const TaskAdvisor&) = delete;
