@@ -43,7 +43,7 @@ struct Symmetry {
   bool is_identity() const { return rotation_sixths == 0 && !reflects; }
 };
 
-/// Every symmetry of `structure` (docs/model.md, Symmetry), the identity first.
+/// Every symmetry of `structure` (docs/model.md, section 8a), the identity first.
 std::vector<Symmetry> vertical_symmetries(const Structure& structure);
 
 }  // namespace trussplan
