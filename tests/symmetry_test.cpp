@@ -76,6 +76,8 @@ TEST(Symmetry, TheModelsSymmetriesAreThoseOfTheNodePositions) {
   // Three rotations and three reflections; a turn by 60 degrees would swap the layers' patterns.
   for (int rings : {1, 2, 3})
     EXPECT_EQ(vertical_symmetries(generate::hexagon(rings)).size(), 6u);
+  // The rhombus: itself and the reflection in its long diagonal.
+  EXPECT_EQ(vertical_symmetries(generate::parallelogram(3, 3)).size(), 2u);
 }
 
 TEST(Symmetry, EveryMapIsABijectionThatKeepsStrutsAndPieces) {
