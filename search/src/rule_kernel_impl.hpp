@@ -67,13 +67,14 @@ inline unsigned nonzero_lanes(const Vector& v) {
 // its piece last: the unit must hold what the rule adds, and attachment, support and clearance
 // are tested in `s` itself, which is the same as testing them in the state before (none of those
 // masks contains the rule's own unit). `s` holds each state word broadcast to every lane; each
-// test ORs its words together before comparing.
-template <int W, bool kRemoval>
+// test ORs its words together before comparing. Only the first kWords words are read (the
+// layout's: Blocks::words).
+template <int W, int kWords, bool kRemoval>
 inline Vector evaluate(const TetrahedronBlock<W>& b, int p, const Vector (&s)[W]) {
   const Vector one = Vector{} + 1;
   Vector own{}, attach{};
   Vector blocked[6] = {};
-  for (int k = 0; k < W; ++k) {
+  for (int k = 0; k < kWords; ++k) {
     own |= s[k] & piece(b.unit_mask[k], p);
     attach |= s[k] & piece(b.attach[k], p);
     for (int d = 0; d < 6; ++d)
@@ -86,11 +87,11 @@ inline Vector evaluate(const TetrahedronBlock<W>& b, int p, const Vector (&s)[W]
   return dirs & ok;
 }
 
-template <int W, bool kRemoval>
+template <int W, int kWords, bool kRemoval>
 inline Vector evaluate(const PentahedronBlock<W>& b, int p, const Vector (&s)[W]) {
   // Two support bits or more: two in one word, or one in each of two words.
   Vector any{}, two{}, mismatch{}, blocked{};
-  for (int k = 0; k < W; ++k) {
+  for (int k = 0; k < kWords; ++k) {
     const Vector x = s[k] & piece(b.support[k], p);
     two |= is_nonzero(x & (x - 1)) | (any & is_nonzero(x));
     any |= is_nonzero(x);
@@ -102,31 +103,41 @@ inline Vector evaluate(const PentahedronBlock<W>& b, int p, const Vector (&s)[W]
   return is_zero(mismatch) & supported & is_zero(blocked) & 1;
 }
 
-template <int W, bool kRemoval, typename Block>
+template <int W, int kWords, bool kRemoval, typename Block>
 inline void evaluate_block(const Block& b, const Vector (&s)[W], Lanes& dirs, std::uint64_t* live,
                            std::size_t block) {
   unsigned mask = 0;
   for (int p = 0; p < kPieces; ++p) {
-    const Vector d = evaluate<W, kRemoval>(b, p, s);
+    const Vector d = evaluate<W, kWords, kRemoval>(b, p, s);
     reinterpret_cast<UnalignedVector*>(&dirs)[p] = d;
     mask |= nonzero_lanes(d) << (p * kPieceLanes);
   }
   live[block / 8] |= std::uint64_t{mask} << (8 * (block % 8));
 }
 
-template <int W, bool kRemoval>
+/// Evaluates the blocks on the first kWords words of the state, or on fewer where the layout
+/// has fewer (the 3-ring hexagon's 167 bits in a 4-word table): a word no rule uses costs every
+/// block a load and an operation or two per mask and piece, and changes nothing. Compiled for
+/// every word count above W / 2, the only layouts dispatch_word_count gives a W-word table.
+template <int W, bool kRemoval, int kWords = W>
 void evaluate_blocks(const Blocks<W>& blocks, const Bits<W>& s, Lanes* dirs, std::uint64_t* live) {
+  if constexpr (kWords - 1 > W / 2) {
+    if (blocks.words < kWords) {
+      evaluate_blocks<W, kRemoval, kWords - 1>(blocks, s, dirs, live);
+      return;
+    }
+  }
   // The words through a plain pointer: std::array's operator[] is an inline function, and a copy
   // of it compiled here must not be what the rest of the program links.
   const std::uint64_t* words = reinterpret_cast<const std::uint64_t*>(&s);
   Vector state[W];
-  for (int k = 0; k < W; ++k)
+  for (int k = 0; k < kWords; ++k)
     state[k] = Vector{} + words[k];
   std::size_t block = 0;
   for (std::size_t t = 0; t < blocks.tetrahedron_count; ++t, ++block)
-    evaluate_block<W, kRemoval>(blocks.tetrahedra[t], state, dirs[block], live, block);
+    evaluate_block<W, kWords, kRemoval>(blocks.tetrahedra[t], state, dirs[block], live, block);
   for (std::size_t p = 0; p < blocks.pentahedron_count; ++p, ++block)
-    evaluate_block<W, kRemoval>(blocks.pentahedra[p], state, dirs[block], live, block);
+    evaluate_block<W, kWords, kRemoval>(blocks.pentahedra[p], state, dirs[block], live, block);
 }
 
 }  // namespace

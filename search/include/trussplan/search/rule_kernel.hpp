@@ -66,6 +66,9 @@ struct Blocks {
   std::size_t tetrahedron_count = 0;
   const PentahedronBlock<W>* pentahedra = nullptr;
   std::size_t pentahedron_count = 0;
+  /// The words the state layout uses (at most W). Every rule's masks are zero beyond them, and
+  /// padding lanes fail within them, so a kernel need not read the rest.
+  int words = W;
 };
 
 /// Evaluates every block on `s` (installations, or with the removal form whether each rule

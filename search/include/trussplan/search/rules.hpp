@@ -201,7 +201,8 @@ class RuleTables {
     alignas(64) Lanes dirs[kMaxBlocks];
     std::uint64_t live[kMaxBlocks / 8] = {};
     const kernel::Blocks<W> all{tetrahedron_blocks_.data(), tetrahedron_blocks_.size(),
-                                pentahedron_blocks_.data(), pentahedron_blocks_.size()};
+                                pentahedron_blocks_.data(), pentahedron_blocks_.size(),
+                                layout_.word_count()};
     (kRemoval ? kernel_functions_->removals : kernel_functions_->installations)(all, s, dirs, live);
     const std::size_t blocks = all.tetrahedron_count + all.pentahedron_count;
     for (std::size_t word = 0; word * 8 < blocks; ++word) {
