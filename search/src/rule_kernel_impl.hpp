@@ -52,14 +52,16 @@ inline Vector is_nonzero(const Vector& x) {
   return ~is_zero(x);
 }
 
-/// Bit k set when lane k of the piece is non-zero.
+/// Bit k set when lane k of the piece is non-zero; every lane below 2^63 (a direction mask), so
+/// that without AVX-512 the sign of its negation says so: one operation, not a comparison and
+/// its negation.
 inline unsigned nonzero_lanes(const Vector& v) {
 #if defined(__AVX512F__)
   return _mm512_test_epi64_mask(reinterpret_cast<__m512i>(v), reinterpret_cast<__m512i>(v));
 #elif defined(__AVX2__)
-  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(is_nonzero(v))));
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(Vector{} - v)));
 #else
-  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(is_nonzero(v))));
+  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(Vector{} - v)));
 #endif
 }
 
@@ -89,18 +91,19 @@ inline Vector evaluate(const TetrahedronBlock<W>& b, int p, const Vector (&s)[W]
 
 template <int W, int kWords, bool kRemoval>
 inline Vector evaluate(const PentahedronBlock<W>& b, int p, const Vector (&s)[W]) {
-  // Two support bits or more: two in one word, or one in each of two words.
-  Vector any{}, two{}, mismatch{}, blocked{};
+  // Two support bits or more: two in the OR of the words, or one place set in two words (which
+  // the OR merges). One test for both, rather than one per word; and the unit and clearance are
+  // one test too (PentahedronBlock::tested).
+  Vector any{}, collide{}, mismatch{};
   for (int k = 0; k < kWords; ++k) {
     const Vector x = s[k] & piece(b.support[k], p);
-    two |= is_nonzero(x & (x - 1)) | (any & is_nonzero(x));
-    any |= is_nonzero(x);
-    mismatch |= (s[k] & piece(b.unit_mask[k], p)) ^
-                piece(kRemoval ? b.required_after[k] : b.required[k], p);
-    blocked |= s[k] & piece(b.blocked[k], p);
+    collide |= any & x;
+    any |= x;
+    mismatch |=
+        (s[k] & piece(b.tested[k], p)) ^ piece(kRemoval ? b.required_after[k] : b.required[k], p);
   }
-  const Vector supported = two | ~piece(b.needs_support, p);
-  return is_zero(mismatch) & supported & is_zero(blocked) & 1;
+  const Vector unsupported = is_zero((any & (any - 1)) | collide) & piece(b.needs_support, p);
+  return is_zero(mismatch) & ~unsupported & 1;
 }
 
 template <int W, int kWords, bool kRemoval, typename Block>

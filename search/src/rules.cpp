@@ -208,12 +208,15 @@ void RuleTables<W>::build_kernel() {
       const TaskRule<W>& rule = rules_[static_cast<std::size_t>(pentahedra[k])];
       kernel_rule_[first_pentahedron_lane + k] = pentahedra[k];
       kernel_adds_[first_pentahedron_lane + k] = rule.adds;
+      const State after = rule.required | rule.adds;
+      if ((rule.unit_mask & rule.blocked[0]).any() || (after & rule.unit_mask) != after) {
+        throw std::logic_error("RuleTables: a P_m rule's clearance overlaps its unit");
+      }
       for (int w = 0; w < W; ++w) {
-        b.unit_mask[w][lane] = rule.unit_mask.w[w];
+        b.tested[w][lane] = (rule.unit_mask | rule.blocked[0]).w[w];
         b.required[w][lane] = rule.required.w[w];
-        b.required_after[w][lane] = (rule.required | rule.adds).w[w];
+        b.required_after[w][lane] = after.w[w];
         b.support[w][lane] = rule.support.w[w];
-        b.blocked[w][lane] = rule.blocked[0].w[w];
       }
       b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
     }

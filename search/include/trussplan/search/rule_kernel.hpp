@@ -52,10 +52,12 @@ struct alignas(64) TetrahedronBlock {
   Lanes blocked[6][W];
 };
 /// Eight P_m rules (support by two tetrahedra or none, one direction). Padding lanes never
-/// match (required all ones).
+/// match (required all ones). `tested` is the rule's unit mask and its clearance together: the
+/// two are disjoint and `required` lies in the unit, so that the state matches the rule on
+/// `tested` exactly when its unit holds what the rule requires and the direction is clear.
 template <int W>
 struct alignas(64) PentahedronBlock {
-  Lanes unit_mask[W], required[W], required_after[W], support[W], blocked[W];
+  Lanes tested[W], required[W], required_after[W], support[W];
   Lanes needs_support;
 };
 
