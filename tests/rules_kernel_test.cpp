@@ -87,9 +87,14 @@ void expect_kernel_equals_walk(const Structure& s, RuleKernel instruction_set) {
 
 TEST(RuleKernel, EqualsTheWalkOnOneToFourWordStates) {
   std::vector<int> widths;
+  // Layouts of 3 words (the 3-ring hexagon) run 4-word tables on 3 of them (Blocks::words); the
+  // 7x7 parallelogram's fills all 4.
+  std::vector<int> layout_words;
   for (const Structure& s :
        {generate::hexagon(2), generate::parallelogram(4, 4), generate::parallelogram(5, 5),
-        generate::hexagon(3), generate::hexagon(3, LargeFace::Bottom)}) {
+        generate::hexagon(3), generate::hexagon(3, LargeFace::Bottom),
+        generate::parallelogram(7, 7)}) {
+    layout_words.push_back(StateLayout(s).word_count());
     dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
       constexpr int W = decltype(words)::value;
       for (RuleKernel k : kAllRuleKernels) {
@@ -100,6 +105,10 @@ TEST(RuleKernel, EqualsTheWalkOnOneToFourWordStates) {
   }
   for (int w : {1, 2, 4})
     EXPECT_NE(std::find(widths.begin(), widths.end(), w), widths.end()) << w << " words untested";
+  for (int w : {3, 4}) {
+    EXPECT_NE(std::find(layout_words.begin(), layout_words.end(), w), layout_words.end())
+        << "no " << w << "-word layout";
+  }
 }
 
 }  // namespace
