@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cholmod_truss_solver.hpp"
 #include "truss_solver.hpp"
 
 namespace trussplan {
@@ -65,9 +66,13 @@ struct CostEvaluator::Impl {
   std::vector<double> strut_inertia;  // kg m^2, per strut, about the turntable axis
   std::vector<double> node_inertia;   // kg m^2, per node
   detail::TrussSolver solver;
+  detail::CholmodTrussSolver reference_solver;
 
   Impl(const Structure& s, Facility f)
-      : structure(s), facility(std::move(f)), solver(structure, facility) {
+      : structure(s),
+        facility(std::move(f)),
+        solver(structure, facility),
+        reference_solver(structure, facility) {
     // Not a structured binding: clang 14 cannot capture one in a lambda.
     const auto origin = structure.turntable_origin();
     const double ox = std::get<0>(origin);
@@ -215,6 +220,11 @@ double CostEvaluator::structure_inertia(std::span<const StrutId> installed) cons
 StabilityResult CostEvaluator::stability(std::span<const StrutId> installed,
                                          std::span<const NodeId> fixed_nodes) const {
   return impl_->solver.solve(installed, fixed_nodes);
+}
+
+StabilityResult CostEvaluator::stability_reference(std::span<const StrutId> installed,
+                                                   std::span<const NodeId> fixed_nodes) const {
+  return impl_->reference_solver.solve(installed, fixed_nodes);
 }
 
 CostVector CostEvaluator::task_costs(Pose from, Pose to, int struts_added, double inertia_before,

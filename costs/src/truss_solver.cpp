@@ -1,5 +1,7 @@
 #include "truss_solver.hpp"
 
+#include <cholmod.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -8,185 +10,152 @@
 namespace trussplan::detail {
 namespace {
 
-/// The (r, s), r <= s, entries of a symmetric 3x3 block in the order StrutEntries stores them.
-constexpr std::array<std::array<int, 2>, 6> kUpperBlock = {
-    {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}}};
+using Block = TrussSolver::Block;
+using Triple = std::array<double, 3>;
 
 enum NodeState : std::uint8_t { kUntouched = 0, kFree = 1, kFixed = 2 };
 
-/// Sets up a cholmod_common for this solver's calls.
-void start_common(cholmod_common& common, int ordering) {
+/// A fill-reducing elimination order of the nodes of the whole truss: AMD on its node graph.
+std::vector<NodeId> amd_node_order(int node_count, std::span<const Strut> struts) {
+  // The upper triangle of the node adjacency, by columns, each column's rows sorted and its
+  // diagonal last.
+  std::vector<std::vector<int>> rows_of_column(static_cast<std::size_t>(node_count));
+  for (const Strut& strut : struts) {
+    rows_of_column[std::max(strut.a, strut.b)].push_back(std::min(strut.a, strut.b));
+  }
+  std::vector<int> column_starts = {0};
+  std::vector<int> rows;
+  for (int column = 0; column < node_count; ++column) {
+    auto& column_rows = rows_of_column[column];
+    std::sort(column_rows.begin(), column_rows.end());
+    rows.insert(rows.end(), column_rows.begin(), column_rows.end());
+    rows.push_back(column);
+    column_starts.push_back(static_cast<int>(rows.size()));
+  }
+  cholmod_common common;
   cholmod_start(&common);
-  common.print = 0;  // a mechanism is an expected outcome, not something to print
+  common.print = 0;
   common.error_handler = nullptr;
-  // The matrices are small (3 DOF per node): simplicial LDL' has the least overhead per call
-  // (supernodal was three times slower on the 102-strut truss with the reference BLAS).
-  common.supernodal = CHOLMOD_SIMPLICIAL;
-  common.final_ll = false;
-  common.nmethods = 1;
-  common.method[0].ordering = ordering;
-  common.postorder = ordering != CHOLMOD_NATURAL;
+  cholmod_sparse pattern{};
+  pattern.nrow = pattern.ncol = static_cast<std::size_t>(node_count);
+  pattern.nzmax = rows.size();
+  pattern.p = column_starts.data();
+  pattern.i = rows.data();
+  pattern.stype = 1;
+  pattern.itype = CHOLMOD_INT;
+  pattern.xtype = CHOLMOD_PATTERN;
+  pattern.dtype = CHOLMOD_DOUBLE;
+  pattern.sorted = true;
+  pattern.packed = true;
+  std::vector<NodeId> order(static_cast<std::size_t>(node_count));
+  const bool ordered = cholmod_amd(&pattern, nullptr, 0, order.data(), &common) != 0;
+  cholmod_finish(&common);
+  if (!ordered) throw std::runtime_error("AMD could not order the truss's node graph");
+  return order;
+}
+
+/// a -= b c^T, all 3x3.
+void subtract_product_transposed(Block& a, const Block& b, const Block& c) {
+  for (int r = 0; r < 3; ++r) {
+    for (int s = 0; s < 3; ++s) {
+      a[3 * r + s] -=
+          b[3 * r] * c[3 * s] + b[3 * r + 1] * c[3 * s + 1] + b[3 * r + 2] * c[3 * s + 2];
+    }
+  }
 }
 
 }  // namespace
 
-/// Everything one call mutates, sized for the whole truss once and then recycled.
+/// Everything one call mutates. The per-node and per-strut arrays are sized for the whole truss
+/// once; the factor's arrays grow to the largest state seen and are then recycled.
 struct TrussSolver::Workspace {
-  cholmod_common common{};
-  cholmod_dense* displacement = nullptr;  // cholmod_solve2's reusable output and scratch
-  cholmod_dense* solve_y = nullptr;
-  cholmod_dense* solve_e = nullptr;
   std::vector<std::uint8_t> node_state;
-  std::vector<std::uint8_t> strut_seen;
-  std::vector<int> local_of_position;  // per position of the whole pattern, the free DOF's index
-  std::vector<int> local_entry;        // per entry of the whole pattern, its index in the state's
-  std::vector<int> entry_of_local;     // and back
-  std::vector<int> column_starts;      // the state's matrix: upper triangle, compressed columns
-  std::vector<int> rows;
-  std::vector<double> values;
-  std::vector<int> diagonal_entry;
-  std::vector<double> load;
+  std::vector<std::uint8_t> strut_installed;
+  std::vector<int> local_of_node;     // a free node's place in the elimination order
+  std::vector<NodeId> node_of_local;  // and back
+  // The assembled matrix, by free node: its diagonal block, and in compressed columns the
+  // installed struts to free nodes earlier in the order (their coupling blocks, -EA/L e e^T, are
+  // the upper block triangle).
+  std::vector<Block> diagonal;
+  std::vector<int> coupling_starts;
+  std::vector<int> coupling_row;
+  std::vector<StrutId> coupling_strut;
+  // The elimination tree, and L by compressed block columns, each column's rows increasing.
+  std::vector<int> parent;
+  std::vector<int> flag;
+  std::vector<int> column_count;  // blocks of each column of L (analyse), then those filled so far
+  std::vector<int> column_starts;
+  std::vector<int> l_rows;
+  std::vector<Block> l_blocks;
+  // Each diagonal block's own unit lower factor (l10, l20, l21) and pivots (d0, d1, d2).
+  std::vector<Triple> block_lower;
+  std::vector<Triple> pivots;
+  std::vector<Block> row_accumulator;  // the block row of L being computed, scattered
+  std::vector<int> pattern;            // its nonzero blocks, in topological order
+  std::vector<Triple> solution;        // the load, then the displacement, per free node
 
   explicit Workspace(const TrussSolver& solver) {
-    start_common(common, CHOLMOD_NATURAL);  // the matrices come in fill-reducing order
-    const auto n = static_cast<std::size_t>(solver.dof_count_);
-    const std::size_t nnz = solver.row_indices_.size();
-    node_state.assign(static_cast<std::size_t>(solver.node_count_), kUntouched);
-    strut_seen.assign(solver.struts_.size(), 0);
-    local_of_position.assign(n, -1);
-    local_entry.assign(nnz, -1);
-    entry_of_local.assign(nnz, -1);
-    column_starts.assign(n + 1, 0);
-    rows.assign(nnz, 0);
-    values.assign(nnz, 0.0);
-    diagonal_entry.assign(n, 0);
-    load.assign(n, 0.0);
+    const auto nodes = static_cast<std::size_t>(solver.node_count_);
+    node_state.assign(nodes, kUntouched);
+    strut_installed.assign(solver.struts_.size(), 0);
+    local_of_node.assign(nodes, -1);
+    node_of_local.assign(nodes, 0);
+    diagonal.resize(nodes);
+    coupling_starts.resize(nodes + 1);
+    coupling_row.resize(solver.struts_.size());
+    coupling_strut.resize(solver.struts_.size());
+    parent.resize(nodes);
+    flag.resize(nodes);
+    column_count.resize(nodes);
+    column_starts.resize(nodes + 1);
+    block_lower.resize(nodes);
+    pivots.resize(nodes);
+    row_accumulator.assign(nodes, Block{});
+    pattern.resize(nodes);
+    solution.resize(nodes);
   }
-  ~Workspace() {
-    cholmod_free_dense(&solve_e, &common);
-    cholmod_free_dense(&solve_y, &common);
-    cholmod_free_dense(&displacement, &common);
-    cholmod_finish(&common);
-  }
-  Workspace(const Workspace&) = delete;
-  Workspace& operator=(const Workspace&) = delete;
 };
 
 TrussSolver::TrussSolver(const Structure& structure, const Facility& facility)
     : struts_(structure.struts().begin(), structure.struts().end()),
       node_count_(static_cast<int>(structure.nodes().size())),
-      dof_count_(3 * node_count_),
       strut_weight_(facility.strut_mass * facility.gravity),
       node_weight_(facility.node_mass * facility.gravity) {
-  if (dof_count_ == 0) return;
-  // The entries of the whole truss's matrix, as (row, column) DOF pairs: every node's own 3x3
-  // block and each strut's coupling block.
-  std::vector<std::array<int, 2>> entries;
-  for (int node = 0; node < node_count_; ++node) {
-    for (const auto& [r, s] : kUpperBlock) {
-      entries.push_back({3 * node + r, 3 * node + s});
-    }
-  }
+  node_in_order_ = amd_node_order(node_count_, struts_);
+
+  incidence_starts_.assign(static_cast<std::size_t>(node_count_) + 1, 0);
   for (const Strut& strut : struts_) {
-    for (int r = 0; r < 3; ++r) {
-      for (int s = 0; s < 3; ++s) {
-        entries.push_back({3 * strut.a + r, 3 * strut.b + s});
-      }
-    }
+    ++incidence_starts_[strut.a + 1];
+    ++incidence_starts_[strut.b + 1];
   }
-
-  // Order the DOFs once, with AMD and a postorder, and store the pattern in that order.
-  dof_position_.resize(static_cast<std::size_t>(dof_count_));
-  for (int dof = 0; dof < dof_count_; ++dof) {
-    dof_position_[dof] = dof;
-  }
-  build_pattern(entries);
-  {
-    cholmod_common common;
-    start_common(common, CHOLMOD_AMD);
-    cholmod_sparse pattern{};
-    pattern.nrow = pattern.ncol = static_cast<std::size_t>(dof_count_);
-    pattern.nzmax = row_indices_.size();
-    pattern.p = column_starts_.data();
-    pattern.i = row_indices_.data();
-    pattern.stype = 1;
-    pattern.itype = CHOLMOD_INT;
-    pattern.xtype = CHOLMOD_PATTERN;
-    pattern.dtype = CHOLMOD_DOUBLE;
-    pattern.sorted = true;
-    pattern.packed = true;
-    cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
-    if (symbolic == nullptr) {
-      cholmod_finish(&common);
-      throw std::runtime_error("CHOLMOD could not order the truss stiffness pattern");
-    }
-    const auto* permutation = static_cast<const int*>(symbolic->Perm);
-    dof_at_position_.assign(permutation, permutation + dof_count_);
-    for (int k = 0; k < dof_count_; ++k) {
-      dof_position_[permutation[k]] = k;
-    }
-    cholmod_free_factor(&symbolic, &common);
-    cholmod_finish(&common);
-  }
-  build_pattern(entries);
-
-  const auto entry = [&](int dof_row, int dof_column) {
-    int row = dof_position_[dof_row];
-    int column = dof_position_[dof_column];
-    if (row > column) std::swap(row, column);  // the matrix is symmetric; the upper half is kept
-    const auto begin = row_indices_.begin() + column_starts_[column];
-    const auto end = row_indices_.begin() + column_starts_[column + 1];
-    return static_cast<int>(std::lower_bound(begin, end, row) - row_indices_.begin());
-  };
-  node_block_entries_.resize(static_cast<std::size_t>(node_count_));
   for (int node = 0; node < node_count_; ++node) {
-    for (std::size_t k = 0; k < kUpperBlock.size(); ++k) {
-      node_block_entries_[node][k] =
-          entry(3 * node + kUpperBlock[k][0], 3 * node + kUpperBlock[k][1]);
-    }
+    incidence_starts_[node + 1] += incidence_starts_[node];
   }
+  incidence_.resize(2 * struts_.size());
+  std::vector<int> filled(incidence_starts_.begin(), incidence_starts_.end() - 1);
+  for (StrutId id = 0; id < static_cast<StrutId>(struts_.size()); ++id) {
+    const Strut& strut = struts_[id];
+    incidence_[filled[strut.a]++] = {id, strut.b};
+    incidence_[filled[strut.b]++] = {id, strut.a};
+  }
+
   for (const Strut& strut : struts_) {
     const auto pa = structure.position(strut.a);
     const auto pb = structure.position(strut.b);
     const std::array<double, 3> d = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
     const double length = std::hypot(d[0], d[1], d[2]);
     const double stiffness = facility.youngs_modulus * facility.strut_area / length;
-    StrutEntries strut_entries{};
-    for (std::size_t k = 0; k < kUpperBlock.size(); ++k) {
-      const auto [r, s] = kUpperBlock[k];
-      strut_entries.block_a[k] = entry(3 * strut.a + r, 3 * strut.a + s);
-      strut_entries.block_b[k] = entry(3 * strut.b + r, 3 * strut.b + s);
-      strut_entries.block_value[k] = stiffness * d[r] * d[s] / (length * length);
-    }
+    Block block;
     for (int r = 0; r < 3; ++r) {
       for (int s = 0; s < 3; ++s) {
-        strut_entries.coupling[3 * r + s] = entry(3 * strut.a + r, 3 * strut.b + s);
-        strut_entries.coupling_value[3 * r + s] = stiffness * d[r] * d[s] / (length * length);
+        block[3 * r + s] = stiffness * d[r] * d[s] / (length * length);
       }
     }
-    strut_entries_.push_back(strut_entries);
+    strut_block_.push_back(block);
   }
 
   // One workspace now, so that the first call finds it ready.
   release(std::make_unique<Workspace>(*this));
-}
-
-void TrussSolver::build_pattern(const std::vector<std::array<int, 2>>& dof_entries) {
-  std::vector<std::vector<int>> rows_of_column(static_cast<std::size_t>(dof_count_));
-  for (const auto& [dof_row, dof_column] : dof_entries) {
-    const int row = dof_position_[dof_row];
-    const int column = dof_position_[dof_column];
-    rows_of_column[std::max(row, column)].push_back(std::min(row, column));
-  }
-  column_starts_.assign(static_cast<std::size_t>(dof_count_) + 1, 0);
-  row_indices_.clear();
-  for (int column = 0; column < dof_count_; ++column) {
-    auto& rows = rows_of_column[column];
-    std::sort(rows.begin(), rows.end());
-    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-    column_starts_[column + 1] = column_starts_[column] + static_cast<int>(rows.size());
-    row_indices_.insert(row_indices_.end(), rows.begin(), rows.end());
-  }
 }
 
 TrussSolver::~TrussSolver() = default;
@@ -221,13 +190,40 @@ StabilityResult TrussSolver::solve(std::span<const StrutId> installed,
 
 StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> installed,
                                       std::span<const NodeId> fixed_nodes) const {
-  // Which nodes take part: touched by an installed strut, and of those, which are held.
-  std::fill(w.node_state.begin(), w.node_state.end(), kUntouched);
+  mark_state(w, installed, fixed_nodes);
+  const int free_nodes = number_free_nodes(w);
+  StabilityResult result;
+  result.free_dofs = 3 * free_nodes;
+  if (free_nodes > 0) {
+    assemble(w, free_nodes);
+    analyse(w, free_nodes);
+    result.mechanism = !factorise(w, free_nodes);
+  }
+  if (free_nodes > 0 && !result.mechanism) {
+    solve_factorised(w, free_nodes);
+    double max_squared = 0.0;
+    for (int k = 0; k < free_nodes; ++k) {
+      const Triple& u = w.solution[k];
+      max_squared = std::max(max_squared, u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    }
+    result.max_deflection = std::sqrt(max_squared);
+    if (!std::isfinite(result.max_deflection)) {
+      result.mechanism = true;
+      result.max_deflection = 0.0;
+    }
+  }
+  clear_marks(w, installed);
+  return result;
+}
+
+void TrussSolver::mark_state(Workspace& w, std::span<const StrutId> installed,
+                             std::span<const NodeId> fixed_nodes) const {
   for (const StrutId id : installed) {
     if (id < 0 || static_cast<std::size_t>(id) >= struts_.size()) {
       throw std::out_of_range("stability: strut id " + std::to_string(id) +
                               " is not in the structure");
     }
+    w.strut_installed[id] = 1;  // a strut listed twice is still one strut
     w.node_state[struts_[id].a] = kFree;
     w.node_state[struts_[id].b] = kFree;
   }
@@ -238,147 +234,190 @@ StabilityResult TrussSolver::solve_in(Workspace& w, std::span<const StrutId> ins
     }
     if (w.node_state[id] == kFree) w.node_state[id] = kFixed;
   }
+}
 
-  // The free DOFs, numbered in the order of the whole pattern: their matrix is a principal
-  // submatrix of the whole one, already in (restricted) fill-reducing order.
-  int size = 0;
-  for (int position = 0; position < dof_count_; ++position) {
-    const bool free = w.node_state[dof_at_position_[position] / 3] == kFree;
-    w.local_of_position[position] = free ? size++ : -1;
-  }
-  StabilityResult result;
-  result.free_dofs = size;
-  if (size == 0) return result;
-  // The entries the state needs: each free node's own block and the coupling block of each
-  // installed strut between two free nodes. Leaving out the entries of struts not installed
-  // (zeros) keeps the factor's fill to the state's own.
-  constexpr int kWanted = -2;
-  for (int node = 0; node < node_count_; ++node) {
+int TrussSolver::number_free_nodes(Workspace& w) const {
+  int free_nodes = 0;
+  for (const NodeId node : node_in_order_) {
     if (w.node_state[node] != kFree) continue;
-    for (const int e : node_block_entries_[node]) {
-      w.local_entry[e] = kWanted;
+    w.local_of_node[node] = free_nodes;
+    w.node_of_local[free_nodes++] = node;
+  }
+  return free_nodes;
+}
+
+void TrussSolver::assemble(Workspace& w, int free_nodes) const {
+  int couplings = 0;
+  w.coupling_starts[0] = 0;
+  for (int k = 0; k < free_nodes; ++k) {
+    const NodeId node = w.node_of_local[k];
+    Block diagonal{};
+    int struts_here = 0;
+    for (int e = incidence_starts_[node]; e < incidence_starts_[node + 1]; ++e) {
+      const Incidence& incidence = incidence_[e];
+      if (!w.strut_installed[incidence.strut]) continue;
+      ++struts_here;
+      const Block& block = strut_block_[incidence.strut];
+      for (std::size_t r = 0; r < block.size(); ++r) {
+        diagonal[r] += block[r];
+      }
+      if (w.node_state[incidence.other] == kFree && w.local_of_node[incidence.other] < k) {
+        w.coupling_row[couplings] = w.local_of_node[incidence.other];
+        w.coupling_strut[couplings++] = incidence.strut;
+      }
+    }
+    w.coupling_starts[k + 1] = couplings;
+    w.diagonal[k] = diagonal;
+    // Self-weight in -z: the node's own and half of each installed strut it ends.
+    w.solution[k] = {0.0, 0.0, -(node_weight_ + 0.5 * strut_weight_ * struts_here)};
+  }
+}
+
+void TrussSolver::analyse(Workspace& w, int free_nodes) const {
+  // Davis's LDL symbolic step on the block pattern: row k of L has a block in every column on the
+  // tree paths from each coupling (i, k) up to k; walking them sets each node's parent (the first
+  // row that reaches it) and counts the blocks of its column.
+  for (int k = 0; k < free_nodes; ++k) {
+    w.parent[k] = -1;
+    w.flag[k] = k;
+    w.column_count[k] = 0;
+    for (int p = w.coupling_starts[k]; p < w.coupling_starts[k + 1]; ++p) {
+      for (int i = w.coupling_row[p]; w.flag[i] != k; i = w.parent[i]) {
+        if (w.parent[i] == -1) w.parent[i] = k;
+        ++w.column_count[i];
+        w.flag[i] = k;
+      }
     }
   }
-  for (const StrutId id : installed) {
-    if (w.node_state[struts_[id].a] != kFree || w.node_state[struts_[id].b] != kFree) continue;
-    for (const int e : strut_entries_[id].coupling) {
-      w.local_entry[e] = kWanted;
-    }
-  }
-  int nonzeros = 0;
   w.column_starts[0] = 0;
-  for (int position = 0; position < dof_count_; ++position) {
-    const int column = w.local_of_position[position];
-    if (column < 0) continue;
-    for (int e = column_starts_[position]; e < column_starts_[position + 1]; ++e) {
-      if (w.local_entry[e] != kWanted) continue;
-      w.rows[nonzeros] = w.local_of_position[row_indices_[e]];
-      w.entry_of_local[nonzeros] = e;
-      w.local_entry[e] = nonzeros++;
-    }
-    w.column_starts[column + 1] = nonzeros;
-    w.diagonal_entry[column] = nonzeros - 1;  // rows are sorted and the diagonal is the last
+  for (int k = 0; k < free_nodes; ++k) {
+    w.column_starts[k + 1] = w.column_starts[k] + w.column_count[k];
   }
+  const auto blocks = static_cast<std::size_t>(w.column_starts[free_nodes]);
+  if (w.l_blocks.size() < blocks) {
+    w.l_rows.resize(blocks);
+    w.l_blocks.resize(blocks);
+  }
+}
 
-  // Stiffness of the installed struts between free nodes; self-weight on the free nodes.
-  std::fill_n(w.values.begin(), nonzeros, 0.0);
-  std::fill_n(w.load.begin(), size, 0.0);
-  const auto local_dof = [&](int dof) { return w.local_of_position[dof_position_[dof]]; };
-  for (int node = 0; node < node_count_; ++node) {
-    if (w.node_state[node] == kFree) w.load[local_dof(3 * node + 2)] -= node_weight_;
-  }
-  for (const StrutId id : installed) {
-    if (w.strut_seen[id]) continue;  // a strut listed twice is still one strut
-    w.strut_seen[id] = 1;
-    const Strut& strut = struts_[id];
-    const StrutEntries& entries = strut_entries_[id];
-    const bool a_free = w.node_state[strut.a] == kFree;
-    const bool b_free = w.node_state[strut.b] == kFree;
-    if (a_free) {
-      for (std::size_t k = 0; k < 6; ++k) {
-        w.values[w.local_entry[entries.block_a[k]]] += entries.block_value[k];
+bool TrussSolver::factorise(Workspace& w, int free_nodes) const {
+  // Up-looking LDL' (Davis's LDL numeric step) on 3x3 blocks. For block row k, with
+  // W_ki = L_ki D_i: A_ki = sum over j < i of W_kj L_ij^T + W_ki L_ii^T, so taking the columns i
+  // of row k's pattern in topological order, W_ki = (A_ki - the earlier terms) L_ii^-T, and each
+  // W_ki is subtracted at once from the rows of column i below it. Then L_ki = W_ki D_i^-1 and the
+  // diagonal block A_kk - sum W_ki L_ki^T is factorised as a scalar 3x3 LDL'.
+  std::fill_n(w.flag.begin(), free_nodes, -1);
+  for (int k = 0; k < free_nodes; ++k) {
+    w.flag[k] = k;
+    w.column_count[k] = 0;
+    int top = free_nodes;
+    for (int p = w.coupling_starts[k]; p < w.coupling_starts[k + 1]; ++p) {
+      int i = w.coupling_row[p];
+      const Block& block = strut_block_[w.coupling_strut[p]];
+      for (std::size_t r = 0; r < block.size(); ++r) {
+        w.row_accumulator[i][r] = -block[r];
       }
-      w.load[local_dof(3 * strut.a + 2)] -= 0.5 * strut_weight_;
-    }
-    if (b_free) {
-      for (std::size_t k = 0; k < 6; ++k) {
-        w.values[w.local_entry[entries.block_b[k]]] += entries.block_value[k];
+      int length = 0;
+      for (; w.flag[i] != k; i = w.parent[i]) {
+        w.pattern[length++] = i;
+        w.flag[i] = k;
       }
-      w.load[local_dof(3 * strut.b + 2)] -= 0.5 * strut_weight_;
-    }
-    if (a_free && b_free) {
-      for (std::size_t k = 0; k < 9; ++k) {
-        w.values[w.local_entry[entries.coupling[k]]] -= entries.coupling_value[k];
+      while (length > 0) {
+        w.pattern[--top] = w.pattern[--length];
       }
     }
-  }
-  for (const StrutId id : installed) {
-    w.strut_seen[id] = 0;
-  }
-  for (int k = 0; k < nonzeros; ++k) {
-    w.local_entry[w.entry_of_local[k]] = -1;
-  }
 
-  cholmod_sparse matrix{};
-  matrix.nrow = matrix.ncol = static_cast<std::size_t>(size);
-  matrix.nzmax = static_cast<std::size_t>(nonzeros);
-  matrix.p = w.column_starts.data();
-  matrix.i = w.rows.data();
-  matrix.x = w.values.data();
-  matrix.stype = 1;
-  matrix.itype = CHOLMOD_INT;
-  matrix.xtype = CHOLMOD_REAL;
-  matrix.dtype = CHOLMOD_DOUBLE;
-  matrix.sorted = true;
-  matrix.packed = true;
-  cholmod_factor* factor = cholmod_analyze(&matrix, &w.common);
-  if (factor == nullptr) throw std::runtime_error("CHOLMOD could not analyse a truss state");
-  cholmod_factorize(&matrix, factor, &w.common);
+    Block diagonal = w.diagonal[k];
+    for (; top < free_nodes; ++top) {
+      const int i = w.pattern[top];
+      Block product = w.row_accumulator[i];  // becomes W_ki
+      w.row_accumulator[i] = Block{};
+      const auto [l10, l20, l21] = w.block_lower[i];
+      for (int r = 0; r < 3; ++r) {
+        product[3 * r + 1] -= l10 * product[3 * r];
+        product[3 * r + 2] -= l20 * product[3 * r] + l21 * product[3 * r + 1];
+      }
+      const int begin = w.column_starts[i];
+      for (int q = begin; q < begin + w.column_count[i]; ++q) {
+        subtract_product_transposed(w.row_accumulator[w.l_rows[q]], product, w.l_blocks[q]);
+      }
+      Block l = product;
+      for (int r = 0; r < 3; ++r) {
+        for (int s = 0; s < 3; ++s) {
+          l[3 * r + s] /= w.pivots[i][s];
+        }
+      }
+      subtract_product_transposed(diagonal, product, l);
+      const int at = begin + w.column_count[i]++;
+      w.l_rows[at] = k;
+      w.l_blocks[at] = l;
+    }
 
-  // CHOLMOD's LDL' refuses only exactly zero pivots; rounding turns the zero pivot of a mechanism
-  // into a tiny number of either sign, so each pivot is compared with its diagonal entry.
-  bool singular = w.common.status != CHOLMOD_OK;
-  const auto* factor_columns = static_cast<const int*>(factor->p);
-  const auto* factor_values = static_cast<const double*>(factor->x);
-  for (int j = 0; j < size && !singular; ++j) {
-    const double pivot = factor_values[factor_columns[j]];
-    singular = !(pivot > kRelativePivotTolerance * w.values[w.diagonal_entry[j]]);
+    // The scalar LDL' of the diagonal block, its lower triangle. A pivot at or below the
+    // tolerance times the DOF's assembled diagonal entry (or NaN) is the zero pivot of a
+    // mechanism, up to rounding.
+    const Block& assembled = w.diagonal[k];
+    const auto stiff = [&](double pivot, int dof) {
+      return pivot > kRelativePivotTolerance * assembled[4 * dof];
+    };
+    const double d0 = diagonal[0];
+    if (!stiff(d0, 0)) return false;
+    const double l10 = diagonal[3] / d0;
+    const double l20 = diagonal[6] / d0;
+    const double d1 = diagonal[4] - l10 * diagonal[3];
+    if (!stiff(d1, 1)) return false;
+    const double l21 = (diagonal[7] - l20 * diagonal[3]) / d1;
+    const double d2 = diagonal[8] - l20 * diagonal[6] - l21 * l21 * d1;
+    if (!stiff(d2, 2)) return false;
+    w.block_lower[k] = {l10, l20, l21};
+    w.pivots[k] = {d0, d1, d2};
   }
-  if (singular) {
-    cholmod_free_factor(&factor, &w.common);
-    result.mechanism = true;
-    return result;
-  }
-  cholmod_dense load{};
-  load.nrow = load.nzmax = load.d = static_cast<std::size_t>(size);
-  load.ncol = 1;
-  load.x = w.load.data();
-  load.xtype = CHOLMOD_REAL;
-  load.dtype = CHOLMOD_DOUBLE;
-  cholmod_solve2(CHOLMOD_A, factor, &load, nullptr, &w.displacement, nullptr, &w.solve_y,
-                 &w.solve_e, &w.common);
-  cholmod_free_factor(&factor, &w.common);
-  if (w.displacement == nullptr || w.common.status != CHOLMOD_OK) {
-    throw std::runtime_error("CHOLMOD failed to solve the truss equilibrium");
-  }
+  return true;
+}
 
-  const auto* u = static_cast<const double*>(w.displacement->x);
-  double max_squared = 0.0;
-  for (int node = 0; node < node_count_; ++node) {
-    if (w.node_state[node] != kFree) continue;
-    double squared = 0.0;
+void TrussSolver::solve_factorised(Workspace& w, int free_nodes) const {
+  // L z = load, column by column.
+  for (int j = 0; j < free_nodes; ++j) {
+    Triple& z = w.solution[j];
+    const auto [l10, l20, l21] = w.block_lower[j];
+    z[1] -= l10 * z[0];
+    z[2] -= l20 * z[0] + l21 * z[1];
+    for (int q = w.column_starts[j]; q < w.column_starts[j + 1]; ++q) {
+      const Block& l = w.l_blocks[q];
+      Triple& below = w.solution[w.l_rows[q]];
+      for (int r = 0; r < 3; ++r) {
+        below[r] -= l[3 * r] * z[0] + l[3 * r + 1] * z[1] + l[3 * r + 2] * z[2];
+      }
+    }
+  }
+  // D y = z, then L^T u = y from the last column back.
+  for (int j = 0; j < free_nodes; ++j) {
     for (int r = 0; r < 3; ++r) {
-      const double component = u[local_dof(3 * node + r)];
-      squared += component * component;
+      w.solution[j][r] /= w.pivots[j][r];
     }
-    max_squared = std::max(max_squared, squared);
   }
-  result.max_deflection = std::sqrt(max_squared);
-  if (!std::isfinite(result.max_deflection)) {
-    result.mechanism = true;
-    result.max_deflection = 0.0;
+  for (int j = free_nodes - 1; j >= 0; --j) {
+    Triple y = w.solution[j];
+    for (int q = w.column_starts[j]; q < w.column_starts[j + 1]; ++q) {
+      const Block& l = w.l_blocks[q];
+      const Triple& u = w.solution[w.l_rows[q]];
+      for (int s = 0; s < 3; ++s) {
+        y[s] -= l[s] * u[0] + l[3 + s] * u[1] + l[6 + s] * u[2];
+      }
+    }
+    const auto [l10, l20, l21] = w.block_lower[j];
+    y[1] -= l21 * y[2];
+    y[0] -= l10 * y[1] + l20 * y[2];
+    w.solution[j] = y;
   }
-  return result;
+}
+
+void TrussSolver::clear_marks(Workspace& w, std::span<const StrutId> installed) const {
+  for (const StrutId id : installed) {
+    w.strut_installed[id] = 0;
+    w.node_state[struts_[id].a] = kUntouched;
+    w.node_state[struts_[id].b] = kUntouched;
+  }
 }
 
 }  // namespace trussplan::detail

@@ -1,23 +1,37 @@
-// Linear static analysis of a partly built pin-jointed truss under self-weight, with CHOLMOD.
+// Linear static analysis of a partly built pin-jointed truss under self-weight: a sparse LDL' of
+// 3x3 node blocks, written for the many small systems a search asks for.
 //
-// How one call stays cheap: a search asks for hundreds of thousands of states of one structure,
-// each a different subset of its struts and possibly a different set of fixed nodes. Every such
-// stiffness matrix is a principal submatrix (the free nodes' DOFs) of the matrix of the whole truss
-// with its uninstalled struts' entries zero. So the whole truss's pattern is built and ordered
-// (AMD) once; a call keeps the rows and columns of its free DOFs, in that order, and hands CHOLMOD
-// a matrix that is already in fill-reducing order. CHOLMOD's per-call symbolic work is then only
-// the elimination tree and column counts in natural order (no ordering, no permuted copy), and the
-// numeric LDL' works on the free DOFs alone. Measured on the 102-strut truss, this costs the same
-// as refactorising in the whole pattern with a reused analysis when nearly every node is free,
-// and a third of it when half are.
+// Why not a library: a search asks for hundreds of thousands of states of one structure, each a
+// different subset of its struts and possibly a different set of fixed nodes, and each system is
+// small (51 to 81 free DOFs on the 102-strut truss, a few hundred on the 3-ring hexagon). CHOLMOD
+// spent most of its 12 us per call on the NASA truss in symbolic bookkeeping sized for large
+// matrices (row and column counts, elimination tree, transposes, postorder, allocating the
+// factor); the numbers themselves are a few thousand flops. Here:
 //
-// Thread safety: CHOLMOD's cholmod_common is mutable scratch. Each concurrent caller takes a
-// Workspace (its own common and buffers) from a pool guarded by a mutex and returns it afterwards,
-// so callers never share one and the buffers are reused; the only per-call allocation is the
-// factor CHOLMOD builds for the state.
+// - Node blocks: every strut couples the three DOFs of one node with the three of another, so the
+//   matrix, its fill and the symbolic work are those of the node graph (a third of the size in
+//   each dimension, a ninth of the entries), and the numeric work runs on dense 3x3 blocks.
+// - Order once: an AMD order of the whole truss's node graph is computed in the constructor. A
+//   state's free nodes are eliminated in that order restricted to them, which keeps the fill
+//   low (the stiffness matrix of a state is a principal submatrix of the whole truss's, with the
+//   uninstalled struts' entries zero) at no per-call ordering cost.
+// - Cheap symbolic per call: the elimination tree and column counts of the free nodes' block
+//   pattern by the up-looking method of Davis's LDL (O(blocks of L), integers only), then an
+//   up-looking numeric LDL' row by row over the same tree.
+// - No allocation per call: each Workspace's buffers only grow (to the largest state seen), so
+//   any size of structure works, with no node limit and no fallback.
+// - The same mechanism rule as before: inside each diagonal block the factorisation is scalar
+//   LDL', so each DOF has its own pivot, and a pivot <= kRelativePivotTolerance times that DOF's
+//   assembled diagonal entry (or not a number), or a displacement that is not finite, means a
+//   mechanism. The pivots themselves differ from CHOLMOD's by rounding only (the DOFs are
+//   eliminated in a different order), far below the gap between stiff states and mechanisms.
+//
+// The previous solver (CHOLMOD, cholmod_truss_solver.hpp) stays as the reference the tests hold
+// this one to (CostEvaluator::stability_reference).
+//
+// Thread safety: each concurrent caller takes a Workspace from a pool guarded by a mutex and
+// returns it afterwards, so callers never share one and the buffers are reused.
 #pragma once
-
-#include <cholmod.h>
 
 #include <array>
 #include <memory>
@@ -48,37 +62,44 @@ class TrussSolver {
   /// 8e-4 and every mechanism's below 1e-14, so a threshold between them separates the two.
   static constexpr double kRelativePivotTolerance = 1e-9;
 
+  /// A dense 3x3 block, row-major.
+  using Block = std::array<double, 9>;
+
  private:
   struct Workspace;
-  /// Where one strut's stiffness goes among the entries of the whole truss's pattern.
-  struct StrutEntries {
-    std::array<int, 6> block_a;            // upper triangle of the 3x3 block (a, a)
-    std::array<int, 6> block_b;            // upper triangle of the 3x3 block (b, b)
-    std::array<int, 9> coupling;           // the whole 3x3 block (a, b), a < b, row-major
-    std::array<double, 6> block_value;     // k e_r e_s for (r, s) = 00 01 02 11 12 22
-    std::array<double, 9> coupling_value;  // k e_r e_s, row-major (subtracted)
+  /// One strut seen from one of its end nodes.
+  struct Incidence {
+    StrutId strut;
+    NodeId other;
   };
 
   std::unique_ptr<Workspace> acquire() const;
   void release(std::unique_ptr<Workspace> workspace) const;
   StabilityResult solve_in(Workspace& w, std::span<const StrutId> installed,
                            std::span<const NodeId> fixed_nodes) const;
-  /// Sets the compressed-column pattern from (row, column) DOF pairs, through dof_position_.
-  void build_pattern(const std::vector<std::array<int, 2>>& dof_entries);
+  /// Marks the installed struts and the nodes they touch (free, or fixed when listed).
+  void mark_state(Workspace& w, std::span<const StrutId> installed,
+                  std::span<const NodeId> fixed_nodes) const;
+  /// Numbers the free nodes in elimination order; returns how many there are.
+  int number_free_nodes(Workspace& w) const;
+  /// Each free node's diagonal block and load, and the couplings to earlier free nodes.
+  void assemble(Workspace& w, int free_nodes) const;
+  /// The elimination tree and the number of blocks in each column of L.
+  void analyse(Workspace& w, int free_nodes) const;
+  /// LDL' of the assembled matrix; false when a pivot shows a mechanism.
+  bool factorise(Workspace& w, int free_nodes) const;
+  /// The displacements of the free nodes, in place of the load.
+  void solve_factorised(Workspace& w, int free_nodes) const;
+  void clear_marks(Workspace& w, std::span<const StrutId> installed) const;
 
   std::vector<Strut> struts_;
   int node_count_ = 0;
-  int dof_count_ = 0;  // 3 per node: x, y, z of node n are DOFs 3n, 3n+1, 3n+2
-  // Upper-triangular compressed-column pattern of the whole truss's stiffness matrix, its rows and
-  // columns in fill-reducing order: DOF d is row and column dof_position_[d].
-  std::vector<int> dof_position_;
-  std::vector<int> dof_at_position_;
-  std::vector<int> column_starts_;
-  std::vector<int> row_indices_;
-  std::vector<StrutEntries> strut_entries_;
-  std::vector<std::array<int, 6>> node_block_entries_;  // upper triangle of each node's own block
-  double strut_weight_ = 0.0;                           // N
-  double node_weight_ = 0.0;                            // N
+  std::vector<NodeId> node_in_order_;  // the fill-reducing elimination order of the whole truss
+  std::vector<int> incidence_starts_;  // node n's struts: incidence_[starts[n] .. starts[n + 1])
+  std::vector<Incidence> incidence_;
+  std::vector<Block> strut_block_;  // EA/L e e^T, e the strut's unit direction
+  double strut_weight_ = 0.0;       // N
+  double node_weight_ = 0.0;        // N
 
   mutable std::mutex pool_mutex_;
   mutable std::vector<std::unique_ptr<Workspace>> pool_;

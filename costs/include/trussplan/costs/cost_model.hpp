@@ -3,7 +3,7 @@
 //
 // A CostEvaluator is built once per (structure, facility) and precomputes everything that does not
 // depend on the state: every strut's and node's contribution to the turntable inertia, and the
-// fill-reducing order and pattern of the whole truss's stiffness matrix. All methods are
+// fill-reducing node order of the whole truss for the stability solver. All methods are
 // const and safe to call from many threads at once (the stability solver keeps a pool of
 // workspaces, one per concurrent caller, reused across calls).
 //
@@ -88,10 +88,16 @@ class CostEvaluator {
   /// Self-weight analysis of the installed struts with the given nodes fixed (see stability.hpp).
   /// Struts may repeat; fixed nodes that no installed strut touches are ignored. No struts, or
   /// every touched node fixed: deflection 0. An id outside the structure throws
-  /// std::out_of_range. Costs grow with the free nodes: on the 102-strut truss about 30 us with
-  /// every node free, 15 to 20 us half built.
+  /// std::out_of_range. Solved by a sparse LDL' of 3x3 node blocks in an order fixed per
+  /// structure; costs grow with the free nodes: about 3.3 us a state on the 102-strut truss's
+  /// plan states, 51 free DOFs on average (docs/performance.md, Stability plans).
   StabilityResult stability(std::span<const StrutId> installed,
                             std::span<const NodeId> fixed_nodes) const;
+  /// The same analysis by CHOLMOD's sparse LDL' (the solver before issue 15): the independent
+  /// reference tests and benchmarks hold stability() to. Same model, same arguments, same
+  /// mechanism rule, the deflection equal up to rounding; several times slower.
+  StabilityResult stability_reference(std::span<const StrutId> installed,
+                                      std::span<const NodeId> fixed_nodes) const;
 
   /// All five terms of one task moving from pose `from` to `to`, in CostTerm order: rotation,
   /// translation, time (motion plus install), energy (turning the structure as it stood before
