@@ -56,6 +56,10 @@ target_include_directories(bounds_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 target_include_directories(id_limits_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 trussplan_add_test(advisor_test advisor_test.cpp LIBS trussplan::search)
 trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen)
+# The stability solver against the CHOLMOD reference on real states of four trusses; the states'
+# struts come from the engines' own cost model (search/src).
+trussplan_add_test(stability_solver_test stability_solver_test.cpp LIBS trussplan::io)
+target_include_directories(stability_solver_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
