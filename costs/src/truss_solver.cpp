@@ -17,6 +17,7 @@ enum NodeState : std::uint8_t { kUntouched = 0, kFree = 1, kFixed = 2 };
 
 /// A fill-reducing elimination order of the nodes of the whole truss: AMD on its node graph.
 std::vector<NodeId> amd_node_order(int node_count, std::span<const Strut> struts) {
+  if (node_count == 0) return {};
   // The upper triangle of the node adjacency, by columns, each column's rows sorted and its
   // diagonal last.
   std::vector<std::vector<int>> rows_of_column(static_cast<std::size_t>(node_count));
