@@ -83,6 +83,7 @@ class TaskCostModel {
       }
     }
     install_weight_ = weights_.weights[index_of(CostTerm::Time)] * costs_.install_time(1);
+    fill_unit_struts();
   }
 
   const CostWeights& weights() const { return weights_; }
@@ -142,17 +143,17 @@ class TaskCostModel {
     return true;
   }
 
-  /// Struts installed in `s`, as a bit set over strut ids.
+  /// Struts installed in `s`, as a bit set over strut ids: each unit's struts for the value its
+  /// bits hold, from a table (the engines ask this of every state and edge).
   std::vector<std::uint64_t> present(const State& s) const {
     std::vector<std::uint64_t> bits(strut_words_, 0);
     for (std::size_t u = 0; u < structure_.units().size(); ++u) {
-      const PieceId p = installed_piece(s, static_cast<UnitId>(u));
-      if (p == kNone) continue;
-      const bool full = structure_.units()[u].kind == UnitKind::Octahedron &&
-                        s.field6(rules_.layout().offset(static_cast<UnitId>(u))) == 63u;
-      const auto& struts = full ? structure_.units()[u].struts : structure_.piece(p).struts;
-      for (StrutId id : struts)
-        bits[static_cast<std::size_t>(id) / 64] |= std::uint64_t{1} << (id % 64);
+      const int offset = rules_.layout().offset(static_cast<UnitId>(u));
+      const unsigned code = octahedral_[u] ? s.field6(offset) : (s.test(offset) ? 1u : 0u);
+      if (code == 0) continue;
+      const std::uint64_t* struts = &unit_struts_[(unit_entry_[u] + code) * strut_words_];
+      for (std::size_t w = 0; w < strut_words_; ++w)
+        bits[w] |= struts[w];
     }
     return bits;
   }
@@ -247,8 +248,45 @@ class TaskCostModel {
   std::vector<double> motion_;
   std::vector<double> per_inertia_;
   std::vector<char> reachable_;
+  /// For each unit and each value of its state bits (an octahedron's six, others' one), the
+  /// struts that value installs; unit_entry_[u] is the unit's first entry.
+  void fill_unit_struts() {
+    const std::size_t units = structure_.units().size();
+    octahedral_.assign(units, 0);
+    unit_entry_.assign(units, 0);
+    std::size_t entries = 0;
+    for (std::size_t u = 0; u < units; ++u) {
+      octahedral_[u] = structure_.units()[u].kind == UnitKind::Octahedron ? 1 : 0;
+      unit_entry_[u] = entries;
+      entries += octahedral_[u] ? 64 : 2;
+    }
+    unit_struts_.assign(entries * strut_words_, 0);
+    const auto add = [&](std::size_t entry, const std::vector<StrutId>& struts) {
+      for (StrutId id : struts) {
+        unit_struts_[entry * strut_words_ + static_cast<std::size_t>(id) / 64] |= std::uint64_t{1}
+                                                                                  << (id % 64);
+      }
+    };
+    for (std::size_t u = 0; u < units; ++u) {
+      const Unit& unit = structure_.units()[u];
+      if (!octahedral_[u]) {
+        add(unit_entry_[u] + 1,
+            structure_.piece(structure_.piece_of(static_cast<UnitId>(u), unit.apex)).struts);
+        continue;
+      }
+      add(unit_entry_[u] + 63, unit.struts);
+      for (const Hour h : kAllHours) {
+        const PieceId half = structure_.piece_of(static_cast<UnitId>(u), h);
+        add(unit_entry_[u] + half_face_code(h), structure_.piece(half).struts);
+      }
+    }
+  }
+
   std::size_t strut_words_ = 0;
   std::vector<std::uint64_t> piece_struts_;
+  std::vector<char> octahedral_;         // by unit
+  std::vector<std::size_t> unit_entry_;  // by unit
+  std::vector<std::uint64_t> unit_struts_;
   double install_weight_ = 0.0;
   std::unordered_map<State, double, StateHash<W>> inertia_;
   std::unordered_map<PieceId, std::unordered_map<State, double, StateHash<W>>> stability_;
