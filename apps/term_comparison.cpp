@@ -106,6 +106,7 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
   // A term has many optimal plans in general; each row is the one that costs least in the
   // other terms, their totals summed relative to their optima: the lexicographic minimum of
   // (the row's term, that sum), by the Pareto engine keeping one label per node.
+  DeflectionsByFixture deflections;  // the rows' passes share their stability analyses
   for (OptimalPlan& p : plans) {
     if (stopped != RunStatus::Complete) break;
     CostWeights others;
@@ -125,6 +126,8 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
     lex.lexicographic = true;
     lex.first_piece = first;
     lex.budget = request.enumeration.budget;
+    lex.threads = request.enumeration.threads;
+    lex.deflections = &deflections;
     const ParetoResult best = pareto_front(rules, backward, costs, lex);
     if (best.run_status != RunStatus::Complete) {
       stopped = best.run_status;
@@ -189,6 +192,8 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
     po.second_term = pair.second;
     po.first_piece = first;
     po.budget = request.enumeration.budget;
+    po.threads = request.enumeration.threads;
+    po.deflections = &deflections;
     po.progress = request.enumeration.progress;
     front = pareto_front(rules, backward, costs, po);
     ordered_json pj;

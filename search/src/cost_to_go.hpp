@@ -7,12 +7,11 @@
 #pragma once
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
-#include <thread>
 #include <vector>
 
 #include "budget_poll.hpp"
+#include "state_stability.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -142,41 +141,11 @@ class CostToGoTable {
     }
   }
 
-  /// The stability of every state but the empty one, which no task pays for, analysed on
-  /// `threads` threads (each state's own analysis, so the values do not depend on the split).
+  /// The stability of every state (state_stability.hpp).
   RunStatus fill_stability(const Budget& budget, int threads) {
     if (!model_.weights().uses(CostTerm::Stability)) return RunStatus::Complete;
-    const std::size_t n = graph_.size();
-    stability_.assign(n, 0.0);
-    bytes_ += n * sizeof(double);
-    std::atomic<std::size_t> next{0};
-    std::atomic<std::uint64_t> analysed{0};
-    std::atomic<RunStatus> stopped{RunStatus::Complete};
-    const auto work = [&] {
-      while (stopped.load(std::memory_order_relaxed) == RunStatus::Complete) {
-        const std::size_t begin = next.fetch_add(kPollInterval);
-        if (begin >= n) return;
-        const RunStatus status = budget.check_time();
-        if (status != RunStatus::Complete) {
-          stopped.store(status);
-          return;
-        }
-        const std::size_t end = std::min(n, begin + kPollInterval);
-        for (std::size_t id = begin; id < end; ++id) {
-          if (id == graph_.source()) continue;
-          stability_[id] = model_.stability_unmemoised(graph_.state(static_cast<Id>(id)), first_);
-          analysed.fetch_add(1, std::memory_order_relaxed);
-        }
-      }
-    };
-    std::vector<std::thread> helpers;
-    for (int t = 1; t < threads && static_cast<std::size_t>(t) * kPollInterval < n; ++t)
-      helpers.emplace_back(work);
-    work();
-    for (std::thread& t : helpers)
-      t.join();
-    model_.count_analyses(analysed.load());
-    return stopped.load();
+    bytes_ += graph_.size() * sizeof(double);
+    return stability_of_states(graph_, model_, first_, budget, threads, stability_);
   }
 
   PieceId first_;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "first_piece_orbits.hpp"
+#include "state_stability.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/state_graph.hpp"
 
@@ -101,6 +102,23 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
     Id target;
     std::uint16_t target_pose;
   };
+  // Each state's stability under either cost, analysed once each on the run's threads.
+  std::vector<double> stability_a;
+  std::vector<double> stability_b;
+  for (auto [model, values] :
+       {std::pair{&model_a, &stability_a}, std::pair{&model_b, &stability_b}}) {
+    if (!model->weights().uses(CostTerm::Stability)) continue;
+    std::vector<double>* known =
+        options.deflections != nullptr ? &options.deflections->by_fixture[fixture] : nullptr;
+    run_status =
+        stability_of_states(g, *model, fixture, options.budget, options.threads, *values, known);
+    if (run_status != RunStatus::Complete) return out;
+    index_bytes += values->size() * sizeof(double);
+  }
+  if (options.deflections != nullptr) index_bytes += options.deflections->memory_bytes();
+  const auto stability = [](const std::vector<double>& values, Id id) {
+    return values.empty() ? 0.0 : values[id];
+  };
   std::vector<Candidate> candidates;
   auto gather = [&](Id id, bool first_task) {
     candidates.clear();
@@ -111,8 +129,8 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
       double paid_b = 0.0;
       if (!first_task) {
         const int added = model_a.struts_added(present, e.rule);
-        paid_a = model_a.install(added) + model_a.stability(g.state(e.target), fixture);
-        paid_b = model_b.install(added) + model_b.stability(g.state(e.target), fixture);
+        paid_a = model_a.install(added) + stability(stability_a, e.target);
+        paid_b = model_b.install(added) + stability(stability_b, e.target);
       }
       const auto& target_poses = entry[e.target];
       for (int d = 0; d < r.direction_count; ++d) {
@@ -275,6 +293,13 @@ std::vector<std::size_t> non_dominated(const std::vector<std::pair<double, doubl
   for (const Item& item : items)
     out.push_back(item.index);
   return out;
+}
+
+std::size_t DeflectionsByFixture::memory_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto& [fixture, values] : by_fixture)
+    bytes += values.capacity() * sizeof(double) + 64;
+  return bytes;
 }
 
 template <int W>

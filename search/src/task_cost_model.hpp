@@ -211,8 +211,14 @@ class TaskCostModel {
   /// The same, not memoised and safe to call from several threads at once; the caller counts
   /// the analyses (count_analyses).
   double stability_unmemoised(const State& s, PieceId first) const {
-    const double deflection =
-        costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+    return weighted_stability(deflection(s, first));
+  }
+  /// The deflection of `s` with `first`'s nodes fixed, +infinity for a mechanism (thread-safe).
+  double deflection(const State& s, PieceId first) const {
+    return costs_.stability(ids_of(present(s)), structure_.piece(first).nodes).cost();
+  }
+  /// What the engines charge for a deflection: the weighted value, kMechanismCharge for +inf.
+  double weighted_stability(double deflection) const {
     return std::isinf(deflection) ? kMechanismCharge
                                   : weights_.weights[index_of(CostTerm::Stability)] * deflection;
   }

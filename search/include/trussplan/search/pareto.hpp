@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -31,6 +32,14 @@ struct ParetoPoint {
   std::vector<PlannedTask> tasks;
 };
 
+/// The deflection of each alive state, by id, of each first piece's alive graph: what one pass
+/// analysed, kept for later passes over the same truss and oracle (compare's rows: the graphs, and
+/// so their ids, are the same each time).
+struct DeflectionsByFixture {
+  std::map<PieceId, std::vector<double>> by_fixture;
+  std::size_t memory_bytes() const;
+};
+
 struct ParetoOptions {
   CostTerm first_term = CostTerm::Rotation;
   CostTerm second_term = CostTerm::Translation;
@@ -42,6 +51,10 @@ struct ParetoOptions {
   /// Lexicographic order is compatible with sums, so the DP is exact for it as for the front.
   bool lexicographic = false;
   std::optional<PieceId> first_piece;
+  /// Worker threads for the stability analyses (the front does not depend on the count).
+  int threads = 1;
+  /// Where to find and keep the stability analyses of earlier passes (none: analyse afresh).
+  DeflectionsByFixture* deflections = nullptr;
   Budget budget;
   ProgressObserver* progress = nullptr;
 };
