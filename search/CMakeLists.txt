@@ -1,5 +1,6 @@
 # Production rules as precomputed masks, packed states, and the engines over the state graph.
-add_library(trussplan_search src/rules.cpp src/budget.cpp src/enumerate.cpp src/state_graph.cpp
+add_library(trussplan_search src/rules.cpp src/budget.cpp src/enumerate.cpp
+                             src/canonical_enumerate.cpp src/state_graph.cpp
                              src/reference_rules.cpp src/planner.cpp src/repair.cpp
                              src/pareto.cpp src/score.cpp src/advisor.cpp src/rule_kernel.cpp
                              src/rule_kernel_baseline.cpp src/rule_kernel_avx2.cpp

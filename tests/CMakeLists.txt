@@ -33,6 +33,8 @@ endfunction()
 
 trussplan_add_test(core_test core_test.cpp LIBS trussplan::core)
 trussplan_add_test(enumerate_test enumerate_test.cpp LIBS trussplan::search EVERY_KERNEL)
+# Counts on canonical states, weighted by orbit sizes, against the direct engines.
+trussplan_add_test(canonical_enumerate_test canonical_enumerate_test.cpp LIBS trussplan::io)
 trussplan_add_test(io_test io_test.cpp LIBS trussplan::io)
 # Runs the built `trussplan` binary end to end.
 trussplan_add_test(cli_test cli_test.cpp LIBS nlohmann_json::nlohmann_json)

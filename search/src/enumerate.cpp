@@ -37,19 +37,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Successors of `s`; from the empty state only `first` when one is given.
-/// The number of directions in a task's direction mask (six bits at most). A table, not
-/// std::popcount: the portable build has no popcnt instruction, and this is once per edge.
-inline unsigned direction_count(unsigned dirs) {
-  static constexpr auto kCounts = [] {
-    std::array<std::uint8_t, 64> counts{};
-    for (unsigned k = 0; k < 64; ++k)
-      counts[k] = static_cast<std::uint8_t>(std::popcount(k));
-    return counts;
-  }();
-  return kCounts[dirs & 63u];
-}
+using detail::direction_count;
 
+/// Successors of `s`; from the empty state only `first` when one is given.
 template <int W>
 struct ForwardExpand {
   const RuleTables<W>& rules;

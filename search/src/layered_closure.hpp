@@ -43,6 +43,18 @@ inline void run_on_threads(int threads, const std::function<void(int)>& body) {
     w.join();
 }
 
+/// The number of directions in a task's direction mask (six bits at most). A table, not
+/// std::popcount: the portable build has no popcnt instruction, and this is once per edge.
+inline unsigned direction_count(unsigned dirs) {
+  static constexpr auto kCounts = [] {
+    std::array<std::uint8_t, 64> counts{};
+    for (unsigned k = 0; k < 64; ++k)
+      counts[k] = static_cast<std::uint8_t>(std::popcount(k));
+    return counts;
+  }();
+  return kCounts[dirs & 63u];
+}
+
 /// A layer of states kept as the buckets phase 2 produced.
 template <int W>
 using StateBuffer = std::vector<Bits<W>, HugePageAllocator<Bits<W>>>;
