@@ -32,35 +32,74 @@ std::string count_or_not(bool counted, std::uint64_t n) {
   return counted ? std::to_string(n) : "not counted";
 }
 
-void print_text(const EnumerationReport& r) {
-  std::printf("%s: %d tasks, first piece %s\n", r.structure.c_str(), r.tasks,
-              r.first_piece.empty() ? "free" : r.first_piece.c_str());
+std::string count_or_not(const std::optional<std::uint64_t>& n) {
+  return count_or_not(n.has_value(), n.value_or(0));
+}
+
+/// The forward pass's layers: reachable states, edges, alive states and dead ends.
+void print_forward_layers(const EnumerationReport& r) {
   std::printf("%5s %14s %14s %12s %14s\n", "layer", "reachable", "edges", "alive", "dead ends");
   std::uint64_t dead = 0;
   for (std::size_t k = 0; k < r.forward.layers.size(); ++k) {
     const LayerCounts& c = r.forward.layers[k];
-    const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k] : 0;
+    const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k].value_or(0) : 0;
     dead += c.states - alive;
     std::printf("%5zu %14llu %14llu %12llu %14llu\n", k, static_cast<unsigned long long>(c.states),
                 static_cast<unsigned long long>(c.edges), static_cast<unsigned long long>(alive),
                 static_cast<unsigned long long>(c.states - alive));
   }
-  const bool forward_complete = r.alive_counted && r.status == RunStatus::Complete;
+  const bool forward_complete = r.alive_counted && r.reachable_counted;
   const std::uint64_t reachable = r.forward.total_states();
   std::printf("%5s %14s %14s %12s %14s\n", "total",
               count_or_not(forward_complete, reachable).c_str(),
               count_or_not(forward_complete, r.forward.total_edges()).c_str(),
               count_or_not(r.alive_counted, r.alive_states).c_str(),
               count_or_not(forward_complete, dead).c_str());
-  if (r.status == RunStatus::Complete) {
+  if (forward_complete) {
     std::printf(
         "dead-end fraction: %s of reachable states\n",
         percent(reachable == 0 ? 0.0 : static_cast<double>(dead) / static_cast<double>(reachable))
             .c_str());
+  }
+}
+
+/// The canonical passes' layers: completable and alive states, as each pass finished them.
+void print_canonical_layers(const EnumerationReport& r) {
+  std::printf("states stored canonically under %d symmetries: %llu\n", r.symmetries,
+              static_cast<unsigned long long>(r.canonical_states));
+  std::printf("%5s %16s %16s\n", "layer", "completable", "alive");
+  std::uint64_t completable = 0;
+  for (std::size_t k = 0; k < r.completable_per_layer.size(); ++k) {
+    completable += r.completable_per_layer[k].value_or(0);
+    std::printf("%5zu %16s %16s\n", k, count_or_not(r.completable_per_layer[k]).c_str(),
+                count_or_not(r.alive_per_layer[k]).c_str());
+  }
+  std::printf("%5s %16s %16s\n", "total", count_or_not(true, completable).c_str(),
+              count_or_not(r.alive_counted, r.alive_states).c_str());
+  std::printf(
+      "reachable states and dead ends: not counted (past one state word they do not fit)\n");
+}
+
+void print_text(const EnumerationReport& r) {
+  std::printf("%s: %d tasks, first piece %s\n", r.structure.c_str(), r.tasks,
+              r.first_piece.empty() ? "free" : r.first_piece.c_str());
+  const bool backward_complete = r.stopped_in != "the backward pass";
+  if (r.canonical && backward_complete) {
+    print_canonical_layers(r);
+  } else {
+    print_forward_layers(r);
+  }
+  if (r.status == RunStatus::Complete) {
+    // Nothing to add: every count above was made.
   } else if (r.alive_counted) {
     std::printf(
         "stopped: %s in %s (budget %s); the rows above are complete layers, the alive states "
         "and sequences below are exact\n",
+        to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
+  } else if (backward_complete) {
+    std::printf(
+        "stopped: %s in %s (budget %s): the rows above are the layers each pass finished; no "
+        "sequence was counted\n",
         to_string(r.status), r.stopped_in.c_str(), format_bytes(r.budget_bytes).c_str());
   } else {
     std::printf(

@@ -1,5 +1,6 @@
 #include "enumeration_report.hpp"
 
+#include "trussplan/search/canonical_enumerate.hpp"
 #include "trussplan/search/rule_kernel.hpp"
 #include "trussplan/search/state_graph.hpp"
 
@@ -10,10 +11,39 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// Past one state word (the 3-ring: some 6-7 x 10^8 completable states) only canonical states
+/// are stored, and the reachable states, far more, are not counted.
+template <int W>
+void enumerate_canonically(const RuleTables<W>& rules, const EnumerationOptions& options,
+                           EnumerationReport& report) {
+  const CanonicalEnumeration c =
+      enumerate_canonical(rules, enumeration_symmetries(rules, options.first_piece), options);
+  report.canonical = true;
+  report.symmetries = c.symmetries;
+  report.completable_per_layer = c.completable;
+  for (const auto& n : c.canonical_completable)
+    report.canonical_states += n.value_or(0);
+  report.alive_per_layer = c.alive;
+  report.backward_seconds = c.backward_seconds;
+  report.alive_seconds = c.alive_seconds;
+  report.peak_bytes = c.peak_bytes;
+  report.status = c.status;
+  report.stopped_in = c.stopped_in;
+  if (!c.alive_counted()) return;
+  report.alive_counted = true;
+  report.alive_states = c.alive_states();
+  report.alive_edges = c.alive_edges;
+  report.sequences = c.sequences().str();
+}
+
 template <int W>
 void enumerate_with(const Structure& s, const EnumerationOptions& options,
                     EnumerationReport& report) {
   const RuleTables<W> rules(s);
+  if (W > 1) {
+    enumerate_canonically(rules, options, report);
+    return;
+  }
   // Backward first: it is small, and alive states and sequence counts are exact even when the
   // forward pass later runs out of budget.
   const LayeredStates<W> backward = enumerate_backward(rules, options);
@@ -50,7 +80,7 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options,
   report.alive_states = alive.size();
   report.alive_edges = alive.edge_count();
   report.sequences = alive.count_sequences().str();
-  report.alive_per_layer.assign(static_cast<std::size_t>(s.task_count()) + 1, 0);
+  report.alive_per_layer.assign(static_cast<std::size_t>(s.task_count()) + 1, 0u);
   for (int k = 0; k < alive.layer_count(); ++k) {
     report.alive_per_layer[static_cast<std::size_t>(k)] =
         alive.layer_begin(k + 1) - alive.layer_begin(k);
@@ -62,6 +92,7 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options,
           : 1;
   report.forward = enumerate_forward(rules, forward_options);
   report.status = report.forward.status;
+  report.reachable_counted = report.status == RunStatus::Complete;
   if (report.status != RunStatus::Complete) {
     report.stopped_in = "forward layer " + std::to_string(report.forward.layers.size());
   }
@@ -98,7 +129,7 @@ nlohmann::ordered_json enumeration_json(const EnumerationReport& r) {
   std::uint64_t dead = 0;
   for (std::size_t k = 0; k < r.forward.layers.size(); ++k) {
     const LayerCounts& c = r.forward.layers[k];
-    const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k] : 0;
+    const std::uint64_t alive = k < r.alive_per_layer.size() ? r.alive_per_layer[k].value_or(0) : 0;
     dead += c.states - alive;
     layers.push_back({{"layer", k},
                       {"reachable", c.states},
@@ -110,11 +141,20 @@ nlohmann::ordered_json enumeration_json(const EnumerationReport& r) {
   const auto counted = [](bool yes, const auto& value) {
     return yes ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
   };
-  const bool forward_complete = r.alive_counted && r.status == RunStatus::Complete;
+  const bool forward_complete = r.alive_counted && r.reachable_counted;
   const std::uint64_t reachable = r.forward.total_states();
-  auto& completable = j["completable_by_layer"] = nlohmann::ordered_json::array();
-  for (const auto& n : r.completable_per_layer)
-    completable.push_back(counted(n.has_value(), n.value_or(0)));
+  const auto by_layer = [&](const std::vector<std::optional<std::uint64_t>>& per_layer) {
+    auto out = nlohmann::ordered_json::array();
+    for (const auto& n : per_layer)
+      out.push_back(counted(n.has_value(), n.value_or(0)));
+    return out;
+  };
+  j["completable_by_layer"] = by_layer(r.completable_per_layer);
+  j["alive_by_layer"] = by_layer(r.alive_per_layer);
+  // Past one state word: the group the states were canonicalised under and what was stored.
+  j["canonical"] = r.canonical ? nlohmann::ordered_json{{"symmetries", r.symmetries},
+                                                        {"states_stored", r.canonical_states}}
+                               : nlohmann::ordered_json();
   j["reachable_states"] = counted(forward_complete, reachable);
   j["edges"] = counted(forward_complete, r.forward.total_edges());
   j["alive_states"] = counted(r.alive_counted, r.alive_states);

@@ -27,10 +27,22 @@ struct EnumerationReport {
   /// Completable states per layer, for the layers the backward pass finished (it goes from the
   /// complete truss down); nullopt for the others.
   std::vector<std::optional<std::uint64_t>> completable_per_layer;
-  /// False when a stop came before the alive graph: alive states, their edges, the sequences and
-  /// the dead ends were not counted (and are reported as such, never as 0).
+  /// False when a stop came before the alive states were all counted: alive states, their
+  /// edges, the sequences and the dead ends were not counted (and are reported as such, never as
+  /// 0).
   bool alive_counted = false;
-  std::vector<std::uint64_t> alive_per_layer;
+  /// Alive states per layer, for the layers counted (all of them when alive_counted); nullopt for
+  /// the others.
+  std::vector<std::optional<std::uint64_t>> alive_per_layer;
+  /// False when the forward pass did not run to its end: reachable states, edges and dead ends
+  /// were not counted. Past one state word the states are enumerated canonically and the
+  /// reachable ones are not counted (the 3-ring's do not fit).
+  bool reachable_counted = false;
+  /// Whether only canonical states were stored (search/canonical_enumerate.hpp), under how many
+  /// symmetries, and how many in the layers the backward pass finished.
+  bool canonical = false;
+  int symmetries = 1;
+  std::uint64_t canonical_states = 0;
   std::uint64_t alive_states = 0;
   std::uint64_t alive_edges = 0;
   std::string sequences;
