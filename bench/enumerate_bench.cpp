@@ -1,5 +1,6 @@
 // Full enumeration of the NASA 102-strut truss (2-ring hexagon), first piece free; the lazy
-// completion oracle and the dead-end test on it; the rule kernel on 1- to 5-word states.
+// completion oracle and the dead-end test on it; canonical enumeration of it and of the 3-ring;
+// the rule kernel on 1- to 5-word states.
 // Run: build/bench/enumerate_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "trussplan/core/structure.hpp"
+#include "trussplan/search/canonical_enumerate.hpp"
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/dead_ends.hpp"
 #include "trussplan/search/enumerate.hpp"
@@ -91,6 +93,37 @@ void BM_AliveGraphLazyNasa(benchmark::State& state) {
   state.counters["oracle_expansions"] = static_cast<double>(expansions);
 }
 BENCHMARK(BM_AliveGraphLazyNasa)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Enumeration on canonical states (what `enumerate` runs past one state word): the NASA truss
+/// (Arg 2, against the direct engines' totals) and the 3-ring (Arg 3, minutes: one iteration).
+void BM_CanonicalEnumeration(benchmark::State& state) {
+  const Structure s = generate::hexagon(static_cast<int>(state.range(0)));
+  dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+    constexpr int W = decltype(w)::value;
+    const RuleTables<W> rules(s);
+    EnumerationOptions options;
+    options.threads = 2;
+    CanonicalEnumeration c;
+    for (auto _ : state) {
+      c = enumerate_canonical(rules, enumeration_symmetries(rules, std::nullopt), options);
+      if (c.status != RunStatus::Complete) state.SkipWithError("enumeration stopped");
+      if (state.range(0) == 2 &&
+          c.sequences() != boost::multiprecision::cpp_int("381465599990283852926870400"))
+        state.SkipWithError("wrong sequence count");
+    }
+    state.counters["completable"] = static_cast<double>(c.completable_states());
+    state.counters["alive"] = static_cast<double>(c.alive_states());
+    state.counters["backward_s"] = c.backward_seconds;
+    state.counters["alive_s"] = c.alive_seconds;
+    state.counters["peak_MiB"] = static_cast<double>(c.peak_bytes) / (1 << 20);
+  });
+}
+BENCHMARK(BM_CanonicalEnumeration)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 /// How much the monotone dead-end test alone leaves: a forward walk that enters only the states
 /// it passes, and how many of those are dead ends after all (by the backward set).
