@@ -77,7 +77,7 @@ void print_canonical_layers(const EnumerationReport& r) {
   std::printf("%5s %16s %16s\n", "total", count_or_not(true, completable).c_str(),
               count_or_not(r.alive_counted, r.alive_states).c_str());
   std::printf(
-      "reachable states and dead ends: not counted (past one state word they do not fit)\n");
+      "reachable states and dead ends: not counted (past two state words they do not fit)\n");
 }
 
 void print_text(const EnumerationReport& r) {

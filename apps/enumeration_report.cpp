@@ -11,8 +11,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Past one state word (the 3-ring: some 6-7 x 10^8 completable states) only canonical states
-/// are stored, and the reachable states, far more, are not counted.
+/// Past two state words (the 3-ring, three: some 6 x 10^8 completable states) only canonical
+/// states are stored, and the reachable states, far more, are not counted. Up to two words the
+/// direct passes run, which count the reachable states too where they fit.
 template <int W>
 void enumerate_canonically(const RuleTables<W>& rules, const EnumerationOptions& options,
                            EnumerationReport& report) {
@@ -40,7 +41,7 @@ template <int W>
 void enumerate_with(const Structure& s, const EnumerationOptions& options,
                     EnumerationReport& report) {
   const RuleTables<W> rules(s);
-  if (W > 1) {
+  if (W > 2) {
     enumerate_canonically(rules, options, report);
     return;
   }

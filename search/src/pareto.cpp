@@ -234,8 +234,12 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
       }
     } else {
       gather(id, false);
-      const double inertia_a = model_a.inertia(g.state(id));
-      const double inertia_b = model_b.inertia(g.state(id));
+      // Each state is merged once: its inertia is computed, not memoised.
+      const double inertia_a = model_a.inertia_unmemoised(g.state(id));
+      const double inertia_b =
+          model_b.weights().uses(CostTerm::Energy) && model_a.weights().uses(CostTerm::Energy)
+              ? inertia_a
+              : model_b.inertia_unmemoised(g.state(id));
       node_labels.clear();
       begin[id].reserve(entry[id].size() + 1);
       for (std::size_t k = 0; k < entry[id].size(); ++k) {

@@ -187,6 +187,11 @@ class TaskCostModel {
   /// w_time * install time of `added` struts.
   double install(int added) const { return install_weight_ * added; }
 
+  /// The truss's inertia about the turntable axis in `s`, not memoised: for a pass that asks it
+  /// once per state (a memo would only add a hash lookup and its memory).
+  double inertia_unmemoised(const State& s) const {
+    return weights_.uses(CostTerm::Energy) ? costs_.structure_inertia(ids_of(present(s))) : 0.0;
+  }
   double inertia(const State& s) {
     if (!weights_.uses(CostTerm::Energy)) return 0.0;
     const auto it = inertia_.find(s);
