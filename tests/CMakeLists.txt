@@ -10,15 +10,20 @@ if(NOT kernels_compiled OR NOT kernels_ran EQUAL 0)
 endif()
 message(STATUS "Rule kernels this machine runs: ${TRUSSPLAN_MACHINE_KERNELS}")
 
-# trussplan_add_test(NAME SOURCES... [LIBS libs...] [PREFIX text] [EVERY_KERNEL]): one GoogleTest
-# executable, registered with ctest (each test's name preceded by PREFIX, if given).
+# trussplan_add_test(NAME SOURCES... [LIBS libs...] [PREFIX text] [LABEL label] [EVERY_KERNEL]): one
+# GoogleTest executable, registered with ctest (each test's name preceded by PREFIX, if given),
+# labelled `unit` unless LABEL says otherwise.
 function(trussplan_add_test name)
-  cmake_parse_arguments(ARG "EVERY_KERNEL" "PREFIX" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "EVERY_KERNEL" "PREFIX;LABEL" "LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TRUSSPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                              TRUSSPLAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} TEST_PREFIX "${ARG_PREFIX}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${ARG_LABEL})
   if(ARG_EVERY_KERNEL)
     list(GET TRUSSPLAN_MACHINE_KERNELS -1 fastest)
     foreach(kernel IN LISTS TRUSSPLAN_MACHINE_KERNELS)
@@ -51,6 +56,8 @@ trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
 # The truss's symmetries under gravity: found from the model, they keep the rules and the sag.
 trussplan_add_test(symmetry_test symmetry_test.cpp LIBS trussplan::search)
+# The NASA truss's stability optimum with the first piece free against each first piece's.
+trussplan_add_test(stability_slow_test stability_slow_test.cpp LIBS trussplan::io LABEL slow)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
 # Every cost-to-go bound at every (state, pose) pair against the exact cost to go, and the guards
 # that stop an engine before its ids wrap; both reach into the engine's own headers (search/src).
