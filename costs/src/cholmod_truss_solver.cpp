@@ -170,7 +170,7 @@ CholmodTrussSolver::CholmodTrussSolver(const Structure& structure, const Facilit
   }
 
   // One workspace now, so that the first call finds it ready.
-  release(std::make_unique<Workspace>(*this));
+  pool_.release(std::make_unique<Workspace>(*this));
 }
 
 void CholmodTrussSolver::build_pattern(const std::vector<std::array<int, 2>>& dof_entries) {
@@ -193,32 +193,11 @@ void CholmodTrussSolver::build_pattern(const std::vector<std::array<int, 2>>& do
 
 CholmodTrussSolver::~CholmodTrussSolver() = default;
 
-std::unique_ptr<CholmodTrussSolver::Workspace> CholmodTrussSolver::acquire() const {
-  {
-    const std::lock_guard lock(pool_mutex_);
-    if (!pool_.empty()) {
-      std::unique_ptr<Workspace> workspace = std::move(pool_.back());
-      pool_.pop_back();
-      return workspace;
-    }
-  }
-  return std::make_unique<Workspace>(*this);
-}
-
-void CholmodTrussSolver::release(std::unique_ptr<Workspace> workspace) const {
-  const std::lock_guard lock(pool_mutex_);
-  pool_.push_back(std::move(workspace));
-}
-
 StabilityResult CholmodTrussSolver::solve(std::span<const StrutId> installed,
                                           std::span<const NodeId> fixed_nodes) const {
   if (installed.empty()) return {};
-  std::unique_ptr<Workspace> workspace = acquire();
-  // When solve_in throws, the workspace may be half-updated: unique_ptr then destroys it rather
-  // than handing it to the next caller.
-  const StabilityResult result = solve_in(*workspace, installed, fixed_nodes);
-  release(std::move(workspace));
-  return result;
+  return pool_.with([this] { return std::make_unique<Workspace>(*this); },
+                    [&](Workspace& w) { return solve_in(w, installed, fixed_nodes); });
 }
 
 StabilityResult CholmodTrussSolver::solve_in(Workspace& w, std::span<const StrutId> installed,

@@ -34,6 +34,7 @@
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/facility.hpp"
 #include "trussplan/costs/stability.hpp"
+#include "workspace_pool.hpp"
 
 namespace trussplan::detail {
 
@@ -58,8 +59,6 @@ class CholmodTrussSolver {
     std::array<double, 9> coupling_value;  // k e_r e_s, row-major (subtracted)
   };
 
-  std::unique_ptr<Workspace> acquire() const;
-  void release(std::unique_ptr<Workspace> workspace) const;
   StabilityResult solve_in(Workspace& w, std::span<const StrutId> installed,
                            std::span<const NodeId> fixed_nodes) const;
   /// Sets the compressed-column pattern from (row, column) DOF pairs, through dof_position_.
@@ -79,8 +78,7 @@ class CholmodTrussSolver {
   double strut_weight_ = 0.0;                           // N
   double node_weight_ = 0.0;                            // N
 
-  mutable std::mutex pool_mutex_;
-  mutable std::vector<std::unique_ptr<Workspace>> pool_;
+  mutable WorkspacePool<Workspace> pool_;
 };
 
 }  // namespace trussplan::detail

@@ -42,6 +42,7 @@
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/facility.hpp"
 #include "trussplan/costs/stability.hpp"
+#include "workspace_pool.hpp"
 
 namespace trussplan::detail {
 
@@ -73,8 +74,6 @@ class TrussSolver {
     NodeId other;
   };
 
-  std::unique_ptr<Workspace> acquire() const;
-  void release(std::unique_ptr<Workspace> workspace) const;
   StabilityResult solve_in(Workspace& w, std::span<const StrutId> installed,
                            std::span<const NodeId> fixed_nodes) const;
   /// Marks the installed struts and the nodes they touch (free, or fixed when listed).
@@ -101,8 +100,7 @@ class TrussSolver {
   double strut_weight_ = 0.0;       // N
   double node_weight_ = 0.0;        // N
 
-  mutable std::mutex pool_mutex_;
-  mutable std::vector<std::unique_ptr<Workspace>> pool_;
+  mutable WorkspacePool<Workspace> pool_;
 };
 
 }  // namespace trussplan::detail

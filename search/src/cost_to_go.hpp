@@ -18,6 +18,27 @@
 
 namespace trussplan::detail {
 
+/// The poses of the tasks that lead into each state of `graph`, ascending and deduplicated.
+template <int W>
+std::vector<std::vector<int>> entry_poses(const RuleTables<W>& rules, const AliveGraph<W>& graph,
+                                          const TaskCostModel<W>& model) {
+  std::vector<std::vector<int>> entry(graph.size());
+  for (typename AliveGraph<W>::Id id = 0; id < graph.size(); ++id) {
+    for (const auto& e : graph.out_edges(id)) {
+      const TaskRule<W>& r = rules.rule(e.rule);
+      for (int d = 0; d < r.direction_count; ++d) {
+        if (e.directions & (1u << d)) entry[e.target].push_back(model.pose_of(e.rule, d));
+      }
+    }
+  }
+  for (auto& poses : entry) {
+    std::sort(poses.begin(), poses.end());
+    poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
+    poses.shrink_to_fit();
+  }
+  return entry;
+}
+
 template <int W>
 class CostToGoTable {
  public:
@@ -124,21 +145,9 @@ class CostToGoTable {
       bytes_ += n * sizeof(int);
       return;
     }
-    entry_.assign(n, {});
-    for (Id id = 0; id < n; ++id) {
-      for (const auto& e : graph_.out_edges(id)) {
-        const TaskRule<W>& r = rules_.rule(e.rule);
-        for (int d = 0; d < r.direction_count; ++d) {
-          if (e.directions & (1u << d)) entry_[e.target].push_back(model_.pose_of(e.rule, d));
-        }
-      }
-    }
-    for (auto& poses : entry_) {
-      std::sort(poses.begin(), poses.end());
-      poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
-      poses.shrink_to_fit();
+    entry_ = detail::entry_poses(rules_, graph_, model_);
+    for (const auto& poses : entry_)
       bytes_ += poses.capacity() * sizeof(int);
-    }
   }
 
   /// The stability of every state (state_stability.hpp).

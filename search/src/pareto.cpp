@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
 #include "state_stability.hpp"
 #include "task_cost_model.hpp"
@@ -71,19 +72,7 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
   if (!g.feasible()) return out;
   out.feasible = true;
   const std::size_t n = g.size();
-  std::vector<std::vector<int>> entry(n);
-  for (Id id = 0; id < n; ++id) {
-    for (const auto& e : g.out_edges(id)) {
-      const TaskRule<W>& r = rules.rule(e.rule);
-      for (int d = 0; d < r.direction_count; ++d) {
-        if (e.directions & (1u << d)) entry[e.target].push_back(model_a.pose_of(e.rule, d));
-      }
-    }
-  }
-  for (auto& poses : entry) {
-    std::sort(poses.begin(), poses.end());
-    poses.erase(std::unique(poses.begin(), poses.end()), poses.end());
-  }
+  const std::vector<std::vector<int>> entry = entry_poses(rules, g, model_a);
   // labels[id] holds every entry pose's labels one after the other; begin[id][k] is where pose
   // k's start (begin[id].back() is the end).
   std::vector<std::vector<L>> labels(n);
