@@ -75,7 +75,8 @@ std::vector<State> reachable_states(const RuleTables<1>& rules, PieceId first) {
   std::vector<State> states = {first_piece_state(rules, first)};
   std::unordered_set<State, detail::StateHash<1>> seen(states.begin(), states.end());
   for (std::size_t k = 0; k < states.size(); ++k) {
-    rules.for_each_successor(states[k], [&](int, const State& next, unsigned) {
+    const State s = states[k];  // a copy: push_back below may move the vector's elements
+    rules.for_each_successor(s, [&](int, const State& next, unsigned) {
       if (seen.insert(next).second) states.push_back(next);
     });
   }
@@ -109,13 +110,19 @@ void expect_every_reachable_state_matches(const Structure& s, const std::string&
   int compared = 0;
   for (PieceId first = 0; first < static_cast<PieceId>(s.pieces().size()); ++first) {
     for (const State& state : reachable_states(states.rules(), first)) {
-      expect_same_as_reference(costs, states.struts(state), s.piece(first).nodes, verdicts,
-                               name + ", first " + piece_label(s.piece(first)) + ", state " +
-                                   std::to_string(state.hash()));
+      const std::string where = name + ", first " + piece_label(s.piece(first)) + ", state " +
+                                std::to_string(state.hash());
+      std::vector<StrutId> struts = states.struts(state);
+      expect_same_as_reference(costs, struts, s.piece(first).nodes, verdicts, where);
+      // Every piece is held by a face, so reachable states are stiff; without their first strut
+      // many are mechanisms.
+      struts.erase(struts.begin());
+      expect_same_as_reference(costs, struts, s.piece(first).nodes, verdicts,
+                               where + " less its first strut");
       ++compared;
     }
   }
-  // Every first piece starts a state; the complete 1-ring hexagon keeps a mechanism.
+  // Every first piece starts a state.
   EXPECT_GT(compared, static_cast<int>(s.pieces().size()));
   EXPECT_GT(verdicts.stiff, 0) << name;
   EXPECT_GT(verdicts.mechanisms, 0) << name;
