@@ -90,9 +90,10 @@ TEST_F(CliTest, EnumerateWithAFirstPieceCountsItsSequencesOnly) {
 // Its sequence count is a worked number of docs/model.md section 9.
 TEST_F(CliTest, EnumerateStopsCleanlyAtTheMemoryBudget) {
   const Result r =
-      // The cap is on the whole process (about 14 MiB before any engine runs): 100M holds the
-      // backward pass and the alive graph, not the forward pass's 22 M states.
-      run("enumerate --threads 1 --max-memory 100M " +
+      // The cap is on the whole process (about 14 MiB before any engine runs): 130M holds the
+      // backward pass and the alive graph (some 85 MiB resident) with room to spare, not the
+      // forward pass's 22 M states (it stops in layer 20).
+      run("enumerate --threads 1 --max-memory 130M " +
           quoted((kDataDir / "nasa-102.json").string()));
   EXPECT_EQ(r.exit_code, 20) << r.err;
   EXPECT_NE(r.out.find("stopped: out of memory budget in forward layer"), std::string::npos)
