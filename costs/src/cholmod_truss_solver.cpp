@@ -1,5 +1,7 @@
 #include "cholmod_truss_solver.hpp"
 
+#include "cholmod_view.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -106,17 +108,9 @@ CholmodTrussSolver::CholmodTrussSolver(const Structure& structure, const Facilit
   {
     cholmod_common common;
     start_common(common, CHOLMOD_AMD);
-    cholmod_sparse pattern{};
-    pattern.nrow = pattern.ncol = static_cast<std::size_t>(dof_count_);
-    pattern.nzmax = row_indices_.size();
-    pattern.p = column_starts_.data();
-    pattern.i = row_indices_.data();
-    pattern.stype = 1;
-    pattern.itype = CHOLMOD_INT;
-    pattern.xtype = CHOLMOD_PATTERN;
-    pattern.dtype = CHOLMOD_DOUBLE;
-    pattern.sorted = true;
-    pattern.packed = true;
+    cholmod_sparse pattern =
+        upper_triangle_view(static_cast<std::size_t>(dof_count_), row_indices_.size(),
+                            column_starts_.data(), row_indices_.data(), nullptr);
     cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
     if (symbolic == nullptr) {
       cholmod_finish(&common);
@@ -300,18 +294,9 @@ StabilityResult CholmodTrussSolver::solve_in(Workspace& w, std::span<const Strut
     w.local_entry[w.entry_of_local[k]] = -1;
   }
 
-  cholmod_sparse matrix{};
-  matrix.nrow = matrix.ncol = static_cast<std::size_t>(size);
-  matrix.nzmax = static_cast<std::size_t>(nonzeros);
-  matrix.p = w.column_starts.data();
-  matrix.i = w.rows.data();
-  matrix.x = w.values.data();
-  matrix.stype = 1;
-  matrix.itype = CHOLMOD_INT;
-  matrix.xtype = CHOLMOD_REAL;
-  matrix.dtype = CHOLMOD_DOUBLE;
-  matrix.sorted = true;
-  matrix.packed = true;
+  cholmod_sparse matrix =
+      upper_triangle_view(static_cast<std::size_t>(size), static_cast<std::size_t>(nonzeros),
+                          w.column_starts.data(), w.rows.data(), w.values.data());
   cholmod_factor* factor = cholmod_analyze(&matrix, &w.common);
   if (factor == nullptr) throw std::runtime_error("CHOLMOD could not analyse a truss state");
   cholmod_factorize(&matrix, factor, &w.common);

@@ -1,5 +1,7 @@
 #include "truss_solver.hpp"
 
+#include "cholmod_view.hpp"
+
 #include <cholmod.h>
 
 #include <algorithm>
@@ -37,17 +39,8 @@ std::vector<NodeId> amd_node_order(int node_count, std::span<const Strut> struts
   cholmod_start(&common);
   common.print = 0;
   common.error_handler = nullptr;
-  cholmod_sparse pattern{};
-  pattern.nrow = pattern.ncol = static_cast<std::size_t>(node_count);
-  pattern.nzmax = rows.size();
-  pattern.p = column_starts.data();
-  pattern.i = rows.data();
-  pattern.stype = 1;
-  pattern.itype = CHOLMOD_INT;
-  pattern.xtype = CHOLMOD_PATTERN;
-  pattern.dtype = CHOLMOD_DOUBLE;
-  pattern.sorted = true;
-  pattern.packed = true;
+  cholmod_sparse pattern = upper_triangle_view(static_cast<std::size_t>(node_count), rows.size(),
+                                               column_starts.data(), rows.data(), nullptr);
   std::vector<NodeId> order(static_cast<std::size_t>(node_count));
   const bool ordered = cholmod_amd(&pattern, nullptr, 0, order.data(), &common) != 0;
   cholmod_finish(&common);

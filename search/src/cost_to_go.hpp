@@ -137,7 +137,8 @@ class CostToGoTable {
   const AliveGraph<W>& graph_;
   TaskCostModel<W>& model_;
   /// Entry poses of each state (poses of the tasks that lead into it), deduplicated. Where no
-  /// term depends on the pose, one placeholder: every entry has the same value.
+  /// term depends on the pose, each state has the one entry pose 0, standing for all of them
+  /// (value() then ignores the pose it is given).
   void fill_entry_poses() {
     const std::size_t n = graph_.size();
     if (pose_free_) {
