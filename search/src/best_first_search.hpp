@@ -5,14 +5,15 @@
 // and the anytime behaviour, written once.
 //
 // A* with an admissible bound h that need not be consistent (a node reached again more cheaply
-// is re-opened). Anytime: after 1, 2, 4, ... expansions the planner dives from the node being
-// expanded; the best dive is the incumbent, children with g + h >= its cost are not opened, and
-// once the least f of the open list reaches it the incumbent is a proven optimum. Ties on f go to
-// the node with more progress, a measure the planner gives (the bits installed, for assembly):
-// rotation has wide plateaus of equal f, and a breadth-first order among them reached no goal
-// (and gave the dives shallow nodes to start from).
+// is re-opened). Anytime: after 1, 2, 4, ... expansions, and then every kDiveInterval, the
+// planner dives from the node being expanded; the best dive is the incumbent, children with g + h
+// >= its cost are not opened, and once the least f of the open list reaches it the incumbent is a
+// proven optimum. Ties on f go to the node with more progress, a measure the planner gives (the
+// bits installed, for assembly): rotation has wide plateaus of equal f, and a breadth-first order
+// among them reached no goal (and gave the dives shallow nodes to start from).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <queue>
@@ -139,7 +140,7 @@ class BestFirstSearch {
         }
       }
       if (expansions_ == next_dive) {
-        next_dive *= 2;
+        next_dive = std::min(next_dive * 2, next_dive + kDiveInterval);
         offer_plan(planner.dive(top.id));
       }
       planner.expand(top.id, nodes_[top.id]);
@@ -191,6 +192,10 @@ class BestFirstSearch {
       return id > o.id;
     }
   };
+
+  // A long search keeps diving: the nodes it expands late are deep, and their dives are the best
+  // plans a stopped search has. A dive costs about as much as a few hundred expansions.
+  static constexpr std::uint64_t kDiveInterval = std::uint64_t{1} << 16;
 
   NodeTable<Node> nodes_;
   std::size_t max_successors_;

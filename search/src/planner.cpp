@@ -140,6 +140,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
+/// Dives after this many expansions also run a beam of kBeamWidth plans (planner dives).
+constexpr std::uint64_t kBeamAfter = std::uint64_t{1} << 16;
+constexpr std::size_t kBeamWidth = 64;
 
 /// What the completion oracle holds while an engine runs, with the backward enumeration behind it
 /// (both are kept to the end).
@@ -523,7 +526,88 @@ class AssemblySearch {
                                             fixture, ahead.tasks, lookahead);
     plain.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
                                             fixture, plain.tasks);
-    return plain.cost < ahead.cost ? plain : ahead;
+    Completion best = plain.cost < ahead.cost ? std::move(plain) : std::move(ahead);
+    // A long search's greedy dives stray where the bound is weak (the 3-ring under translation:
+    // after 20 s, greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives are rare enough to afford a beam.
+    if (search_.expansions() >= kBeamAfter) {
+      Completion beam = beam_dive(id, fixture);
+      if (beam.cost < best.cost) best = std::move(beam);
+    }
+    return best;
+  }
+
+  /// The node's path completed by a beam of kBeamWidth partial plans, task by task (every plan
+  /// in a beam has done as many tasks), each ranked by its cost plus the bound on the rest and
+  /// kept only if its state can still be completed.
+  Completion beam_dive(Id id, PieceId fixture) {
+    struct Entry {
+      State state;
+      int pose;
+      double g;
+      std::int32_t parent;  // in the layer before
+      std::int32_t rule;
+      int slot;
+    };
+    struct Candidate {
+      double rank;
+      Entry entry;
+    };
+    const Node& node = search_.node(id);
+    std::vector<std::vector<Entry>> layers{{Entry{node.state, node.pose, node.g, -1, -1, -1}}};
+    std::vector<Candidate> candidates;
+    while (layers.back().front().state != rules_.complete_state()) {
+      const std::vector<Entry>& layer = layers.back();
+      candidates.clear();
+      for (std::size_t k = 0; k < layer.size(); ++k) {
+        const Entry& e = layer[k];
+        const double inertia = model_.inertia(e.state);
+        const std::vector<std::uint64_t> present = model_.present(e.state);
+        rules_.for_each_successor(e.state, [&](int rule_index, const State& next, unsigned dirs) {
+          const TaskRule<W>& r = rules_.rule(rule_index);
+          const double paid = model_.install(model_.struts_added(present, rule_index)) +
+                              model_.stability(next, fixture);
+          const int missing = model_.missing_after(present, rule_index);
+          const double next_inertia = model_.inertia(next);
+          for (int d = 0; d < r.direction_count; ++d) {
+            const int q = model_.pose_of(rule_index, d);
+            if (!(dirs & (1u << d)) || !model_.reachable(q)) continue;
+            const double g = e.g + paid + model_.motion(e.pose, q, inertia);
+            const double rank = g + heuristic_.lower_bound(next, q, next_inertia, missing);
+            candidates.push_back(
+                {rank, Entry{next, q, g, static_cast<std::int32_t>(k), rule_index, d}});
+          }
+        });
+      }
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.rank < b.rank; });
+      std::vector<Entry> kept;
+      for (const Candidate& c : candidates) {
+        if (kept.size() == kBeamWidth) break;
+        const bool seen = std::any_of(kept.begin(), kept.end(), [&](const Entry& e) {
+          return e.pose == c.entry.pose && e.state == c.entry.state;
+        });
+        if (seen || c.rank == kInfinity || !oracle_.can_complete(c.entry.state)) continue;
+        kept.push_back(c.entry);
+      }
+      if (kept.empty()) return {};
+      layers.push_back(std::move(kept));
+    }
+    const std::vector<Entry>& last = layers.back();
+    std::size_t at = static_cast<std::size_t>(
+        std::min_element(last.begin(), last.end(),
+                         [](const Entry& a, const Entry& b) { return a.g < b.g; }) -
+        last.begin());
+    Completion out;
+    out.cost = last[at].g;
+    std::vector<PlannedTask> rest;
+    for (std::size_t l = layers.size() - 1; l > 0; --l) {
+      const Entry& e = layers[l][at];
+      rest.push_back(planned_task(rules_.rule(e.rule), e.slot));
+      at = static_cast<std::size_t>(e.parent);
+    }
+    out.tasks = tasks_to(id);
+    out.tasks.insert(out.tasks.end(), rest.rbegin(), rest.rend());
+    return out;
   }
 
   std::vector<PlannedTask> tasks_to(Id id) const {

@@ -27,7 +27,14 @@
 //   whose every edge is at least the units' distance d (or the distance from here). So the
 //   weight of a minimum spanning tree over here and any subset of the remaining units, with
 //   those distances, is a bound too; it is taken over the farthest units (a spanning tree over
-//   more units can weigh less: the extra units act as Steiner points).
+//   more units can weigh less: the extra units act as Steiner points). Strongest, over all the
+//   remaining units: the first leg of the rest is at least the nearest remaining unit, and the
+//   rest of it a walk through every remaining unit, so at least a minimum spanning tree over
+//   them (path_bound). Units whose poses meet at the same lab points (a unit's images under the
+//   truss's rotations) are one node of that tree, and two nodes are as far apart as their
+//   nearest points that a remaining unit may still use: a pentahedron or a half-built
+//   octahedron its one direction, a tetrahedron its directions still clear. On the 3-ring
+//   under translation this raised A*'s proven bound after 20 s from 14.9 to 19.4 m.
 // - time: per axis, the trapezoidal move time t(d) is non-decreasing and subadditive
 //   (t(d1 + d2) <= t(d1) + t(d2): concave with t(0) = 0), and per-axis distances obey the triangle
 //   inequality, so the time of the max-of-axes move obeys it too: the farthest remaining unit's
@@ -50,6 +57,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <limits>
 #include <span>
 #include <vector>
@@ -98,14 +106,26 @@ class RemainingCostBound {
             r.blocked[static_cast<std::size_t>(d)];
       }
     }
-    // The nearest poses of two units, over every reachable direction of each.
+    // The directions any task of each unit may use: a pentahedron has one.
+    std::vector<char> usable(poses_, 0);
+    for (const TaskRule<W>& r : rules.rules()) {
+      for (int d = 0; d < r.direction_count; ++d)
+        usable[static_cast<std::size_t>(r.unit) * 6 +
+               static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
+    }
+    // The nearest poses of two units, over every usable reachable direction of each.
     unit_distance_.assign(units_ * units_, kInf);
     for (std::size_t p = 0; p < poses_; ++p) {
       for (std::size_t q = 0; q < poses_; ++q) {
-        if (!reachable_[p] || !reachable_[q]) continue;
+        if (!reachable_[p] || !reachable_[q] || !usable[p] || !usable[q]) continue;
         double& d = unit_distance_[(p / 6) * units_ + q / 6];
         d = std::min(d, translation_[p * poses_ + q]);
       }
+    }
+    group_units(usable);
+    usable_directions_.assign(units_, 0);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      if (usable[p] && reachable_[p]) usable_directions_[p / 6] |= 1u << (p % 6);
     }
     // The nearest pose of each unit from each pose, over every reachable direction.
     nearest_translation_.assign(poses_ * units_, kInf);
@@ -154,6 +174,7 @@ class RemainingCostBound {
                              weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
     std::array<std::uint16_t, 256> remaining{};
     std::array<double, 256> near{};
+    std::array<std::uint8_t, 256> directions{};  // of each remaining unit, those it may still use
     std::size_t remaining_count = 0;
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
@@ -184,22 +205,33 @@ class RemainingCostBound {
         translation = std::max(translation, ok ? translation_[at] : kInf);
         time = std::max(time, ok ? time_[at] : kInf);
         energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
+        if (ok && remaining_count < remaining.size()) {
+          remaining[remaining_count] = static_cast<std::uint16_t>(u);
+          directions[remaining_count] = static_cast<std::uint8_t>(1u << fixed_direction);
+          near[remaining_count++] = translation_[at];
+        }
         continue;
       }
       // A tetrahedron not yet installed will be approached from a direction clear now: occupancy
       // only grows, so a blocked direction stays blocked.
       double near_u = nearest_translation_[from * units_ + u];
+      unsigned open = usable_directions_[u];
       if (installs_only && unit.is_tetrahedron() && !s.test(offset)) {
         near_u = kInf;
+        open = 0;
         for (int d = 0; d < 6; ++d) {
           const std::size_t q = u * 6 + static_cast<std::size_t>(d);
-          if (reachable_[q] && !s.intersects(tetrahedron_blocked_[q]))
+          if (reachable_[q] && !s.intersects(tetrahedron_blocked_[q])) {
             near_u = std::min(near_u, translation_[from * poses_ + q]);
+            open |= 1u << d;
+          }
         }
+        open &= usable_directions_[u];
       }
       translation = std::max(translation, near_u);
       if (remaining_count < remaining.size()) {
         remaining[remaining_count] = static_cast<std::uint16_t>(u);
+        directions[remaining_count] = static_cast<std::uint8_t>(open);
         near[remaining_count++] = near_u;
       }
       time = std::max(time, nearest_time_[from * units_ + u]);
@@ -217,6 +249,7 @@ class RemainingCostBound {
     // Any set of pairs gives a bound; the pairs among the kPairUnits farthest units give nearly
     // all of it at a fraction of the cost of every pair.
     if (weights_.uses(CostTerm::Translation)) {
+      translation = std::max(translation, path_bound(remaining, near, directions, remaining_count));
       if (remaining_count > kPairUnits) {
         // The kPairUnits farthest by insertion into a short list, farthest first: a few dozen
         // units, so cheaper than a general partial sort.
@@ -280,6 +313,124 @@ class RemainingCostBound {
     return weight;
   }
 
+  /// The rest of the plan goes from here to a first remaining unit, then through all of them:
+  /// at least the nearest of them plus a minimum spanning tree over them, each unit at a pose
+  /// it may still use. The tree is taken over groups of units whose poses meet at the same lab
+  /// points (the images of a unit under the truss's rotations: the turntable turns them onto
+  /// one another), at distance 0 within a group; two groups are as far apart as their nearest
+  /// two points that some remaining unit of each may still use.
+  double path_bound(const std::array<std::uint16_t, 256>& units,
+                    const std::array<double, 256>& near,
+                    const std::array<std::uint8_t, 256>& directions, std::size_t count) const {
+    if (count == 0) return 0.0;
+    std::array<std::uint64_t, 256> points{};  // of each group, the lab points still usable
+    std::array<std::uint16_t, 256> present{};
+    std::size_t groups = 0;
+    double first = kInf;
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t u = units[k];
+      const std::uint16_t g = group_of_[u];
+      if (points[g] == 0) present[groups++] = g;
+      for (unsigned d = directions[k]; d != 0; d &= d - 1)
+        points[g] |= point_bit_[u * 6 + static_cast<std::size_t>(std::countr_zero(d))];
+      first = std::min(first, near[k]);
+      if (points[g] == 0) return kInf;  // a unit with no pose left: no plan
+    }
+    std::array<double, 256> best;
+    std::fill_n(best.begin(), groups, kInf);
+    best[0] = 0.0;
+    std::array<bool, 256> in_tree{};
+    double weight = 0.0;
+    for (std::size_t step = 0; step < groups; ++step) {
+      std::size_t pick = groups;
+      for (std::size_t k = 0; k < groups; ++k) {
+        if (!in_tree[k] && (pick == groups || best[k] < best[pick])) pick = k;
+      }
+      in_tree[pick] = true;
+      weight += best[pick];
+      const std::uint16_t from = present[pick];
+      for (std::size_t k = 0; k < groups; ++k) {
+        if (!in_tree[k])
+          best[k] =
+              std::min(best[k], group_distance(from, points[from], present[k], points[present[k]]));
+      }
+    }
+    return weight + first;
+  }
+
+  /// The least distance between the lab points `a_points` of group a and `b_points` of group b.
+  double group_distance(std::size_t a, std::uint64_t a_points, std::size_t b,
+                        std::uint64_t b_points) const {
+    const std::size_t width = group_points_[b].size();
+    if (width > 64 || group_points_[a].size() > 64) return group_distance_[a * group_count_ + b];
+    const double* table = &point_distance_[point_distance_at_[a * group_count_ + b]];
+    double d = kInf;
+    for (std::uint64_t i = a_points; i != 0; i &= i - 1) {
+      const double* row = table + static_cast<std::size_t>(std::countr_zero(i)) * width;
+      for (std::uint64_t j = b_points; j != 0; j &= j - 1)
+        d = std::min(d, row[std::countr_zero(j)]);
+    }
+    return d;
+  }
+
+  /// Groups the units joined by distance-0 pairs (group_of_); gives each group's distinct lab
+  /// points (group_points_, a pose at each; point_bit_ of each pose), the distances between the
+  /// points of every two groups (point_distance_), and each pair of groups' least distance
+  /// (group_distance_, for a group of more than 64 points).
+  void group_units(const std::vector<char>& usable) {
+    std::vector<std::size_t> parent(units_);
+    for (std::size_t u = 0; u < units_; ++u)
+      parent[u] = u;
+    const auto root = [&](std::size_t u) {
+      while (parent[u] != u)
+        u = parent[u] = parent[parent[u]];
+      return u;
+    };
+    for (std::size_t u = 0; u < units_; ++u) {
+      for (std::size_t v = u + 1; v < units_; ++v) {
+        if (unit_distance_[u * units_ + v] <= 1e-12) parent[root(v)] = root(u);
+      }
+    }
+    std::vector<std::size_t> index(units_, units_);
+    group_of_.assign(units_, 0);
+    group_count_ = 0;
+    for (std::size_t u = 0; u < units_; ++u) {
+      std::size_t& at = index[root(u)];
+      if (at == units_) at = group_count_++;
+      group_of_[u] = static_cast<std::uint16_t>(at);
+    }
+    group_points_.assign(group_count_, {});
+    point_bit_.assign(poses_, 0);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      if (!reachable_[p] || !usable[p]) continue;
+      std::vector<std::size_t>& pts = group_points_[group_of_[p / 6]];
+      std::size_t at = 0;
+      while (at < pts.size() && translation_[pts[at] * poses_ + p] > 1e-12)
+        ++at;
+      if (at == pts.size()) pts.push_back(p);
+      point_bit_[p] = at < 64 ? std::uint64_t{1} << at : 0;
+    }
+    group_distance_.assign(group_count_ * group_count_, kInf);
+    for (std::size_t u = 0; u < units_; ++u) {
+      for (std::size_t v = 0; v < units_; ++v) {
+        double& d = group_distance_[group_of_[u] * group_count_ + group_of_[v]];
+        d = std::min(d, group_of_[u] == group_of_[v] ? 0.0 : unit_distance_[u * units_ + v]);
+      }
+    }
+    point_distance_at_.assign(group_count_ * group_count_, 0);
+    point_distance_.clear();
+    for (std::size_t a = 0; a < group_count_; ++a) {
+      for (std::size_t b = 0; b < group_count_; ++b) {
+        point_distance_at_[a * group_count_ + b] = point_distance_.size();
+        if (group_points_[a].size() > 64 || group_points_[b].size() > 64) continue;
+        for (std::size_t p : group_points_[a]) {
+          for (std::size_t q : group_points_[b])
+            point_distance_.push_back(a == b ? 0.0 : translation_[p * poses_ + q]);
+        }
+      }
+    }
+  }
+
   static bool listed(std::span<const UnitId> units, std::size_t u) {
     return std::find(units.begin(), units.end(), static_cast<UnitId>(u)) != units.end();
   }
@@ -314,6 +465,14 @@ class RemainingCostBound {
   std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
   std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
   std::vector<double> unit_distance_;                           // [unit][unit]
+  std::vector<unsigned> usable_directions_;                     // [unit]: reachable, some task's
+  std::vector<std::uint16_t> group_of_;                         // [unit]
+  std::vector<std::vector<std::size_t>> group_points_;          // [group]: a pose at each point
+  std::vector<std::uint64_t> point_bit_;                        // [pose]: its point in its group
+  std::vector<double> point_distance_;          // [group a][group b][point of a][point of b]
+  std::vector<std::size_t> point_distance_at_;  // [group a][group b]: where a's rows start
+  std::vector<double> group_distance_;          // [group][group]
+  std::size_t group_count_ = 0;
   std::vector<char> reachable_;
   std::vector<Bits<W>> tetrahedron_blocked_;  // [pose of a tetrahedron]: its clearance mask
   double install_per_strut_ = 0.0;
