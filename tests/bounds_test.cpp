@@ -82,6 +82,7 @@ struct Tally {
   std::uint64_t tight = 0;    // h equal to V (to rounding) where V > 0
   std::uint64_t over = 0;     // h above V: inadmissible
   double worst_ratio = 0.0;
+  double ratio_sum = 0.0;  // of h / V over the pairs with V > 0
   std::string first_over;
 
   /// `where()` names the pair, asked only of the first one over.
@@ -94,6 +95,7 @@ struct Tally {
     ++pairs;
     if (v > 0.0) {
       worst_ratio = std::max(worst_ratio, h / v);
+      ratio_sum += h / v;
       if (!exceeds(v, h)) ++tight;
     }
     if (exceeds(h, v)) {
@@ -103,9 +105,9 @@ struct Tally {
   }
   /// One line for the log (docs/reliability.md quotes these counts).
   void report(const std::string& what) const {
-    std::printf("%-58s %8llu pairs, %5.1f%% tight, max h/V %.4f, %llu without a plan\n",
+    std::printf("%-58s %8llu pairs, %5.1f%% tight, max h/V %.4f, mean %.4f, %llu without a plan\n",
                 what.c_str(), static_cast<unsigned long long>(pairs),
-                pairs ? 100.0 * tight / pairs : 0.0, worst_ratio,
+                pairs ? 100.0 * tight / pairs : 0.0, worst_ratio, pairs ? ratio_sum / pairs : 0.0,
                 static_cast<unsigned long long>(no_plan));
   }
 };
@@ -293,6 +295,19 @@ INSTANTIATE_TEST_SUITE_P(Bounds, AssemblyBoundAtAlivePairs,
                                           testing::ValuesIn(kFacilities),
                                           testing::ValuesIn(kObjectives)),
                          alive_case_name);
+// The translation bound's strength: over the 1,605,768 alive pairs of the NASA truss, h averages
+// at least half of V. The bound over the whole rest of the plan (a spanning tree over every
+// remaining unit, heuristics.hpp) averages 0.516 (4.2 % of the pairs tight); over the farthest
+// eight units only it averaged 0.462 (1.7 % tight), and A* expanded 2.3 times as many nodes.
+TEST(TranslationBound, AveragesMostOfTheCostToGoOnTheNasaTruss) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const TrussTables tables(s);
+  EngineModel engine(tables, default_facility(), parse_cost_expression("translation"));
+  const Tally t = check_alive_pairs(engine, nullptr);
+  expect_admissible(t, "nasa-102 free translation");
+  EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), 0.5);
+}
+
 // The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
 // free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
 // have none), the 3 x 8 strip on the free table (the travel limits are checked above too).
