@@ -218,6 +218,8 @@ class RuleTables {
 
   /// True when `s` is exactly one first piece (so that removing it leaves the empty state).
   bool is_single_piece(const State& s) const {
+    // Most states hold more bits than any first piece: no need to scan the rules.
+    if (s.count() > first_piece_bits_) return false;
     for (const TaskRule<W>& r : rules_) {
       if (r.required.none() && r.adds == s) return true;
     }
@@ -249,6 +251,7 @@ class RuleTables {
   std::vector<UnitRules> units_;
   State complete_;
   int task_count_ = 0;
+  int first_piece_bits_ = 0;  // the most bits a first piece (a rule that requires nothing) adds
 
   RuleKernel kernel_;
   std::vector<TetrahedronBlock> tetrahedron_blocks_;  // states of up to kKernelWords words
