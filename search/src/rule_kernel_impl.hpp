@@ -89,80 +89,32 @@ inline Vector evaluate(const TetrahedronBlock<W>& b, int p, const Vector (&s)[W]
   return dirs & ok;
 }
 
-/// Bit k set when lane k of the piece is all ones, the others zero (a comparison's result).
-inline unsigned true_lanes(const Vector& v) {
-#if defined(__AVX512F__)
-  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(v));
-#elif defined(__AVX2__)
-  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(v)));
-#else
-  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(v)));
-#endif
-}
-
-/// All ones in the lanes whose P_m rule applies. With kTwoSupportWords, the support is read
-/// from the two words at b.support_word only (PentahedronBlock::support_word).
-template <int W, int kWords, bool kRemoval, bool kTwoSupportWords>
-inline Vector pentahedron_applies(const PentahedronBlock<W>& b, int p, const Vector (&s)[W]) {
+template <int W, int kWords, bool kRemoval>
+inline Vector evaluate(const PentahedronBlock<W>& b, int p, const Vector (&s)[W]) {
   // Two support bits or more: two in the OR of the words, or one place set in two words (which
   // the OR merges). One test for both, rather than one per word; and the unit and clearance are
   // one test too (PentahedronBlock::tested).
   Vector any{}, collide{}, mismatch{};
   for (int k = 0; k < kWords; ++k) {
-    if constexpr (!kTwoSupportWords) {
-      const Vector x = s[k] & piece(b.support[k], p);
-      collide |= any & x;
-      any |= x;
-    }
+    const Vector x = s[k] & piece(b.support[k], p);
+    collide |= any & x;
+    any |= x;
     mismatch |=
         (s[k] & piece(b.tested[k], p)) ^ piece(kRemoval ? b.required_after[k] : b.required[k], p);
   }
-  if constexpr (kTwoSupportWords) {
-    const int k = b.support_word;
-    const Vector x0 = s[k] & piece(b.support[k], p);
-    const Vector x1 = s[k + 1] & piece(b.support[k + 1], p);
-    collide = x0 & x1;
-    any = x0 | x1;
-  }
   const Vector unsupported = is_zero((any & (any - 1)) | collide) & piece(b.needs_support, p);
-  return is_zero(mismatch) & ~unsupported;
+  return is_zero(mismatch) & ~unsupported & 1;
 }
 
-template <int W, int kWords, bool kRemoval, bool kTwoSupportWords>
-inline unsigned pentahedron_lanes(const PentahedronBlock<W>& b, const Vector (&s)[W]) {
-  unsigned mask = 0;
-  for (int p = 0; p < kPieces; ++p)
-    mask |= true_lanes(pentahedron_applies<W, kWords, kRemoval, kTwoSupportWords>(b, p, s))
-            << (p * kPieceLanes);
-  return mask;
-}
-
-template <int W, int kWords, bool kRemoval>
-inline void evaluate_block(const TetrahedronBlock<W>& b, const Vector (&s)[W], Lanes& dirs,
-                           std::uint64_t* live, std::size_t block) {
+template <int W, int kWords, bool kRemoval, typename Block>
+inline void evaluate_block(const Block& b, const Vector (&s)[W], Lanes& dirs, std::uint64_t* live,
+                           std::size_t block) {
   unsigned mask = 0;
   for (int p = 0; p < kPieces; ++p) {
     const Vector d = evaluate<W, kWords, kRemoval>(b, p, s);
     reinterpret_cast<UnalignedVector*>(&dirs)[p] = d;
     mask |= nonzero_lanes(d) << (p * kPieceLanes);
   }
-  live[block / 8] |= std::uint64_t{mask} << (8 * (block % 8));
-}
-
-/// A P_m rule has one direction: every lane's is 1, live or not, so that only the live lanes
-/// are computed.
-template <int W, int kWords, bool kRemoval>
-inline void evaluate_block(const PentahedronBlock<W>& b, const Vector (&s)[W], Lanes& dirs,
-                           std::uint64_t* live, std::size_t block) {
-  unsigned mask;
-  if constexpr (kWords >= 3) {
-    mask = b.support_word >= 0 ? pentahedron_lanes<W, kWords, kRemoval, true>(b, s)
-                               : pentahedron_lanes<W, kWords, kRemoval, false>(b, s);
-  } else {
-    mask = pentahedron_lanes<W, kWords, kRemoval, false>(b, s);
-  }
-  for (int p = 0; p < kPieces; ++p)
-    reinterpret_cast<UnalignedVector*>(&dirs)[p] = Vector{} + 1;
   live[block / 8] |= std::uint64_t{mask} << (8 * (block % 8));
 }
 

@@ -225,21 +225,6 @@ void RuleTables<W>::build_kernel() {
       }
       b.needs_support[lane] = rule.role == TaskRole::SecondHalf ? 0 : kAll;
     }
-    // The two consecutive words, within the layout's, that hold every support bit of a block.
-    const int words = layout_.word_count();
-    for (PentahedronBlock& b : pentahedron_blocks_) {
-      int low = words, high = -1;
-      for (int w = 0; w < words; ++w) {
-        for (int lane = 0; lane < kLanes; ++lane) {
-          if (b.support[w][lane] != 0) {
-            low = std::min(low, w);
-            high = std::max(high, w);
-          }
-        }
-      }
-      const int first = std::max(0, std::min(low, words - 2));
-      b.support_word = words >= 2 && high <= first + 1 ? first : -1;
-    }
     kernel_functions_ = &kernel::functions<W>(kernel_);
   }
 }

@@ -55,16 +55,10 @@ struct alignas(64) TetrahedronBlock {
 /// match (required all ones). `tested` is the rule's unit mask and its clearance together: the
 /// two are disjoint and `required` lies in the unit, so that the state matches the rule on
 /// `tested` exactly when its unit holds what the rule requires and the direction is clear.
-///
-/// A P_m rule's supports are three tetrahedra, which on the 3-ring hexagon lie in one or two of
-/// its three words while its clearance spans all three. `support_word` is the first of two
-/// consecutive words that hold every support bit of the block (the others are zero), so that a
-/// kernel of three words or more tests two words of support, not all; -1 where no two words do.
 template <int W>
 struct alignas(64) PentahedronBlock {
   Lanes tested[W], required[W], required_after[W], support[W];
   Lanes needs_support;
-  int support_word = -1;
 };
 
 /// The blocks of one RuleTables, tetrahedra first.
@@ -80,9 +74,8 @@ struct Blocks {
 };
 
 /// Evaluates every block on `s` (installations, or with the removal form whether each rule
-/// installed its piece last): bit 8 * b + lane of `live` is set for each lane with a feasible
-/// direction, and dirs[b] gets block b's feasible directions in those lanes (a P_m block's
-/// other lanes may hold anything). `live` must start zeroed.
+/// installed its piece last): dirs[b] gets block b's feasible directions per lane, bit
+/// 8 * b + lane of `live` is set for each lane with any. `live` must start zeroed.
 template <int W>
 using EvaluateBlocks = void (*)(const Blocks<W>& blocks, const Bits<W>& s, Lanes* dirs,
                                 std::uint64_t* live);
