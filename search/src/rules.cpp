@@ -1,5 +1,7 @@
 #include "trussplan/search/rules.hpp"
 
+#include <algorithm>
+
 namespace trussplan {
 
 const char* to_string(TaskRole role) {
@@ -157,6 +159,9 @@ RuleTables<W>::RuleTables(const Structure& structure, RuleKernel kernel)
         rules_.push_back(r);
       }
     }
+  }
+  for (const TaskRule<W>& r : rules_) {
+    if (r.required.none()) first_piece_bits_ = std::max(first_piece_bits_, r.adds.count());
   }
   build_kernel();
 }
