@@ -5,17 +5,37 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "best_first_search.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/heuristics.hpp"
+#include "trussplan/search/removal_oracle.hpp"
 #include "trussplan/search/state_graph.hpp"
 
 namespace trussplan {
 
 using detail::kInfinity;
+
+namespace {
+
+// A stopped search completes plans from its best open nodes for at most this long (the search
+// stops this much before the deadline), and from at most this many of them: planner.cpp's figures.
+constexpr double kCompletionSeconds = 0.25;
+constexpr std::size_t kCompletionNodes = 32;
+// The assembly planned to seed a disassembly or teardown (reversed) spends at most this long and
+// this share of the time left.
+constexpr double kSeedSeconds = 5.0;
+constexpr double kSeedShare = 0.25;
+
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
+}
+
+}  // namespace
 
 template <int W>
 struct RestructurePlanner<W>::Impl {
@@ -77,6 +97,9 @@ struct RestructurePlanner<W>::Impl {
   std::unordered_map<PieceId, std::optional<PlanResult>> teardowns;
   /// Alive states of the assemblies that start with a given piece, built when first needed.
   std::unordered_map<PieceId, FlatStateSet<W>> alive_from;
+  /// Where those do not fit: the lazy answer to "can this state be taken down to the fixture?"
+  /// (removal_oracle.hpp), by fixture.
+  std::unordered_map<PieceId, std::unique_ptr<RemovalOracle<W>>> removal_oracles;
 
   const Structure& structure() const { return rules.structure(); }
 
@@ -131,6 +154,12 @@ struct RestructurePlanner<W>::Impl {
     for (typename AliveGraph<W>::Id id = 0; id < g.size(); ++id)
       set.insert(g.state(id));
     return &alive_from.emplace(fixture, std::move(set)).first->second;
+  }
+
+  RemovalOracle<W>& removal_oracle(PieceId fixture) {
+    auto& slot = removal_oracles[fixture];
+    if (!slot) slot = std::make_unique<RemovalOracle<W>>(rules, fixture_bits(fixture));
+    return *slot;
   }
 
   bool holds_strut(const State& s, StrutId strut) const {
@@ -209,17 +238,253 @@ struct RestructurePlanner<W>::Impl {
     const Job& job;
     Search& search;
     const FlatStateSet<W>* alive;  // the removals stay in these states, when set
+    RemovalOracle<W>* down;        // or in those this passes (may_take_down), when set
     State fixture_mask;
 
     bool is_goal(const Node& n) const {
       return n.tag == kInstalling ? n.state == impl.rules.complete_state()
                                   : job.when == Switch::Never && n.state.none();
     }
-    detail::Completion dive(Id) const { return {}; }
     std::size_t memory_bytes() const {
-      return impl.model.memo_bytes() + impl.oracle.memory_bytes();
+      return impl.model.memo_bytes() + impl.oracle.memory_bytes() +
+             (down != nullptr ? down->memory_bytes() : 0);
     }
-    RunStatus status() const { return impl.oracle.status(); }
+    RunStatus status() const {
+      if (impl.oracle.status() != RunStatus::Complete || down == nullptr)
+        return impl.oracle.status();
+      return down->status();
+    }
+
+    /// Whether a removal may leave `before` (not empty): the fixture stays, and a job that
+    /// takes everything off stays where the fixture can still be reached.
+    bool removal_kept(const State& before) const {
+      if ((before & fixture_mask) != fixture_mask) return false;
+      if (alive != nullptr) return alive->contains(before);
+      return down == nullptr || down->may_take_down(before);
+    }
+
+    /// The tasks from the start to node `id` (a phase switch is none).
+    std::vector<PlannedTask> tasks_to(Id id) const {
+      std::vector<PlannedTask> tasks;
+      for (Id at : search.path_to(id)) {
+        const Node& n = search.node(at);
+        if (n.rule < 0) continue;
+        PlannedTask t = detail::planned_task(impl.rules.rule(n.rule), n.slot);
+        t.action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
+        tasks.push_back(t);
+      }
+      return tasks;
+    }
+
+    /// One greedy step of a dive: the task, its cost and the state and pose it leaves.
+    struct Step {
+      double cost = kInfinity;
+      double rank = kInfinity;
+      int rule = -1;
+      int slot = -1;
+      State next{};
+    };
+
+    /// The cheapest next task from (s, pose) in `phase` into a state `accept` takes, ranked by
+    /// its cost plus, with `ahead`, the search's bound on the rest after it: the costs of
+    /// expand(), one direction per task (its best).
+    template <typename Accept>
+    Step cheapest_step(const State& s, int pose, std::int32_t phase, bool ahead,
+                       const Accept& accept) {
+      Impl& m = impl;
+      const bool has_before = pose >= 0;
+      const double inertia = has_before ? m.model.inertia(s) : 0.0;
+      const std::vector<std::uint64_t> present = m.model.present(s);
+      std::vector<Step> candidates;
+      auto consider = [&](int rule_index, const State& next, unsigned dirs, double paid,
+                          const auto& bound) {
+        const TaskRule<W>& r = m.rules.rule(rule_index);
+        Step best;
+        for (int d = 0; d < r.direction_count; ++d) {
+          if (!(dirs & (1u << d))) continue;
+          const int q = m.model.pose_of(rule_index, d);
+          if (!m.model.reachable(q)) continue;
+          const double c = paid + (has_before ? m.model.motion(pose, q, inertia) : 0.0);
+          const double rank = c + (ahead ? bound(q) : 0.0);
+          if (rank < best.rank) best = {c, rank, rule_index, d, next};
+        }
+        if (best.rule >= 0) candidates.push_back(best);
+      };
+      if (phase == kInstalling) {
+        m.rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
+          const TaskRule<W>& r = m.rules.rule(rule_index);
+          if (s.none() && job.fixture != kNone && r.piece != job.fixture) return;
+          const double paid = has_before
+                                  ? m.model.install(m.model.struts_added(present, rule_index)) +
+                                        m.stability_of(next, job.fixture)
+                                  : 0.0;
+          const int missing = m.model.missing_after(present, rule_index);
+          consider(rule_index, next, dirs, paid, [&](int q) {
+            return m.heuristic.lower_bound(next, q, m.model.inertia(next), missing);
+          });
+        });
+      } else {
+        m.rules.for_each_predecessor(s, [&](int rule_index, const State& before, unsigned dirs) {
+          if (!before.none() && (before & fixture_mask) != fixture_mask) return;
+          const double paid =
+              has_before
+                  ? m.model.install(m.model.struts_added(m.model.present(before), rule_index)) +
+                        m.stability_of(before, job.fixture)
+                  : 0.0;
+          consider(rule_index, before, dirs, paid,
+                   [&](int q) { return m.removal_bound(job, before, q); });
+        });
+      }
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const Step& a, const Step& b) { return a.rank < b.rank; });
+      for (const Step& c : candidates) {
+        if (accept(c.next)) return c;
+      }
+      return {};
+    }
+
+    /// Appends to `tasks` a greedy completion of the job from (s, pose) in `phase`: removals
+    /// that keep the job possible until it may switch (it switches at once), then installs into
+    /// states that can be completed. Its cost; +infinity when it found no way on.
+    double complete_greedily(State s, int pose, std::int32_t phase, bool ahead,
+                             std::vector<PlannedTask>& tasks) {
+      double total = 0.0;
+      const auto completable = [this](const State& next) { return impl.oracle.can_complete(next); };
+      const auto removable = [this](const State& before) {
+        if (before.none()) return true;
+        if (alive != nullptr) return alive->contains(before);
+        return down == nullptr || down->can_take_down(before);
+      };
+      while (true) {
+        if (phase == kInstalling) {
+          if (s == impl.rules.complete_state()) return total;
+        } else {
+          if (job.when == Switch::Never && s.none()) return total;
+          if (impl.may_switch(job, s)) {
+            phase = kInstalling;
+            total += impl.switch_cost(job);
+            continue;
+          }
+        }
+        const Step pick = phase == kInstalling ? cheapest_step(s, pose, phase, ahead, completable)
+                                               : cheapest_step(s, pose, phase, ahead, removable);
+        if (pick.rule < 0) return kInfinity;
+        PlannedTask t = detail::planned_task(impl.rules.rule(pick.rule), pick.slot);
+        t.action = phase == kInstalling ? TaskAction::Install : TaskAction::Remove;
+        tasks.push_back(t);
+        total += pick.cost;
+        pose = impl.model.pose_of(pick.rule, pick.slot);
+        s = pick.next;
+      }
+    }
+
+    /// What the search charges for `tasks` from (job.start, `pose`): +infinity when one of them
+    /// does not apply or they do not reach the job's goal.
+    double replay_cost(const std::vector<PlannedTask>& tasks, int pose) {
+      Impl& m = impl;
+      State s = job.start;
+      std::int32_t phase = kRemoving;
+      double total = 0.0;
+      for (const PlannedTask& t : tasks) {
+        if (t.action == TaskAction::Install && phase == kRemoving) {
+          if (!m.may_switch(job, s)) return kInfinity;
+          phase = kInstalling;
+          total += m.switch_cost(job);
+        }
+        if ((t.action == TaskAction::Install) != (phase == kInstalling)) return kInfinity;
+        const bool has_before = pose >= 0;
+        const double inertia = has_before ? m.model.inertia(s) : 0.0;
+        int rule = -1;
+        int slot = -1;
+        State next{};
+        auto match = [&](int rule_index, const State& to, unsigned dirs) {
+          const TaskRule<W>& r = m.rules.rule(rule_index);
+          if (rule >= 0 || r.piece != t.piece) return;
+          for (int d = 0; d < r.direction_count; ++d) {
+            if ((dirs & (1u << d)) && r.directions[static_cast<std::size_t>(d)] == t.direction) {
+              rule = rule_index;
+              slot = d;
+              next = to;
+            }
+          }
+        };
+        if (phase == kInstalling) {
+          m.rules.for_each_successor(s, match);
+        } else {
+          m.rules.for_each_predecessor(s, match);
+        }
+        if (rule < 0) return kInfinity;
+        const int q = m.model.pose_of(rule, slot);
+        if (!m.model.reachable(q)) return kInfinity;
+        if (has_before) {
+          const State& after = next;
+          const std::vector<std::uint64_t> present =
+              m.model.present(phase == kInstalling ? s : after);
+          total += m.model.install(m.model.struts_added(present, rule)) +
+                   m.stability_of(after, job.fixture) + m.model.motion(pose, q, inertia);
+        }
+        pose = q;
+        s = next;
+      }
+      const bool done = phase == kInstalling ? s == m.rules.complete_state()
+                                             : job.when == Switch::Never && s.none();
+      return done ? total : kInfinity;
+    }
+
+    /// A disassembly or teardown seeded with an assembly from the fixture, reversed (each of
+    /// its steps undoes one installation in the state it leaves), the teardown's rebuild that
+    /// assembly itself: the assembly planner's A* and dives find such plans fast, and under
+    /// rotation and translation (motions the same either way) a disassembly costs what its
+    /// reversed assembly does. Costed as the search charges it; none when the assembly found
+    /// no plan in its share of the budget.
+    detail::Completion reversed_assembly(const Budget& searching, int start_pose) {
+      PlanOptions options;
+      options.method = PlanMethod::AStar;
+      options.weights = impl.weights;
+      options.first_piece = job.fixture;
+      options.budget = searching;
+      const auto now = std::chrono::steady_clock::now();
+      auto until = now + seconds(kSeedSeconds);
+      if (searching.deadline) {
+        until =
+            std::min(until, now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      (*searching.deadline - now) * kSeedShare));
+      }
+      options.budget.deadline = until;
+      const PlanResult a = plan_assembly(impl.rules, impl.oracle, impl.costs, options);
+      impl.oracle.set_budget(searching);
+      detail::Completion c;
+      if (a.tasks.empty() || !(a.objective < kInfinity)) return c;
+      for (auto it = a.tasks.rbegin(); it != a.tasks.rend(); ++it) {
+        c.tasks.push_back(*it);
+        c.tasks.back().action = TaskAction::Remove;
+      }
+      if (job.when == Switch::Empty) {
+        for (PlannedTask task : a.tasks) {
+          task.action = TaskAction::Install;
+          c.tasks.push_back(task);
+        }
+      }
+      c.cost = replay_cost(c.tasks, start_pose);
+      if (!(c.cost < kInfinity)) c.tasks.clear();
+      return c;
+    }
+
+    /// The node's path completed greedily twice, the better kept (planner.cpp's dives): each
+    /// step the least cost plus the bound on the rest, and the plain cheapest next task.
+    detail::Completion dive(Id id) {
+      const Node& node = search.node(id);
+      const State s = node.state;
+      const int pose = node.pose;
+      const std::int32_t phase = node.tag;
+      const double g = node.g;
+      detail::Completion ahead;
+      ahead.tasks = tasks_to(id);
+      detail::Completion plain = ahead;
+      ahead.cost = g + complete_greedily(s, pose, phase, true, ahead.tasks);
+      plain.cost = g + complete_greedily(s, pose, phase, false, plain.tasks);
+      return plain.cost < ahead.cost ? plain : ahead;
+    }
 
     void expand(Id id, const Node& node) {
       const State s = node.state;
@@ -236,10 +501,8 @@ struct RestructurePlanner<W>::Impl {
                      [&] { return impl.heuristic.lower_bound(s, node.pose, inertia, missing); });
       }
       impl.rules.for_each_predecessor(s, [&](int rule_index, const State& before, unsigned dirs) {
-        const bool emptied = before.none();
         // The fixture stays, unless it is the last piece: the truss is all off the fixture.
-        if (!emptied && (before & fixture_mask) != fixture_mask) return;
-        if (alive != nullptr && !emptied && !alive->contains(before)) return;
+        if (!before.none() && !removal_kept(before)) return;
         const TaskRule<W>& r = impl.rules.rule(rule_index);
         const double paid = has_before ? impl.model.install(impl.model.struts_added(
                                              impl.model.present(before), rule_index)) +
@@ -284,51 +547,81 @@ struct RestructurePlanner<W>::Impl {
     result.scenario.previous = job.previous;
     result.scenario.fixture = job.fixture;
     result.scenario.replaced_strut = job.strut;
-    oracle.set_budget(budget);
+    // The search stops kCompletionSeconds before the deadline, so that the plans completed
+    // after a stop end by it.
+    Budget searching = budget;
+    if (searching.deadline)
+      searching.deadline = std::max(started, *searching.deadline - seconds(kCompletionSeconds));
+    oracle.set_budget(searching);
     // The alive states only prune; the lazy oracle's engines do without them on trusses past one
     // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring), and so does
-    // a run whose budget stopped their build (the search then stops on its own polls).
+    // a run whose budget stopped their build. There the removal oracle keeps the removals in
+    // states the fixture can still be reached from.
     const bool filter = job.stay_alive && (!oracle.lazy() || rules.layout().word_count() == 1);
-    const FlatStateSet<W>* alive = filter ? alive_set(job.fixture, budget) : nullptr;
+    const FlatStateSet<W>* alive = filter ? alive_set(job.fixture, searching) : nullptr;
+    RemovalOracle<W>* down =
+        job.stay_alive && alive == nullptr ? &removal_oracle(job.fixture) : nullptr;
+    if (down != nullptr) down->set_budget(searching);
     const std::uint64_t analyses_before = model.analyses();
 
-    Search search(1 << 16, detail::successor_bound(rules), budget);
-    Planner planner{*this, job, search, alive, fixture_bits(job.fixture)};
+    Search search(1 << 16, detail::successor_bound(rules), searching);
+    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture)};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
                                : -1;
     search.offer(job.start, start_pose, kRemoving, 0.0, -1, -1, -1, 0, [] { return 0.0; });
-    const auto outcome = search.run(planner, budget);
+    // Past one word, where the removals are no longer held to the exact alive set, an incumbent
+    // from the start: the reversed assembly.
+    if (down != nullptr && (job.when == Switch::Never || job.when == Switch::Empty))
+      search.offer_plan(planner.reversed_assembly(searching, start_pose));
+    const auto outcome = search.run(planner, searching);
     result.run_status = outcome.run_status;
+    if (outcome.run_status != RunStatus::Complete) {
+      // The best plan so far: the incumbent, or a dive from one of the best open nodes, with the
+      // oracles answering exactly again until kCompletionSeconds from now.
+      Budget completing;
+      const auto until = std::chrono::steady_clock::now() + seconds(kCompletionSeconds);
+      completing.deadline = until;
+      completing.max_resident_bytes = budget.max_resident_bytes;
+      oracle.set_budget(completing);
+      if (down != nullptr) down->set_budget(completing);
+      for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
+        if (tried > 0 && std::chrono::steady_clock::now() > until) break;
+        const Id id = search.take_best_open();
+        if (id < 0) break;
+        search.offer_plan(planner.dive(id));
+      }
+    }
     result.stats.states_expanded = search.expansions();
     result.stats.states_generated = search.generated();
     result.stats.stability_analyses = model.analyses() - analyses_before;
     result.stats.memory_bytes = search.memory_bytes() + planner.memory_bytes();
     result.stats.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (outcome.goal < 0) {
-      result.objective = result.upper_bound = kInfinity;
-      if (result.run_status == RunStatus::Complete) {
-        result.status = PlanStatus::Infeasible;
-        result.lower_bound = kInfinity;
-      } else {
-        result.status = PlanStatus::Incomplete;
-        result.lower_bound = detail::reported_cost(outcome.lower_bound);
-      }
+    detail::Completion& incumbent = search.incumbent();
+    if (result.run_status != RunStatus::Complete) {
+      result.status = PlanStatus::Incomplete;
+      result.objective = result.upper_bound = detail::reported_cost(incumbent.cost);
+      if (result.objective < kInfinity) result.tasks = std::move(incumbent.tasks);
+      result.lower_bound = std::min(detail::reported_cost(outcome.lower_bound), result.upper_bound);
       return result;
     }
-    // A phase switch has no rule and is no task.
-    for (Id at : search.path_to(outcome.goal)) {
-      const Node& n = search.node(at);
-      if (n.rule < 0) continue;
-      PlannedTask t = detail::planned_task(rules.rule(n.rule), n.slot);
-      t.action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
-      result.tasks.push_back(t);
+    double optimum = outcome.lower_bound;
+    if (outcome.goal >= 0) {
+      result.tasks = planner.tasks_to(outcome.goal);
+      optimum = search.node(outcome.goal).g;
+    } else if (incumbent.cost < kInfinity) {
+      // Every node that could beat the incumbent was expanded: it is optimal.
+      result.tasks = std::move(incumbent.tasks);
+      optimum = incumbent.cost;
+    } else {
+      result.status = PlanStatus::Infeasible;
+      result.objective = result.upper_bound = result.lower_bound = kInfinity;
+      return result;
     }
     result.status = PlanStatus::Optimal;
-    result.objective = result.lower_bound = result.upper_bound =
-        detail::reported_cost(search.node(outcome.goal).g);
+    result.objective = result.lower_bound = result.upper_bound = detail::reported_cost(optimum);
     return result;
   }
 };
