@@ -231,6 +231,59 @@ struct RestructurePlanner<W>::Impl {
     return s.none() ? 0.0 : model.stability(s, fixture);
   }
 
+  /// What the search charges for `tasks` from (job.start, `pose`): +infinity when one of them
+  /// does not apply or they do not reach the job's goal.
+  double replay_cost(const Job& job, const std::vector<PlannedTask>& tasks, int pose) {
+    Impl& m = *this;
+    State s = job.start;
+    std::int32_t phase = kRemoving;
+    double total = 0.0;
+    for (const PlannedTask& t : tasks) {
+      if (t.action == TaskAction::Install && phase == kRemoving) {
+        if (!m.may_switch(job, s)) return kInfinity;
+        phase = kInstalling;
+        total += m.switch_cost(job);
+      }
+      if ((t.action == TaskAction::Install) != (phase == kInstalling)) return kInfinity;
+      const bool has_before = pose >= 0;
+      const double inertia = has_before ? m.model.inertia(s) : 0.0;
+      int rule = -1;
+      int slot = -1;
+      State next{};
+      auto match = [&](int rule_index, const State& to, unsigned dirs) {
+        const TaskRule<W>& r = m.rules.rule(rule_index);
+        if (rule >= 0 || r.piece != t.piece) return;
+        for (int d = 0; d < r.direction_count; ++d) {
+          if ((dirs & (1u << d)) && r.directions[static_cast<std::size_t>(d)] == t.direction) {
+            rule = rule_index;
+            slot = d;
+            next = to;
+          }
+        }
+      };
+      if (phase == kInstalling) {
+        m.rules.for_each_successor(s, match);
+      } else {
+        m.rules.for_each_predecessor(s, match);
+      }
+      if (rule < 0) return kInfinity;
+      const int q = m.model.pose_of(rule, slot);
+      if (!m.model.reachable(q)) return kInfinity;
+      if (has_before) {
+        const State& after = next;
+        const std::vector<std::uint64_t> present =
+            m.model.present(phase == kInstalling ? s : after);
+        total += m.model.install(m.model.struts_added(present, rule)) +
+                 m.stability_of(after, job.fixture) + m.model.motion(pose, q, inertia);
+      }
+      pose = q;
+      s = next;
+    }
+    const bool done = phase == kInstalling ? s == m.rules.complete_state()
+                                           : job.when == Switch::Never && s.none();
+    return done ? total : kInfinity;
+  }
+
   /// The restructuring side of the search (best_first_search.hpp): removals until the job may
   /// switch to installing, then installations into states that may still be completed.
   struct Planner {
@@ -378,57 +431,8 @@ struct RestructurePlanner<W>::Impl {
       }
     }
 
-    /// What the search charges for `tasks` from (job.start, `pose`): +infinity when one of them
-    /// does not apply or they do not reach the job's goal.
     double replay_cost(const std::vector<PlannedTask>& tasks, int pose) {
-      Impl& m = impl;
-      State s = job.start;
-      std::int32_t phase = kRemoving;
-      double total = 0.0;
-      for (const PlannedTask& t : tasks) {
-        if (t.action == TaskAction::Install && phase == kRemoving) {
-          if (!m.may_switch(job, s)) return kInfinity;
-          phase = kInstalling;
-          total += m.switch_cost(job);
-        }
-        if ((t.action == TaskAction::Install) != (phase == kInstalling)) return kInfinity;
-        const bool has_before = pose >= 0;
-        const double inertia = has_before ? m.model.inertia(s) : 0.0;
-        int rule = -1;
-        int slot = -1;
-        State next{};
-        auto match = [&](int rule_index, const State& to, unsigned dirs) {
-          const TaskRule<W>& r = m.rules.rule(rule_index);
-          if (rule >= 0 || r.piece != t.piece) return;
-          for (int d = 0; d < r.direction_count; ++d) {
-            if ((dirs & (1u << d)) && r.directions[static_cast<std::size_t>(d)] == t.direction) {
-              rule = rule_index;
-              slot = d;
-              next = to;
-            }
-          }
-        };
-        if (phase == kInstalling) {
-          m.rules.for_each_successor(s, match);
-        } else {
-          m.rules.for_each_predecessor(s, match);
-        }
-        if (rule < 0) return kInfinity;
-        const int q = m.model.pose_of(rule, slot);
-        if (!m.model.reachable(q)) return kInfinity;
-        if (has_before) {
-          const State& after = next;
-          const std::vector<std::uint64_t> present =
-              m.model.present(phase == kInstalling ? s : after);
-          total += m.model.install(m.model.struts_added(present, rule)) +
-                   m.stability_of(after, job.fixture) + m.model.motion(pose, q, inertia);
-        }
-        pose = q;
-        s = next;
-      }
-      const bool done = phase == kInstalling ? s == m.rules.complete_state()
-                                             : job.when == Switch::Never && s.none();
-      return done ? total : kInfinity;
+      return impl.replay_cost(job, tasks, pose);
     }
 
     /// A disassembly or teardown seeded with an assembly from the fixture, reversed (each of
@@ -536,7 +540,85 @@ struct RestructurePlanner<W>::Impl {
     }
   };
 
-  PlanResult run(const Job& job, const Budget& budget) {
+  /// A share of what is left of `budget`'s time (all of it without a deadline).
+  static Budget share(const Budget& budget, double fraction) {
+    Budget part = budget;
+    if (budget.deadline) {
+      const auto now = std::chrono::steady_clock::now();
+      part.deadline = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                (*budget.deadline - now) * fraction);
+    }
+    return part;
+  }
+
+  /// Whether the removals of a job that takes everything off are held to the exact alive set
+  /// (one state word, or the backward enumeration at hand) rather than the removal oracle.
+  bool alive_set_fits() const { return !oracle.lazy() || rules.layout().word_count() == 1; }
+
+  /// A teardown and rebuild past one word, from its parts: the removal phase is a disassembly
+  /// and the rebuild an assembly from the fixture whose first task also pays (its struts, the
+  /// fixture's stability, the motion from the last removal), so the optimum is at least the
+  /// disassembly's plus the replacement plus the assembly's plus what the fixture's
+  /// installation pays besides the motion; the two plans joined reach it when that motion is
+  /// none (under rotation the reversed assembly and the assembly meet at one pose). Otherwise
+  /// the teardown's own search, with the joined plan as its incumbent.
+  PlanResult teardown_by_parts(const Job& job, const Budget& budget) {
+    const auto started = std::chrono::steady_clock::now();
+    Job takedown = job;
+    takedown.kind = PlanKind::Disassembly;
+    takedown.when = Switch::Never;
+    const PlanResult down = run(takedown, share(budget, 1.0 / 3));
+    PlanOptions options;
+    options.method = PlanMethod::AStar;
+    options.weights = weights;
+    options.first_piece = job.fixture;
+    options.budget = share(budget, 0.5);
+    const PlanResult up = plan_assembly(rules, oracle, costs, options);
+    const State fixture = fixture_bits(job.fixture);
+    const int first = install_rule(job.fixture, true);
+    const double fixture_charge = model.install(model.struts_added(model.present(State{}), first)) +
+                                  stability_of(fixture, job.fixture);
+    const double bound = down.lower_bound + switch_cost(job) + up.lower_bound + fixture_charge;
+    detail::Completion joined;
+    if (!down.tasks.empty() && !up.tasks.empty() && down.objective < kInfinity &&
+        up.objective < kInfinity) {
+      joined.tasks = down.tasks;
+      for (PlannedTask t : up.tasks) {
+        t.action = TaskAction::Install;
+        joined.tasks.push_back(t);
+      }
+      joined.cost = replay_cost(job, joined.tasks, -1);
+      if (!(joined.cost < kInfinity)) joined.tasks.clear();
+    }
+    const bool proven = down.status == PlanStatus::Optimal && up.status == PlanStatus::Optimal &&
+                        joined.cost <= bound + 1e-9 * (1 + std::abs(bound));
+    PlanResult result;
+    if (proven) {
+      result = down;
+      result.scenario.kind = job.kind;
+      result.scenario.replaced_strut = job.strut;
+      result.tasks = std::move(joined.tasks);
+      result.status = PlanStatus::Optimal;
+      result.run_status = RunStatus::Complete;
+      result.objective = result.lower_bound = result.upper_bound =
+          detail::reported_cost(joined.cost);
+    } else {
+      result = run(job, budget, std::move(joined));
+      if (result.status == PlanStatus::Incomplete)
+        result.lower_bound = std::min(std::max(result.lower_bound, bound), result.upper_bound);
+    }
+    result.stats.states_expanded += down.stats.states_expanded + up.stats.states_expanded;
+    result.stats.states_generated += down.stats.states_generated + up.stats.states_generated;
+    result.stats.stability_analyses += up.stats.stability_analyses;
+    result.stats.memory_bytes =
+        std::max({result.stats.memory_bytes, down.stats.memory_bytes, up.stats.memory_bytes});
+    result.stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  }
+
+  /// `seed`: a plan of the job known before the search, its first incumbent.
+  PlanResult run(const Job& job, const Budget& budget, detail::Completion seed = {}) {
     if (job.fixture == kNone && weights.uses(CostTerm::Stability))
       throw std::invalid_argument("the stability term needs a fixture piece");
     const auto started = std::chrono::steady_clock::now();
@@ -557,7 +639,7 @@ struct RestructurePlanner<W>::Impl {
     // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring), and so does
     // a run whose budget stopped their build. There the removal oracle keeps the removals in
     // states the fixture can still be reached from.
-    const bool filter = job.stay_alive && (!oracle.lazy() || rules.layout().word_count() == 1);
+    const bool filter = job.stay_alive && alive_set_fits();
     const FlatStateSet<W>* alive = filter ? alive_set(job.fixture, searching) : nullptr;
     RemovalOracle<W>* down =
         job.stay_alive && alive == nullptr ? &removal_oracle(job.fixture) : nullptr;
@@ -575,6 +657,7 @@ struct RestructurePlanner<W>::Impl {
     // from the start: the reversed assembly.
     if (down != nullptr && (job.when == Switch::Never || job.when == Switch::Empty))
       search.offer_plan(planner.reversed_assembly(searching, start_pose));
+    search.offer_plan(std::move(seed));
     const auto outcome = search.run(planner, searching);
     result.run_status = outcome.run_status;
     if (outcome.run_status != RunStatus::Complete) {
@@ -724,7 +807,8 @@ PlanResult RestructurePlanner<W>::teardown_and_rebuild(StrutId strut, PieceId fi
     auto job = impl_->from_complete(PlanKind::Repair, fixture, Impl::Switch::Empty);
     job.strut = strut;
     job.stay_alive = true;
-    cached = impl_->run(job, budget);
+    cached =
+        impl_->alive_set_fits() ? impl_->run(job, budget) : impl_->teardown_by_parts(job, budget);
   }
   PlanResult result = *cached;
   result.scenario.replaced_strut = strut;
