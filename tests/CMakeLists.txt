@@ -59,6 +59,8 @@ trussplan_add_test(symmetry_test symmetry_test.cpp LIBS trussplan::search)
 # The NASA truss's stability optimum with the first piece free against each first piece's.
 trussplan_add_test(stability_slow_test stability_slow_test.cpp LIBS trussplan::io LABEL slow)
 trussplan_add_test(repair_test repair_test.cpp LIBS trussplan::search)
+# Disassembly past one state word: the removal oracle and the 3-ring's rotation optima (issue 13).
+trussplan_add_test(disassembly_scale_test disassembly_scale_test.cpp LIBS trussplan::search)
 # Every cost-to-go bound at every (state, pose) pair against the exact cost to go, and the guards
 # that stop an engine before its ids wrap; both reach into the engine's own headers (search/src).
 trussplan_add_test(bounds_test bounds_test.cpp LIBS trussplan::io)
