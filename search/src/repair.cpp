@@ -595,6 +595,7 @@ struct RestructurePlanner<W>::Impl {
     PlanResult result;
     if (proven) {
       result = down;
+      result.stats = {};  // the parts' are added below
       result.scenario.kind = job.kind;
       result.scenario.replaced_strut = job.strut;
       result.tasks = std::move(joined.tasks);

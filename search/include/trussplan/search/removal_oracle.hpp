@@ -62,6 +62,17 @@ class RemovalOracle {
           break;
       }
     }
+    // Which units may attach to each: those whose attachment or support masks hold its bits.
+    for (std::size_t v = 0; v < units_.size(); ++v) {
+      State needs = units_[v].attach_any;
+      for (const State& support : units_[v].support)
+        needs |= support;
+      for (std::size_t u = 0; u < units_.size(); ++u) {
+        if (u != v && needs.intersects(units_[u].mask))
+          units_[u].dependents.push_back(static_cast<std::uint32_t>(v));
+      }
+      if (fixture_.intersects(units_[v].mask)) fixture_unit_ = static_cast<std::uint32_t>(v);
+    }
   }
 
   void set_budget(const Budget& budget) {
@@ -69,39 +80,22 @@ class RemovalOracle {
     status_ = RunStatus::Complete;
   }
 
-  /// False when the monotone test proves `s` cannot be taken down to the fixture.
+  /// False when the monotone test proves `s` cannot be taken down to the fixture: the closure
+  /// of the fixture, grown unit by unit from each unit closed to those that may attach to it.
   bool passes_test(const State& s) const {
-    if (s.none()) return true;
-    if (fixture_.none()) return true;  // any piece may be the last: no root to close from
+    if (s.none() || fixture_.none()) return true;  // no fixture: no root to close from
     if ((s & fixture_) != fixture_) return false;
-    State closed = fixture_;
-    // Units present and not yet in the closure.
-    pending_.clear();
-    for (std::size_t u = 0; u < units_.size(); ++u) {
-      const UnitWays& w = units_[u];
-      if (!s.intersects(w.mask) || closed.intersects(w.mask)) {
-        // A unit the fixture begins (a half octahedron) closes with its second half.
-        if (closed.intersects(w.mask)) closed |= s & w.mask;
-        continue;
+    State closed = s & units_[fixture_unit_].mask;  // a half octahedron closes with its second
+    queue_.assign(1, fixture_unit_);
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      for (const std::uint32_t v : units_[queue_[head]].dependents) {
+        const UnitWays& w = units_[v];
+        if (!s.intersects(w.mask) || closed.intersects(w.mask) || !attaches(w, s, closed)) continue;
+        closed |= s & w.mask;
+        queue_.push_back(v);
       }
-      pending_.push_back(static_cast<std::uint32_t>(u));
     }
-    bool grown = true;
-    while (grown && !pending_.empty()) {
-      grown = false;
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < pending_.size(); ++k) {
-        const UnitWays& w = units_[pending_[k]];
-        if (attaches(w, s, closed)) {
-          closed |= s & w.mask;
-          grown = true;
-        } else {
-          pending_[kept++] = pending_[k];
-        }
-      }
-      pending_.resize(kept);
-    }
-    return pending_.empty();
+    return closed == s;
   }
 
   /// Exact: whether `s` can be taken down to the fixture (and so to the empty state).
@@ -132,6 +126,7 @@ class RemovalOracle {
     State mask;
     State attach_any;              // a tetrahedron: any of these
     std::array<State, 6> support;  // two of these: a pentahedron's [0], an octahedron's by apex
+    std::vector<std::uint32_t> dependents;  // the units that may attach to this one
   };
 
   static bool attaches(const UnitWays& w, const State& s, const State& closed) {
@@ -224,7 +219,8 @@ class RemovalOracle {
   const RuleTables<W>& rules_;
   State fixture_;
   std::vector<UnitWays> units_;
-  mutable std::vector<std::uint32_t> pending_;
+  std::uint32_t fixture_unit_ = 0;
+  mutable std::vector<std::uint32_t> queue_;
   FlatStateSet<W> reachable_;
   FlatStateSet<W> dead_;
   Budget budget_;
