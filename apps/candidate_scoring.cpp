@@ -216,7 +216,7 @@ std::string scores_csv(const std::vector<ScoreRow>& rows, const std::vector<Cost
                                      "dead_end_fraction"};
   for (CostTerm t : terms)
     header.push_back(optimum_column(t));
-  for (const char* h : {"score", "seconds", "peak_bytes"})
+  for (const char* h : {"score", "note", "seconds", "peak_bytes"})
     header.emplace_back(h);
   std::string out;
   for (std::size_t k = 0; k < header.size(); ++k)
@@ -242,6 +242,7 @@ std::string scores_csv(const std::vector<ScoreRow>& rows, const std::vector<Cost
     for (CostTerm t : terms)
       f.push_back(csv_value(reported_optimum(s, t)));
     f.push_back(csv_value(s.score));
+    f.push_back(s.note);
     f.push_back(r.status == "not-started" ? "" : fmt::format("{}", s.seconds));
     f.push_back(r.status == "not-started" ? "" : std::to_string(s.peak_bytes));
     for (std::size_t k = 0; k < f.size(); ++k)
@@ -288,6 +289,7 @@ ordered_json scores_json(const std::vector<ScoreRow>& rows, const std::vector<Co
       optimum[optimum_column(term).substr(8)] = json_value(reported_optimum(s, term));
     c["optimum"] = optimum;
     c["score"] = json_value(s.score);
+    c["note"] = s.note.empty() ? ordered_json() : ordered_json(s.note);
     c["seconds"] = r.status == "not-started" ? ordered_json() : ordered_json(s.seconds);
     c["peak_bytes"] = r.status == "not-started" ? ordered_json() : ordered_json(s.peak_bytes);
     list.push_back(std::move(c));

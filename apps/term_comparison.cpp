@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "byte_size.hpp"
 #include "plan_run.hpp"
+#include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/pareto.hpp"
 #include "trussplan/search/reference_rules.hpp"
 
@@ -55,12 +57,154 @@ std::string format_cost(double v) {
   return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("inf");
 }
 
+/// Each plan as a plan file, and the matrix: each row's totals under every term, in brackets
+/// each divided by the column term's row total; `heading` says what the rows are.
+void write_plans(const Structure& s, const CostEvaluator& costs,
+                 const std::vector<OptimalPlan>& plans, const std::string& heading,
+                 std::ostringstream& text, ordered_json& j, TermComparison& out) {
+  for (const OptimalPlan& p : plans) {
+    out.plan_files.emplace_back(std::string("min-") + to_string(p.term) + ".json",
+                                plan_file_text(s, costs, single_term_weights(p.term), p.result));
+  }
+  auto& plans_json = j["plans"] = ordered_json::array();
+  text << heading;
+  text << fmt::format("{:<18}", "plan");
+  for (CostTerm t : kAllCostTerms)
+    text << fmt::format("{:>24}", term_heading(t));
+  text << "\n";
+  for (const OptimalPlan& p : plans) {
+    text << fmt::format("{:<18}", std::string("min ") + to_string(p.term));
+    ordered_json totals;
+    ordered_json relative;
+    for (CostTerm t : kAllCostTerms) {
+      const double v = p.totals[index_of(t)];
+      std::string cell = format_cost(v);
+      totals[to_string(t)] = number_or_null(v);
+      for (const OptimalPlan& column : plans) {
+        if (column.term != t) continue;
+        const double optimum = column.totals[index_of(t)];
+        const double ratio = optimum > 0.0 ? v / optimum : (v <= 0.0 ? 1.0 : INFINITY);
+        cell += " [" + (std::isfinite(ratio) ? fmt::format("{:.3f}", ratio) : "inf") + "]";
+        relative[to_string(t)] = number_or_null(ratio);
+      }
+      text << fmt::format("{:>24}", cell);
+    }
+    text << "\n";
+    plans_json.push_back({{"optimised", to_string(p.term)},
+                          {"method", p.result.method},
+                          {"seconds", p.result.stats.seconds},
+                          {"status", to_string(p.result.status)},
+                          {"lower_bound", number_or_null(p.result.lower_bound)},
+                          {"totals", totals},
+                          {"relative_to_optimum", relative},
+                          {"tasks", tasks_json(s, p.result.tasks)}});
+  }
+}
+
+/// The report's first line and the JSON's structure fields.
+void start_report(const Structure& s, const ComparisonRequest& request, ordered_json& j,
+                  std::ostringstream& text) {
+  const bool first = request.first_piece.has_value();
+  j["structure"] = s.name();
+  j["tasks"] = s.task_count();
+  j["first_piece"] = first ? ordered_json(request.first_text) : ordered_json();
+  text << (s.name().empty() ? "(unnamed structure)" : s.name()) << ": " << s.task_count()
+       << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
+}
+
+/// The budget of one of `left` terms still to plan: an equal share of the time left.
+Budget share_of(const Budget& budget, std::size_t left) {
+  Budget share = budget;
+  if (budget.deadline && left > 1) {
+    const auto now = std::chrono::steady_clock::now();
+    if (*budget.deadline > now) share.deadline = now + (*budget.deadline - now) / left;
+  }
+  return share;
+}
+
+/// Past one state word the completable states are not enumerated (the 3-ring has 5.8 x 10^8 of
+/// them): each term's plan comes from A* on the lazy completion oracle, proven optimal or, at
+/// its equal share of the time limit, the best plan found and the proven bounds on the optimum.
+/// Choosing among a term's optimal plans the one cheapest in the others, and the Pareto front,
+/// take every completable state: they are left out, and the report says so.
+template <int W>
+void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
+                           const ComparisonRequest& request, const RuleTables<W>& rules,
+                           TermComparison& out) {
+  CompletionOracle<W> oracle(rules);
+  ordered_json j;
+  std::ostringstream text;
+  start_report(s, request, j, text);
+  RunStatus stopped = RunStatus::Complete;
+  bool all_optimal = true;
+  for (std::size_t k = 0; k < request.terms.size(); ++k) {
+    const CostTerm term = request.terms[k];
+    PlanOptions plan;
+    plan.weights = single_term_weights(term);
+    plan.method = PlanMethod::AStar;  // dynamic programming needs every alive state
+    plan.first_piece = request.first_piece;
+    plan.budget = share_of(request.enumeration.budget, request.terms.size() - k);
+    plan.progress = request.enumeration.progress;
+    plan.threads = request.enumeration.threads;
+    OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
+    if (p.result.status == PlanStatus::Infeasible) {
+      out.infeasible = true;
+      out.text = text.str() + "no complete assembly exists\n";
+      return;
+    }
+    const PlanResult& r = p.result;
+    text << fmt::format("{:<12}", to_string(term));
+    if (r.status == PlanStatus::Optimal) {
+      text << "optimum " << format_cost(r.objective) << " (" << r.stats.states_expanded
+           << " A* expansions, " << fmt::format("{:.2f}", r.stats.seconds) << " s)\n";
+    } else {
+      all_optimal = false;
+      if (r.run_status == RunStatus::Interrupted) stopped = r.run_status;
+      if (stopped == RunStatus::Complete) stopped = r.run_status;
+      text << "stopped (" << to_string(r.run_status) << ") after "
+           << fmt::format("{:.2f}", r.stats.seconds) << " s: the optimum is between "
+           << format_cost(r.lower_bound) << " and " << format_cost(r.upper_bound)
+           << (r.tasks.empty() ? " (no plan found)" : "") << "\n";
+    }
+    if (r.tasks.empty()) continue;
+    p.totals = totals_of(s, costs, r.tasks);
+    out.plans.push_back(std::move(p));
+    if (stopped == RunStatus::Interrupted) break;
+  }
+  write_plans(s, costs, out.plans,
+              all_optimal
+                  ? "\nThe optimal plan found under each term (rows) and its total under every "
+                    "term\n(columns). In brackets: the total divided by the column term's "
+                    "optimum.\n"
+                  : "\nThe best plan found under each term (rows; optimal where the line above "
+                    "says so)\nand its total under every term (columns). In brackets: the total "
+                    "divided by the\ncolumn term's row total.\n",
+              text, j, out);
+  const std::string why =
+      "past one state word (64 bits) the completable states are not enumerated, and the Pareto "
+      "front and the choice among a term's optimal plans need them";
+  text << "\nnot computed: the Pareto front of " << term_heading(request.pareto.first) << " and "
+       << term_heading(request.pareto.second) << ", and of each term's optimal plans\nthe one "
+       << "cheapest in the others: " << why << "\n";
+  j["pareto"] = {{"terms", {to_string(request.pareto.first), to_string(request.pareto.second)}},
+                 {"status", "not computed"},
+                 {"reason", why}};
+  j["status"] = to_string(stopped);
+  out.status = stopped;
+  out.json = std::move(j);
+  out.text = text.str();
+}
+
 template <int W>
 void compare_with(const Structure& s, const CostEvaluator& costs, const ComparisonRequest& request,
                   TermComparison& out) {
   const std::optional<PieceId>& first = request.first_piece;
   const std::pair<CostTerm, CostTerm>& pair = request.pareto;
   const RuleTables<W> rules(s);
+  if (rules.layout().word_count() > 1) {
+    compare_past_one_word(s, costs, request, rules, out);
+    return;
+  }
   const LayeredStates<W> backward = enumerate_backward(rules, request.enumeration);
   if (backward.summary.status != RunStatus::Complete) {
     out.status = backward.summary.status;
@@ -71,12 +215,8 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
   }
   CompletionOracle<W> oracle(rules, backward);  // one completable set for every term's plan
   ordered_json j;
-  j["structure"] = s.name();
-  j["tasks"] = s.task_count();
-  j["first_piece"] = first ? ordered_json(request.first_text) : ordered_json();
   std::ostringstream text;
-  text << (s.name().empty() ? "(unnamed structure)" : s.name()) << ": " << s.task_count()
-       << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
+  start_report(s, request, j, text);
 
   // 1. The optimum of each term, and each optimal plan's totals under every term.
   std::vector<OptimalPlan>& plans = out.plans;
@@ -145,44 +285,12 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
     p.result.tasks = best.points.front().tasks;
     p.totals = totals;
   }
-  for (const OptimalPlan& p : plans) {
-    out.plan_files.emplace_back(std::string("min-") + to_string(p.term) + ".json",
-                                plan_file_text(s, costs, single_term_weights(p.term), p.result));
-  }
-  auto& plans_json = j["plans"] = ordered_json::array();
-  text << "\nThe optimal plan under each term (rows) and its total under every term (columns);\n"
-          "of a term's optimal plans, the row is the one whose other --terms totals, each\n"
-          "divided by its optimum, sum least. In brackets: the total divided by the column\n"
-          "term's optimum.\n";
-  text << fmt::format("{:<18}", "plan");
-  for (CostTerm t : kAllCostTerms)
-    text << fmt::format("{:>24}", term_heading(t));
-  text << "\n";
-  for (const OptimalPlan& p : plans) {
-    text << fmt::format("{:<18}", std::string("min ") + to_string(p.term));
-    ordered_json totals;
-    ordered_json relative;
-    for (CostTerm t : kAllCostTerms) {
-      const double v = p.totals[index_of(t)];
-      std::string cell = format_cost(v);
-      totals[to_string(t)] = number_or_null(v);
-      for (const OptimalPlan& column : plans) {
-        if (column.term != t) continue;
-        const double optimum = column.totals[index_of(t)];
-        const double ratio = optimum > 0.0 ? v / optimum : (v <= 0.0 ? 1.0 : INFINITY);
-        cell += " [" + (std::isfinite(ratio) ? fmt::format("{:.3f}", ratio) : "inf") + "]";
-        relative[to_string(t)] = number_or_null(ratio);
-      }
-      text << fmt::format("{:>24}", cell);
-    }
-    text << "\n";
-    plans_json.push_back({{"optimised", to_string(p.term)},
-                          {"method", p.result.method},
-                          {"seconds", p.result.stats.seconds},
-                          {"totals", totals},
-                          {"relative_to_optimum", relative},
-                          {"tasks", tasks_json(s, p.result.tasks)}});
-  }
+  write_plans(s, costs, plans,
+              "\nThe optimal plan under each term (rows) and its total under every term "
+              "(columns);\nof a term's optimal plans, the row is the one whose other --terms "
+              "totals, each\ndivided by its optimum, sum least. In brackets: the total divided "
+              "by the column\nterm's optimum.\n",
+              text, j, out);
 
   // 2. The Pareto front of the two chosen terms.
   std::optional<ParetoResult>& front = out.front;

@@ -490,6 +490,50 @@ TEST_F(CliTest, AnytimePlanOnTheFourRingReturnsWithinItsTimeLimitWithAPlanAndABo
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
 }
 
+// Past one state word compare plans each term on the lazy oracle and says what it left out
+// (it stopped enumerating the 3-ring's 5.8 x 10^8 completable states, with nothing to show).
+TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndSaysWhatItLeftOut) {
+  const fs::path json = scratch_ / "compare.json";
+  const fs::path plans = scratch_ / "plans";
+  const Result r = run("compare --hexagon 3 --terms rotation,translation --time-limit 6 -q -o " +
+                       quoted(json.string()) + " --plans " + quoted(plans.string()));
+  // Translation is not proven in its 3 s: the run stops as out of time, with both plans.
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  ASSERT_EQ(j["plans"].size(), 2u) << j.dump(2);
+  EXPECT_EQ(j["plans"][0]["optimised"], "rotation");
+  EXPECT_EQ(j["plans"][0]["status"], "optimal");
+  EXPECT_DOUBLE_EQ(j["plans"][0]["totals"]["rotation"].get<double>(), 240.0);
+  EXPECT_EQ(j["plans"][1]["status"], "incomplete");
+  EXPECT_GT(j["plans"][1]["lower_bound"].get<double>(), 0.0);
+  EXPECT_LE(j["plans"][1]["lower_bound"].get<double>(),
+            j["plans"][1]["totals"]["translation"].get<double>());
+  EXPECT_EQ(j["pareto"]["status"], "not computed");
+  for (const char* name : {"min-rotation.json", "min-translation.json"}) {
+    const Result checked = run("check " + quoted((plans / name).string()));
+    EXPECT_EQ(checked.exit_code, 0) << name << ": " << checked.err;
+  }
+}
+
+// Past one state word score gives what the lazy oracle and A* can: assemblable, the first pieces
+// that can be completed, the optima; the counts and the score are null, and a note says why.
+TEST_F(CliTest, ScoreOnTheThreeRingGivesTheFirstPiecesAndOptima) {
+  const fs::path truss = scratch_ / "h3.json";
+  ASSERT_EQ(run("generate --hexagon 3 -o " + quoted(truss.string())).exit_code, 0);
+  const Result r =
+      run("score " + quoted(truss.string()) + " --terms rotation --time-limit 20 --json -");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json c = nlohmann::json::parse(r.out)["candidates"][0];
+  EXPECT_EQ(c["status"], "ok") << c.dump(2);
+  EXPECT_EQ(c["assemblable"], true);
+  EXPECT_GT(c["assemblable_first_pieces"].get<int>(), 0);
+  EXPECT_LE(c["assemblable_first_pieces"].get<int>(), c["first_pieces"].get<int>());
+  EXPECT_DOUBLE_EQ(c["optimum"]["rotation_deg"].get<double>(), 240.0);
+  EXPECT_TRUE(c["score"].is_null());
+  EXPECT_TRUE(c["complete_sequences"].is_null());
+  EXPECT_NE(c["note"].get<std::string>().find("past one state word"), std::string::npos);
+}
+
 TEST_F(CliTest, GreedyDeadEndExitsWithElevenAndItsPlanIsIncomplete) {
   const std::string plan = quoted((scratch_ / "plan.json").string());
   const Result r = run("plan " + quoted((kDataDir / "nasa-102.json").string()) +

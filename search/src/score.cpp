@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/planner.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -39,10 +40,71 @@ double completion_probability(const RuleTables<W>& rules, const AliveGraph<W>& g
   return p[g.source()];
 }
 
+/// Past one state word the completable states are not enumerated (5.8 x 10^8 on the 3-ring):
+/// whether the truss and each first piece can be completed comes from the lazy completion
+/// oracle, and each term's optimum from A* on it, each term with an equal share of the time
+/// left (a term not proven in its share is left empty, and the next term runs). The counts, the
+/// dead ends and the score need every completable state: left empty.
+template <int W>
+void score_past_one_word(const RuleTables<W>& rules, const CostEvaluator& costs,
+                         const ScoreOptions& options, CandidateScore& out) {
+  out.note =
+      "past one state word (64 bits): no sequence count, dead ends or score (they need every "
+      "completable state)";
+  CompletionOracle<W> oracle(rules);
+  oracle.set_budget(options.budget);
+  std::uint64_t first = 0;
+  std::uint64_t completable = 0;
+  rules.for_each_successor(Bits<W>{}, [&](int rule_index, const Bits<W>& next, unsigned) {
+    if (options.first_piece && rules.rule(rule_index).piece != *options.first_piece) return;
+    ++first;
+    if (oracle.can_complete(next)) ++completable;
+  });
+  if (oracle.status() != RunStatus::Complete) {
+    out.status = oracle.status();
+    out.stopped_in = "first pieces";
+    return;
+  }
+  out.first_pieces = first;
+  out.assemblable_first_pieces = completable;
+  out.assemblable = completable > 0;
+  for (std::size_t k = 0; k < options.terms.size(); ++k) {
+    const CostTerm term = options.terms[k];
+    PlanOptions plan;
+    plan.weights = single_term_weights(term);
+    plan.method = PlanMethod::AStar;  // dynamic programming needs every alive state
+    plan.first_piece = options.first_piece;
+    plan.budget = options.budget;
+    if (plan.budget.deadline && options.terms.size() - k > 1) {
+      const auto now = std::chrono::steady_clock::now();
+      if (*plan.budget.deadline > now) {
+        plan.budget.deadline =
+            now + (*plan.budget.deadline - now) / static_cast<int>(options.terms.size() - k);
+      }
+    }
+    const PlanResult result = plan_assembly(rules, oracle, costs, plan);
+    out.peak_bytes = std::max(out.peak_bytes, result.stats.memory_bytes);
+    if (result.status != PlanStatus::Incomplete) {
+      out.optimum[index_of(term)] = result.objective;  // +infinity when infeasible
+      continue;
+    }
+    // Its share spent: the next terms have theirs; the candidate reports the first stop.
+    if (out.status == RunStatus::Complete) {
+      out.status = result.run_status;
+      out.stopped_in = std::string("optimum of ") + to_string(term);
+    }
+    if (result.run_status == RunStatus::Interrupted) return;
+  }
+}
+
 template <int W>
 void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptions& options,
                 CandidateScore& out) {
   const RuleTables<W> rules(s);
+  if (rules.layout().word_count() > 1) {
+    score_past_one_word(rules, costs, options, out);
+    return;
+  }
   EnumerationOptions enumeration;
   enumeration.threads = 1;
   enumeration.budget = options.budget;

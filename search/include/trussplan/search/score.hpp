@@ -58,6 +58,8 @@ struct CandidateScore {
   /// no complete assembly exists.
   std::array<std::optional<double>, kCostTermCount> optimum;
 
+  /// What was left out and why (the counts past one state word), empty when nothing was.
+  std::string note;
   double seconds = 0.0;
   /// The largest sum of engine data held at once, as checked against the budget.
   std::size_t peak_bytes = 0;
