@@ -386,9 +386,13 @@ ExitCode run_interactive(const InteractiveOptions& options) {
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   return with_completable_states(
       options.control, s, budget, progress.get(),
-      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
+      [&](auto words, const auto& rules, const auto* backward) -> ExitCode {
         constexpr int W = decltype(words)::value;
-        TaskAdvisor<W> advisor(rules, backward, costs, weights, options.control.threads());
+        std::unique_ptr<TaskAdvisor<W>> made =
+            backward != nullptr ? std::make_unique<TaskAdvisor<W>>(rules, *backward, costs, weights,
+                                                                   options.control.threads())
+                                : std::make_unique<TaskAdvisor<W>>(rules, costs, weights);
+        TaskAdvisor<W>& advisor = *made;
         Session<W> session(s, costs, weights, advisor, budget, options.menu_size, options.output);
         return session.run();
       });

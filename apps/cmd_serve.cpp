@@ -310,9 +310,13 @@ ExitCode run_serve(const ServeOptions& options) {
 
   return with_completable_states(
       options.control, s, budget, progress.get(),
-      [&](auto words, const auto& rules, const auto& backward) -> ExitCode {
+      [&](auto words, const auto& rules, const auto* backward) -> ExitCode {
         constexpr int W = decltype(words)::value;
-        TaskAdvisor<W> advisor(rules, backward, costs, weights, options.control.threads());
+        std::unique_ptr<TaskAdvisor<W>> made =
+            backward != nullptr ? std::make_unique<TaskAdvisor<W>>(rules, *backward, costs, weights,
+                                                                   options.control.threads())
+                                : std::make_unique<TaskAdvisor<W>>(rules, costs, weights);
+        TaskAdvisor<W>& advisor = *made;
         std::string plan_body;
         try {
           if (plan) {

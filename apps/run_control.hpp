@@ -46,15 +46,18 @@ class RunControl {
 void let_stop_signals_interrupt_reads();
 
 /// Builds the rule tables of `s` and their complete backward enumeration (the states that can
-/// still be completed) under `budget`, then returns body(words, rules, backward), `words` the
-/// packed-state width as a std::integral_constant. A budget stop while enumerating is one line
-/// on stdout and the stop's exit code.
+/// still be completed) under `budget`, then returns body(words, rules, &backward), `words` the
+/// packed-state width as a std::integral_constant. Past one state word the backward set does
+/// not fit (5.8 x 10^8 states on the 3-ring) and is not built: body gets nullptr. A budget stop
+/// while enumerating is one line on stdout and the stop's exit code.
 template <typename Body>
 ExitCode with_completable_states(const RunControl& control, const Structure& s,
                                  const Budget& budget, ProgressObserver* progress, Body&& body) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto words) -> ExitCode {
     constexpr int W = decltype(words)::value;
     const RuleTables<W> rules(s);
+    if (rules.layout().word_count() > 1)
+      return body(words, rules, static_cast<const LayeredStates<W>*>(nullptr));
     const LayeredStates<W> backward =
         enumerate_backward(rules, control.enumeration_options(budget, progress));
     if (backward.summary.status != RunStatus::Complete) {
@@ -62,7 +65,7 @@ ExitCode with_completable_states(const RunControl& control, const Structure& s,
                 << to_string(backward.summary.status) << "\n";
       return RunControl::exit_code(backward.summary.status);
     }
-    return body(words, rules, backward);
+    return body(words, rules, &backward);
   });
 }
 

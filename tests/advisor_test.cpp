@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <tuple>
@@ -195,6 +196,60 @@ TEST(Advisor, RejectsSequencesTheRulesForbid) {
   EXPECT_TRUE(a.advisor.complete(plan));
   EXPECT_TRUE(a.advisor.options(plan).empty());
   EXPECT_EQ(a.advisor.cost_to_go(plan), 0.0);
+}
+
+// Past one state word the advisor searches each value (a completion by installations alone)
+// instead of reading a table; on trusses where both run, the menus agree option by option, along
+// random walks, under every objective (stability too: each search's fixture is the first piece).
+TEST(Advisor, SearchedValuesEqualTheTable) {
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3)}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w : objectives()) {
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      Advised table(s, costs, w);
+      TaskAdvisor<1> searched(table.rules, costs, w);
+      // The optimal completion is one search, not a search per menu: its plan is optimal.
+      const std::vector<PlannedTask> plan = searched.optimal_completion({});
+      ASSERT_FALSE(plan.empty());
+      EXPECT_FALSE(find_violation(s, plan).has_value());
+      double total = 0.0;
+      for (const CostVector& v : task_cost_breakdown(s, costs, plan))
+        total += w.combine(v);
+      const double optimum = table.advisor.cost_to_go({});
+      EXPECT_NEAR(total, optimum, 1e-7 * (1 + optimum));
+      const std::vector<PlannedTask> prefix(plan.begin(), plan.begin() + 2);
+      EXPECT_EQ(searched.optimal_completion(prefix).size(), plan.size() - 2);
+      std::mt19937 random(11);
+      for (int walk = 0; walk < 3; ++walk) {
+        std::vector<PlannedTask> done;
+        while (true) {
+          const std::vector<TaskOption> expected = table.advisor.options(done);
+          const std::vector<TaskOption> got = searched.options(done);
+          ASSERT_EQ(got.size(), expected.size()) << "after " << done.size() << " tasks";
+          if (expected.empty()) break;
+          std::map<std::pair<PieceId, int>, const TaskOption*> by_task;
+          for (const TaskOption& o : got)
+            by_task[{o.task.piece, o.task.direction.index()}] = &o;
+          for (const TaskOption& o : expected) {
+            const TaskOption* g = by_task[{o.task.piece, o.task.direction.index()}];
+            ASSERT_NE(g, nullptr);
+            EXPECT_EQ(g->dead_end, o.dead_end);
+            EXPECT_NEAR(g->immediate, o.immediate, 1e-9 * (1 + o.immediate));
+            if (std::isfinite(o.cost_to_go)) {
+              EXPECT_NEAR(g->cost_to_go, o.cost_to_go, 1e-7 * (1 + o.cost_to_go))
+                  << "after " << done.size() << " tasks";
+            } else {
+              EXPECT_FALSE(std::isfinite(g->cost_to_go));
+            }
+          }
+          // Mostly the best option, sometimes any: the walk meets dead ends too.
+          const std::size_t pick = random() % 3 == 0 ? random() % expected.size() : std::size_t{0};
+          if (expected[pick].dead_end) break;
+          done.push_back(expected[pick].task);
+        }
+      }
+    }
+  }
 }
 
 TEST(Advisor, ABudgetStopsTheTableWithItsStatus) {

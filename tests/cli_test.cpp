@@ -1032,6 +1032,24 @@ TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFi
   EXPECT_NE(check.out.find("rotation 240 deg"), std::string::npos) << check.out;
 }
 
+// Past one state word each cost-to-go is a search (the 3-ring's completable states do not fit;
+// before, the session stopped while enumerating them): the first menu and the next, under
+// rotation, with the proven optimum.
+TEST_F(InteractiveCliTest, TheThreeRingsMenusComeFromSearches) {
+  const Result r = session("1\n1\ns " + path("partial.json") + "\nq\n",
+                           "--hexagon 3 --cost rotation --menu 3 --time-limit 60");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("after 0 of 91 tasks: spent 0 deg, optimal cost to go 240 deg"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("after 2 of 91 tasks: spent 0 deg, optimal cost to go 240 deg"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("saved 2 tasks (partial)"), std::string::npos) << r.out;
+  EXPECT_EQ(run("resume --plan " + quoted(path("partial.json")) + " --cost rotation -q").exit_code,
+            0);
+}
+
 TEST_F(InteractiveCliTest, EnterTakesTheSystemsChoiceAndTheMenuShowsTheCostToGo) {
   // Seven Enters: the system's choice each time, which follows the optimum.
   const Result r = session("\n\n\n\n\n\n\ns " + path("plan.json") + "\n");

@@ -4,9 +4,11 @@
 #include <map>
 #include <memory>
 #include <tuple>
+#include <unordered_map>
 
 #include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
+#include "trussplan/search/repair.hpp"
 #include "trussplan/search/state_graph.hpp"
 
 namespace trussplan {
@@ -30,27 +32,43 @@ struct TaskAdvisor<W>::Impl {
     PieceId first = kNone;  // the first piece (the fixture), kNone before the first task
   };
 
-  Impl(const RuleTables<W>& r, const LayeredStates<W>& b, const CostEvaluator& c,
+  /// `b` nullptr: no backward set (past one state word), each value from a search.
+  Impl(const RuleTables<W>& r, const LayeredStates<W>* b, const CostEvaluator& c,
        const CostWeights& w, int thread_count)
       : rules(r),
         backward(b),
+        costs(c),
         weights(w),
         threads(thread_count),
         model(r, c, weights),
-        completable(r, b) {
-    if (weights.uses(CostTerm::Stability))
+        completable(b != nullptr ? CompletionOracle<W>(r, *b) : CompletionOracle<W>(r)) {
+    // Past one word every first task's value is a search of its own: one per orbit.
+    if (weights.uses(CostTerm::Stability) || b == nullptr)
       orbits.emplace(rules, std::initializer_list<const TaskCostModel<W>*>{&model},
                      first_pieces(rules, PlanOptions{}));
-    for (const auto& layer : backward.layers)
+    if (b == nullptr) {
+      searches = std::make_unique<RestructurePlanner<W>>(rules, c, weights);
+      return;
+    }
+    for (const auto& layer : backward->layers)
       held_bytes += layer.capacity() * sizeof(State);
     held_bytes += completable.memory_bytes();
   }
 
   const RuleTables<W>& rules;
-  const LayeredStates<W>& backward;
+  const LayeredStates<W>* backward;
+  const CostEvaluator& costs;
   const CostWeights weights;  // the model refers to this copy
   int threads;
   TaskCostModel<W> model;
+  // Past one state word: V(S, p) by A* from (S, p) on the lazy oracle, each value kept.
+  std::unique_ptr<RestructurePlanner<W>> searches;
+  struct Searched {
+    State state;
+    int pose;
+    double value;
+  };
+  std::unordered_map<std::uint64_t, std::vector<Searched>> searched;  // by the pair's hash
   // With stability: the first pieces' orbits, so that the first menu needs one table per orbit.
   std::optional<FirstPieceOrbits<W>> orbits;
   CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
@@ -97,23 +115,68 @@ struct TaskAdvisor<W>::Impl {
   /// (first_piece_orbits.hpp says why they are equal).
   double first_task_value(int rule, int slot, int pose, const State& next, const Budget& budget) {
     const PieceId piece = rules.rule(rule).piece;
-    if (!orbits) return value_after(piece, next, pose, budget);
+    if (!orbits)
+      return value_after(piece, next, pose, budget, {piece}, planned_task(rules.rule(rule), slot));
     const auto key = std::make_pair(rule, slot);
     const auto found = first_task_values.find(key);
     if (found != first_task_values.end()) return found->second;
     const StateSymmetry<W>& g = orbits->to_representative(piece);
-    const double value = value_after(orbits->representative(piece), g.image(next),
-                                     TaskCostModel<W>::pose_image(g.map(), pose), budget);
+    const PieceId image = orbits->representative(piece);
+    const int image_pose = TaskCostModel<W>::pose_image(g.map(), pose);
+    const TaskRule<W>& image_rule = rules.rule(rule_for(State{}, image));
+    const PlannedTask image_task{image, image_rule.role, Hour::from_index(image_pose % 6)};
+    const double value = value_after(image, g.image(next), image_pose, budget, {image}, image_task);
     first_task_values.emplace(key, value);
     return value;
   }
 
-  /// V(next, pose) with `first` the first piece; +inf when `next` is no alive state.
-  double value_after(PieceId first, const State& next, int pose, const Budget& budget) {
+  /// V(next, pose) with `first` the first piece; +inf when `next` is no alive state. `pieces`:
+  /// those of `next` in an installable order, the last one installed by `last`, at `pose`.
+  double value_after(PieceId first, const State& next, int pose, const Budget& budget,
+                     const std::vector<PieceId>& pieces, const PlannedTask& last) {
     if (!completable.can_complete(next)) return kInfinity;
+    if (searches) return searched_value(first, next, pose, budget, pieces, last);
     Table& t = table_for(first, budget);
     const typename AliveGraph<W>::Id id = t.graph.find(next);
     return id == AliveGraph<W>::kAbsent ? kInfinity : t.values->value(id, pose);
+  }
+
+  /// V(next, pose) past one word: the optimum of a completion by installations alone after
+  /// the task `last`, searched once for each (state, pose) and kept.
+  double searched_value(PieceId first, const State& next, int pose, const Budget& budget,
+                        const std::vector<PieceId>& pieces, const PlannedTask& last) {
+    std::vector<Searched>& bucket =
+        searched[next.hash() ^ (static_cast<std::uint64_t>(pose + 1) * 0x9e3779b97f4a7c15ULL)];
+    for (const Searched& k : bucket) {
+      if (k.pose == pose && k.state == next) return k.value;
+    }
+    const PlanResult r = searches->complete(pieces, last, first, budget);
+    if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
+    const double value = r.status == PlanStatus::Optimal ? r.objective : kInfinity;
+    bucket.push_back({next, pose, value});
+    return value;
+  }
+
+  /// An optimal completion of `done` past one word: one search (A* from the empty state, or a
+  /// completion by installations alone after the last task), not a search per menu.
+  std::vector<PlannedTask> searched_completion(const std::vector<PlannedTask>& done,
+                                               const Budget& budget) {
+    const Position at = position(done);
+    if (at.state == rules.complete_state() || !completable.can_complete(at.state)) return {};
+    PlanResult r;
+    if (done.empty()) {
+      PlanOptions options;
+      options.weights = weights;
+      options.budget = budget;
+      r = plan_assembly(rules, completable, costs, options);
+    } else {
+      std::vector<PieceId> pieces;
+      for (const PlannedTask& t : done)
+        pieces.push_back(t.piece);
+      r = searches->complete(pieces, done.back(), done.front().piece, budget);
+    }
+    if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
+    return r.status == PlanStatus::Optimal ? r.tasks : std::vector<PlannedTask>{};
   }
 
   /// The rule that installs `piece` in `s` (its role follows from the state), -1 when none.
@@ -207,6 +270,17 @@ struct TaskAdvisor<W>::Impl {
     }
     const double inertia = model.inertia(at.state);
     const std::vector<std::uint64_t> present = model.present(at.state);
+    // Past one word a value's search starts from the pieces in an installable order.
+    std::vector<PieceId> pieces;
+    if (searches) {
+      for (const PlannedTask& t : done)
+        pieces.push_back(t.piece);
+    }
+    const auto pieces_after = [&](int rule) {
+      std::vector<PieceId> out = pieces;
+      if (searches) out.push_back(rules.rule(rule).piece);
+      return out;
+    };
     for (const Successor& s : successors) {
       const TaskRule<W>& rule = rules.rule(s.rule);
       const PieceId first = first_task ? rule.piece : at.first;
@@ -222,8 +296,9 @@ struct TaskAdvisor<W>::Impl {
         option.immediate = first_task ? 0.0 : model.motion(at.pose, q, inertia) + paid;
         // A dead end needs no table (value_after looks at the completable states first): a
         // table for each first piece of an empty state would be wasted on the lone tetrahedra.
-        option.cost_to_go = first_task ? first_task_value(s.rule, d, q, s.next, budget)
-                                       : value_after(first, s.next, q, budget);
+        option.cost_to_go =
+            first_task ? first_task_value(s.rule, d, q, s.next, budget)
+                       : value_after(first, s.next, q, budget, pieces_after(s.rule), option.task);
         option.dead_end = !(option.cost_to_go < kInfinity);
         out.push_back(option);
       }
@@ -247,7 +322,12 @@ struct TaskAdvisor<W>::Impl {
 template <int W>
 TaskAdvisor<W>::TaskAdvisor(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                             const CostEvaluator& costs, const CostWeights& weights, int threads)
-    : impl_(std::make_unique<Impl>(rules, backward, costs, weights, threads)) {}
+    : impl_(std::make_unique<Impl>(rules, &backward, costs, weights, threads)) {}
+
+template <int W>
+TaskAdvisor<W>::TaskAdvisor(const RuleTables<W>& rules, const CostEvaluator& costs,
+                            const CostWeights& weights)
+    : impl_(std::make_unique<Impl>(rules, nullptr, costs, weights, 1)) {}
 
 template <int W>
 TaskAdvisor<W>::~TaskAdvisor() = default;
@@ -286,6 +366,7 @@ double TaskAdvisor<W>::cost_to_go(const std::vector<PlannedTask>& done, const Bu
 template <int W>
 std::vector<PlannedTask> TaskAdvisor<W>::optimal_completion(const std::vector<PlannedTask>& done,
                                                             const Budget& budget) {
+  if (impl_->searches) return impl_->searched_completion(done, budget);
   std::vector<PlannedTask> sequence = done;
   while (!complete(sequence)) {
     const std::vector<TaskOption> ranked = options(sequence, budget);

@@ -59,6 +59,8 @@ struct RestructurePlanner<W>::Impl {
     /// The removals must stay in states from which the fixture alone can be reached by
     /// removals (the alive states of assemblies that start with it): disassembly and teardown.
     bool stay_alive = false;
+    /// The search starts in the installing phase: a completion by installations alone.
+    bool installs_only = false;
     std::vector<PieceId> start_pieces;
   };
 
@@ -653,7 +655,8 @@ struct RestructurePlanner<W>::Impl {
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
                                : -1;
-    search.offer(job.start, start_pose, kRemoving, 0.0, -1, -1, -1, 0, [] { return 0.0; });
+    search.offer(job.start, start_pose, job.installs_only ? kInstalling : kRemoving, 0.0, -1, -1,
+                 -1, 0, [] { return 0.0; });
     // Past one word, where the removals are no longer held to the exact alive set, an incumbent
     // from the start: the reversed assembly.
     if (down != nullptr && (job.when == Switch::Never || job.when == Switch::Empty))
@@ -827,6 +830,21 @@ PlanResult RestructurePlanner<W>::resume(const std::vector<PieceId>& installed,
   job.previous = previous;
   job.fixture = fixture;
   job.when = Impl::Switch::Completable;
+  return impl_->run(job, budget);
+}
+
+template <int W>
+PlanResult RestructurePlanner<W>::complete(const std::vector<PieceId>& installed,
+                                           const PlannedTask& previous, PieceId fixture,
+                                           const Budget& budget) {
+  typename Impl::Job job;
+  job.kind = PlanKind::Resume;
+  job.start_pieces = installed;
+  job.start = impl_->state_of(installed);
+  job.previous = previous;
+  job.fixture = fixture;
+  job.when = Impl::Switch::Completable;
+  job.installs_only = true;
   return impl_->run(job, budget);
 }
 

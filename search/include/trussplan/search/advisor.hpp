@@ -7,6 +7,7 @@
 // task) on the alive graph, computed once and kept: V(S, p) is the optimum from state S with the
 // robot at pose p, so every menu after the first is a table lookup. With the stability term the
 // first piece is the fixture, so then one table per first piece, built when first asked for.
+// Past one state word, where the alive graph does not fit, each value is a search instead.
 #pragma once
 
 #include <limits>
@@ -39,7 +40,7 @@ struct TaskOption {
 class AdvisorStopped : public std::runtime_error {
  public:
   explicit AdvisorStopped(RunStatus status)
-      : std::runtime_error(std::string("the cost-to-go table was not finished: ") +
+      : std::runtime_error(std::string("the cost-to-go was not finished: ") +
                            to_string(status)),
         status_(status) {}
   RunStatus status() const { return status_; }
@@ -58,6 +59,11 @@ class TaskAdvisor {
   /// outlive the advisor. The cost-to-go tables' stability analyses run on `threads` threads.
   TaskAdvisor(const RuleTables<W>& rules, const LayeredStates<W>& backward,
               const CostEvaluator& costs, const CostWeights& weights, int threads = 1);
+  /// Without the backward enumeration, for trusses whose completable states do not fit (past
+  /// one state word): each cost-to-go is an A* search of its own (a completion by installations
+  /// alone on the lazy completion oracle, repair.hpp), kept once found; the first menu searches
+  /// once per orbit of the truss's symmetries. A search the budget stops throws AdvisorStopped.
+  TaskAdvisor(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights);
   ~TaskAdvisor();
   TaskAdvisor(const TaskAdvisor&) = delete;
   TaskAdvisor& operator=(const TaskAdvisor&) = delete;

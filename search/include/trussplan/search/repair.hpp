@@ -67,6 +67,11 @@ class RestructurePlanner {
   PlanResult resume(const std::vector<PieceId>& installed, std::optional<PlannedTask> previous,
                     PieceId fixture, const Budget& budget);
 
+  /// The cheapest completion of `installed` (pieces in an installable order) after the task
+  /// `previous` by installations alone: what the advisor's cost-to-go is past one state word.
+  /// Infeasible when `installed` cannot be completed.
+  PlanResult complete(const std::vector<PieceId>& installed, const PlannedTask& previous,
+                      PieceId fixture, const Budget& budget);
   /// Whether `installed` can still be completed by installations alone.
   bool completable(const std::vector<PieceId>& installed) const;
 
