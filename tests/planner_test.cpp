@@ -403,6 +403,32 @@ TEST(PlannerBudget, AStarAndDynamicProgrammingStopAsOutOfMemoryBeforeTheirIdsRun
   EXPECT_LE(stopped_astar.stats.states_generated, astar.stats.states_generated / 2);
 }
 
+// A stopped A* reports the greatest f it popped: each was the least of the open list when
+// popped, so at most the optimum, and with an inconsistent bound (the translation bound is not
+// consistent) a later least f can be smaller. So the reported bound never falls as the search
+// is let run longer, and never passes the optimum.
+TEST(PlannerBudget, AStarsStoppedBoundNeverFallsAsItRunsLonger) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Translation);
+  const PlanResult full = plan(s, costs, w, PlanMethod::AStar);
+  ASSERT_EQ(full.status, PlanStatus::Optimal);
+  double before = 0.0;
+  // Stops every 97 ids around where the least open f of the old report fell (at 12,961 ids it
+  // was below the bound reported at 12,864).
+  ASSERT_GT(full.stats.states_generated, 15000u);
+  for (std::size_t ids = 11000; ids < 15000; ids += 97) {
+    Budget budget;
+    budget.max_ids = ids;
+    const PlanResult r = plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget);
+    ASSERT_EQ(r.status, PlanStatus::Incomplete) << ids;
+    EXPECT_GE(r.lower_bound, before - 1e-12) << ids << " ids";
+    EXPECT_LE(r.lower_bound, full.objective + 1e-9) << ids << " ids";
+    before = r.lower_bound;
+  }
+  EXPECT_GT(before, 0.0);
+}
+
 TEST(PlanChecker, RejectsCorruptedPlans) {
   const Structure s = generate::parallelogram(3, 3);
   const CostEvaluator costs(s, default_facility());

@@ -117,6 +117,9 @@ class BestFirstSearch {
         out.lower_bound = incumbent_.cost;
         return out;
       }
+      // When a node is popped its f is the least in the open list, so at most the optimum: the
+      // greatest such f is a proven bound, though with an inconsistent h later ones can be less.
+      popped_f_ = std::max(popped_f_, top.f);
       node.closed = true;
       if (planner.is_goal(node)) {
         out.goal = top.id;
@@ -131,11 +134,12 @@ class BestFirstSearch {
             budget_status(budget, memory_bytes() + planner.memory_bytes(), planner.status());
         if (!ids_left) out.run_status = RunStatus::OutOfMemory;
         if (out.run_status != RunStatus::Complete) {
-          // Not expanded: it stays open, and its f, the least of the open list, is a proven
-          // lower bound (every optimal path has an open node with f <= the optimum).
+          // Not expanded: it stays open. Its f, the least of the open list, is a proven lower
+          // bound (every optimal path has an open node with f <= the optimum), and so is every
+          // f popped before.
           node.closed = false;
           open_.push(top);
-          out.lower_bound = top.f;
+          out.lower_bound = popped_f_;
           return out;
         }
       }
@@ -201,6 +205,7 @@ class BestFirstSearch {
   std::size_t max_successors_;
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open_;
   Completion incumbent_;
+  double popped_f_ = 0.0;  // the greatest f popped so far
   std::uint64_t expansions_ = 0;
   std::uint64_t generated_ = 0;
 };
