@@ -5,8 +5,11 @@
 // or a canonical form that is not the least image changes them.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <random>
+#include <string>
+#include <string_view>
 
 #include "test_files.hpp"
 #include "trussplan/core/structure.hpp"
@@ -168,6 +171,72 @@ TEST(CanonicalEnumerate, AStopReportsTheLayersTheBackwardPassFinished) {
   for (const auto& a : c.alive)
     EXPECT_FALSE(a.has_value());
   EXPECT_EQ(c.sequences(), 0);
+}
+
+/// Asks the run to stop (through the budget's interrupt flag) when the alive pass begins its
+/// step out of layer `layer`.
+class StopAtAliveLayer : public ProgressObserver {
+ public:
+  StopAtAliveLayer(int layer, int tasks, std::atomic<bool>& stop)
+      : phase_("alive " + std::to_string(layer) + "/" + std::to_string(tasks)), stop_(stop) {}
+  void begin(std::string_view phase, std::uint64_t) override {
+    if (phase == phase_) stop_ = true;
+  }
+  void advance(std::uint64_t) override {}
+  void end() override {}
+
+ private:
+  std::string phase_;
+  std::atomic<bool>& stop_;
+};
+
+TEST(CanonicalEnumerate, AStopInTheAlivePassReportsTheBackwardLayersAndTheAliveOnesBelow) {
+  // Four state words, as the 3-ring has: the layout the canonical passes run on in the command.
+  const Structure s = generate::hexagon(1);
+  const RuleTables<4> rules(s);
+  const std::vector<Symmetry> group = enumeration_symmetries(rules, std::nullopt);
+  const CanonicalEnumeration whole = enumerate_canonical(rules, group, {});
+  ASSERT_EQ(whole.status, RunStatus::Complete);
+  const int tasks = rules.task_count();
+  const int stop_at = 3;
+  ASSERT_LT(stop_at, tasks);
+  std::atomic<bool> stop{false};
+  StopAtAliveLayer observer(stop_at, tasks, stop);
+  EnumerationOptions options;
+  options.budget.interrupt = &stop;
+  options.progress = &observer;
+  const CanonicalEnumeration c = enumerate_canonical(rules, group, options);
+  EXPECT_TRUE(stop.load());
+  EXPECT_EQ(c.status, RunStatus::Interrupted);
+  EXPECT_EQ(c.stopped_in, "the alive pass");
+  EXPECT_FALSE(c.alive_counted());
+  EXPECT_EQ(c.symmetries, whole.symmetries);
+  // The backward pass finished: every layer, as the run that was not stopped counted it.
+  ASSERT_EQ(c.completable.size(), whole.completable.size());
+  for (std::size_t k = 0; k < c.completable.size(); ++k) {
+    SCOPED_TRACE("layer " + std::to_string(k));
+    ASSERT_TRUE(c.completable[k].has_value());
+    EXPECT_EQ(c.completable[k], whole.completable[k]);
+    EXPECT_EQ(c.canonical_completable[k], whole.canonical_completable[k]);
+  }
+  EXPECT_EQ(c.completable_states(), whole.completable_states());
+  // The alive pass finished the layers up to the one it was leaving: those are the whole run's,
+  // the ones above are not counted, nor the edges and sequences (0, as the header says).
+  ASSERT_EQ(c.alive.size(), whole.alive.size());
+  for (std::size_t k = 0; k < c.alive.size(); ++k) {
+    SCOPED_TRACE("layer " + std::to_string(k));
+    if (k <= static_cast<std::size_t>(stop_at)) {
+      ASSERT_TRUE(c.alive[k].has_value());
+      EXPECT_EQ(c.alive[k], whole.alive[k]);
+      EXPECT_EQ(c.alive_paths[k], whole.alive_paths[k]);
+    } else {
+      EXPECT_FALSE(c.alive[k].has_value());
+      EXPECT_FALSE(c.alive_paths[k].has_value());
+    }
+  }
+  EXPECT_EQ(c.alive_edges, 0u);
+  EXPECT_EQ(c.sequences(), 0);
+  EXPECT_GT(whole.sequences(), 0);
 }
 
 TEST(CanonicalForm, ImagesAndNeighboursAgreeWithTheStateSymmetries) {
