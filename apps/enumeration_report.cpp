@@ -50,6 +50,8 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options,
   const LayeredStates<W> backward = enumerate_backward(rules, options);
   report.backward_seconds = backward.summary.seconds;
   report.completable_per_layer.assign(backward.summary.layers.size(), std::nullopt);
+  // Not counted (null) until the alive graph is built, as the canonical passes report it.
+  report.alive_per_layer.assign(backward.summary.layers.size(), std::nullopt);
   // The pass counts layer k before expanding it, from the top down; a stopped pass leaves the
   // layers below the one it stopped in uncounted (0).
   for (std::size_t k = backward.summary.layers.size(); k-- > 0;) {
@@ -152,7 +154,7 @@ nlohmann::ordered_json enumeration_json(const EnumerationReport& r) {
   };
   j["completable_by_layer"] = by_layer(r.completable_per_layer);
   j["alive_by_layer"] = by_layer(r.alive_per_layer);
-  // Past one state word: the group the states were canonicalised under and what was stored.
+  // Past two state words: the group the states were canonicalised under and what was stored.
   j["canonical"] = r.canonical ? nlohmann::ordered_json{{"symmetries", r.symmetries},
                                                         {"states_stored", r.canonical_states}}
                                : nlohmann::ordered_json();
