@@ -99,6 +99,45 @@ def test_enumeration_counts_are_the_commands(command, data, truss, first):
         assert counted.complete_sequences > 2**64
 
 
+def test_enumeration_layers_and_canonical_are_the_commands(command, data):
+    # One state word: the direct passes, no canonical storage.
+    cli = command(["enumerate", str(data / "nasa-102.json"), "--json", "-q"])
+    assert cli.code == 0, cli.err
+    expected = json.loads(cli.out)
+    counted = trussplan.enumerate(trussplan.Structure.from_file(data / "nasa-102.json"))
+    assert counted.alive_by_layer == tuple(expected["alive_by_layer"])
+    assert counted.alive_by_layer == tuple(counted.alive.tolist())
+    assert all(isinstance(n, int) for n in counted.alive_by_layer)
+    assert sum(counted.alive_by_layer) == counted.alive_states
+    assert len(counted.alive_by_layer) == len(counted.completable_by_layer) == counted.tasks + 1
+    assert expected["canonical"] is None and counted.canonical is None
+    assert "stopped_in" not in expected and counted.stopped_in is None
+    # Stopped before the alive graph: every alive layer not counted, as past two words.
+    with pytest.raises(trussplan.OutOfMemoryBudget) as full:
+        trussplan.enumerate(trussplan.Structure.from_file(data / "nasa-102.json"), max_memory="1M")
+    stopped = full.value.partial
+    assert stopped.stopped_in == "the backward pass" and stopped.canonical is None
+    assert stopped.alive_by_layer == (None,) * (stopped.tasks + 1)
+    # Past two words (the 3-ring) a budget stops the backward pass: the canonical storage is
+    # reported, and no alive layer, reachable state or sequence as counted.
+    cli = command(["enumerate", "--hexagon", "3", "--max-memory", "1M", "--json", "-q"])
+    expected = json.loads(cli.out)
+    with pytest.raises(trussplan.OutOfMemoryBudget) as full:
+        trussplan.enumerate(trussplan.Structure.hexagon(3), max_memory="1M")
+    stopped = full.value.partial
+    assert stopped.stopped_in == expected["stopped_in"] == "the backward pass"
+    # Where a memory budget stops depends on the process: the layers stored may differ.
+    assert isinstance(stopped.canonical, trussplan.CanonicalStates)
+    assert stopped.canonical.symmetries == expected["canonical"]["symmetries"] == 6
+    assert isinstance(stopped.canonical.states_stored, int) and stopped.canonical.states_stored >= 1
+    assert stopped.alive_by_layer == tuple(expected["alive_by_layer"])
+    assert len(stopped.alive_by_layer) == stopped.tasks + 1
+    assert all(n is None for n in stopped.alive_by_layer)
+    assert stopped.completable_by_layer[-1] == 1 and stopped.completable_by_layer[0] is None
+    assert stopped.reachable.size == 0 and stopped.reachable_states is None
+    assert stopped.alive_states is None and stopped.complete_sequences is None
+
+
 def test_scores_are_the_commands(command, data, tmp_path):
     candidates = [str(data / "hexagon-1.json"), "trimmed:2:5-6", "strip:2x3-4"]
     cli = command(["score", *candidates, "--terms", "rotation,translation", "--json",

@@ -31,6 +31,7 @@ __all__ = [
     "Plan",
     "Task",
     "Enumeration",
+    "CanonicalStates",
     "Comparison",
     "ParetoPoint",
     "Verdict",
@@ -603,22 +604,38 @@ def check(plan: Union[Plan, PathLike]) -> Verdict:
 
 
 @dataclass(frozen=True)
+class CanonicalStates:
+    """How an enumeration past two state words stored its states: one per orbit under the
+    ``symmetries`` (the group's order) of the truss, ``states_stored`` of them in all."""
+
+    symmetries: int
+    states_stored: int
+
+
+@dataclass(frozen=True)
 class Enumeration:
     """What ``trussplan enumerate`` counts. Per layer (tasks done) as NumPy arrays, for the layers
     the forward pass finished: ``reachable``, ``edges``, ``alive``, ``dead_ends``. Totals as
     Python ints, ``complete_sequences`` exact however big; a count a stopped run did not make is
     None, never 0. ``completable_by_layer``: the backward pass's counts (None where it did not
-    reach). ``data`` is the command's JSON."""
+    reach); ``alive_by_layer``: the alive states per layer, as the alive pass counted them (None
+    where it did not reach). Past two state words no forward pass runs (the per-layer arrays are
+    empty, the reachable counts None) and ``canonical`` says how the states were stored (a
+    ``CanonicalStates``; None up to two words). ``stopped_in``: the pass a budget stopped (None
+    when complete). ``data`` is the command's JSON."""
 
     structure: str
     tasks: int
     first_piece: Optional[str]
     status: str
+    stopped_in: Optional[str]
     reachable: np.ndarray
     edges: np.ndarray
     alive: np.ndarray
     dead_ends: np.ndarray
     completable_by_layer: Tuple[Optional[int], ...]
+    alive_by_layer: Tuple[Optional[int], ...]
+    canonical: Optional[CanonicalStates]
     reachable_states: Optional[int]
     total_edges: Optional[int]
     alive_states: Optional[int]
@@ -639,16 +656,22 @@ class Enumeration:
             return np.array([layer[name] for layer in layers], dtype=np.int64)
 
         sequences = data["complete_sequences"]
+        canonical = data["canonical"]
         return cls(
             structure=data["structure"],
             tasks=data["tasks"],
             first_piece=data["first_piece"],
             status=data["status"],
+            stopped_in=data.get("stopped_in"),
             reachable=column("reachable"),
             edges=column("edges"),
             alive=column("alive"),
             dead_ends=column("dead_ends"),
             completable_by_layer=tuple(data["completable_by_layer"]),
+            alive_by_layer=tuple(data["alive_by_layer"]),
+            canonical=None if canonical is None else CanonicalStates(
+                symmetries=canonical["symmetries"], states_stored=canonical["states_stored"]
+            ),
             reachable_states=data["reachable_states"],
             total_edges=data["edges"],
             alive_states=data["alive_states"],
