@@ -101,6 +101,19 @@ void write_plans(const Structure& s, const CostEvaluator& costs,
   }
 }
 
+/// The options of the plan of one term alone.
+PlanOptions term_plan_options(const ComparisonRequest& request, CostTerm term, PlanMethod method,
+                              const Budget& budget) {
+  PlanOptions plan;
+  plan.weights = single_term_weights(term);
+  plan.method = method;
+  plan.first_piece = request.first_piece;
+  plan.budget = budget;
+  plan.progress = request.enumeration.progress;
+  plan.threads = request.enumeration.threads;
+  return plan;
+}
+
 /// The report's first line and the JSON's structure fields.
 void start_report(const Structure& s, const ComparisonRequest& request, ordered_json& j,
                   std::ostringstream& text) {
@@ -110,16 +123,6 @@ void start_report(const Structure& s, const ComparisonRequest& request, ordered_
   j["first_piece"] = first ? ordered_json(request.first_text) : ordered_json();
   text << (s.name().empty() ? "(unnamed structure)" : s.name()) << ": " << s.task_count()
        << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
-}
-
-/// The budget of one of `left` terms still to plan: an equal share of the time left.
-Budget share_of(const Budget& budget, std::size_t left) {
-  Budget share = budget;
-  if (budget.deadline && left > 1) {
-    const auto now = std::chrono::steady_clock::now();
-    if (*budget.deadline > now) share.deadline = now + (*budget.deadline - now) / left;
-  }
-  return share;
 }
 
 /// Past one state word the completable states are not enumerated (the 3-ring has 5.8 x 10^8 of
@@ -139,13 +142,10 @@ void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
   bool all_optimal = true;
   for (std::size_t k = 0; k < request.terms.size(); ++k) {
     const CostTerm term = request.terms[k];
-    PlanOptions plan;
-    plan.weights = single_term_weights(term);
-    plan.method = PlanMethod::AStar;  // dynamic programming needs every alive state
-    plan.first_piece = request.first_piece;
-    plan.budget = share_of(request.enumeration.budget, request.terms.size() - k);
-    plan.progress = request.enumeration.progress;
-    plan.threads = request.enumeration.threads;
+    // A* only: dynamic programming needs every alive state.
+    const PlanOptions plan =
+        term_plan_options(request, term, PlanMethod::AStar,
+                          request.enumeration.budget.share_of_time(request.terms.size() - k));
     OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
     if (p.result.status == PlanStatus::Infeasible) {
       out.infeasible = true;
@@ -222,13 +222,8 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
   std::vector<OptimalPlan>& plans = out.plans;
   RunStatus stopped = RunStatus::Complete;
   for (CostTerm term : request.terms) {
-    PlanOptions plan;
-    plan.weights = single_term_weights(term);
-    plan.method = single_term_method(term);
-    plan.first_piece = first;
-    plan.budget = request.enumeration.budget;
-    plan.progress = request.enumeration.progress;
-    plan.threads = request.enumeration.threads;
+    const PlanOptions plan =
+        term_plan_options(request, term, single_term_method(term), request.enumeration.budget);
     OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
     if (p.result.status == PlanStatus::Infeasible) {
       out.infeasible = true;

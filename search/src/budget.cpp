@@ -24,6 +24,14 @@ const char* to_string(RunStatus status) {
   return "?";
 }
 
+Budget Budget::share_of_time(std::size_t parts) const {
+  Budget share = *this;
+  const auto now = std::chrono::steady_clock::now();
+  if (deadline && parts > 1 && *deadline > now)
+    share.deadline = now + (*deadline - now) / static_cast<long>(parts);
+  return share;
+}
+
 RunStatus Budget::check_time() const {
   if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed))
     return RunStatus::Interrupted;

@@ -621,6 +621,20 @@ struct RestructurePlanner<W>::Impl {
   }
 
   /// `seed`: a plan of the job known before the search, its first incumbent.
+  /// A resumption of `installed` after `previous`; `installs_only`: no removals first.
+  Job resume_job(const std::vector<PieceId>& installed, std::optional<PlannedTask> previous,
+                 PieceId fixture, bool installs_only) const {
+    Job job;
+    job.kind = PlanKind::Resume;
+    job.start_pieces = installed;
+    job.start = state_of(installed);
+    job.previous = previous;
+    job.fixture = fixture;
+    job.when = Switch::Completable;
+    job.installs_only = installs_only;
+    return job;
+  }
+
   PlanResult run(const Job& job, const Budget& budget, detail::Completion seed = {}) {
     if (job.fixture == kNone && weights.uses(CostTerm::Stability))
       throw std::invalid_argument("the stability term needs a fixture piece");
@@ -823,29 +837,14 @@ template <int W>
 PlanResult RestructurePlanner<W>::resume(const std::vector<PieceId>& installed,
                                          std::optional<PlannedTask> previous, PieceId fixture,
                                          const Budget& budget) {
-  typename Impl::Job job;
-  job.kind = PlanKind::Resume;
-  job.start_pieces = installed;
-  job.start = impl_->state_of(installed);
-  job.previous = previous;
-  job.fixture = fixture;
-  job.when = Impl::Switch::Completable;
-  return impl_->run(job, budget);
+  return impl_->run(impl_->resume_job(installed, previous, fixture, false), budget);
 }
 
 template <int W>
 PlanResult RestructurePlanner<W>::complete(const std::vector<PieceId>& installed,
                                            const PlannedTask& previous, PieceId fixture,
                                            const Budget& budget) {
-  typename Impl::Job job;
-  job.kind = PlanKind::Resume;
-  job.start_pieces = installed;
-  job.start = impl_->state_of(installed);
-  job.previous = previous;
-  job.fixture = fixture;
-  job.when = Impl::Switch::Completable;
-  job.installs_only = true;
-  return impl_->run(job, budget);
+  return impl_->run(impl_->resume_job(installed, previous, fixture, true), budget);
 }
 
 #define TRUSSPLAN_INSTANTIATE(W) template class RestructurePlanner<W>;

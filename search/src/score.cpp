@@ -74,14 +74,7 @@ void score_past_one_word(const RuleTables<W>& rules, const CostEvaluator& costs,
     plan.weights = single_term_weights(term);
     plan.method = PlanMethod::AStar;  // dynamic programming needs every alive state
     plan.first_piece = options.first_piece;
-    plan.budget = options.budget;
-    if (plan.budget.deadline && options.terms.size() - k > 1) {
-      const auto now = std::chrono::steady_clock::now();
-      if (*plan.budget.deadline > now) {
-        plan.budget.deadline =
-            now + (*plan.budget.deadline - now) / static_cast<int>(options.terms.size() - k);
-      }
-    }
+    plan.budget = options.budget.share_of_time(options.terms.size() - k);
     const PlanResult result = plan_assembly(rules, oracle, costs, plan);
     out.peak_bytes = std::max(out.peak_bytes, result.stats.memory_bytes);
     if (result.status != PlanStatus::Incomplete) {

@@ -41,6 +41,9 @@ struct Budget {
   /// an allocation that grows at once (a table sized for a whole layer, a rehash), so that the
   /// cap holds during it and not only after.
   bool memory_exceeded(std::size_t counted, std::size_t planned = 0) const;
+  /// This budget for the first of `parts` pieces of work that share the time left equally: the
+  /// deadline brought in to now plus that share; unchanged without a deadline or once past it.
+  Budget share_of_time(std::size_t parts) const;
   /// How many ids a table whose id type numbers `type_limit` may hand out under this budget.
   std::size_t id_limit(std::size_t type_limit) const {
     return max_ids == 0 ? type_limit : std::min(max_ids, type_limit);
