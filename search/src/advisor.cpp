@@ -63,12 +63,17 @@ struct TaskAdvisor<W>::Impl {
   TaskCostModel<W> model;
   // Past one state word: V(S, p) by A* from (S, p) on the lazy oracle, each value kept.
   std::unique_ptr<RestructurePlanner<W>> searches;
-  struct Searched {
+  struct SearchedPair {
     State state;
     int pose;
-    double value;
+    bool operator==(const SearchedPair&) const = default;
   };
-  std::unordered_map<std::uint64_t, std::vector<Searched>> searched;  // by the pair's hash
+  struct SearchedPairHash {
+    std::size_t operator()(const SearchedPair& k) const {
+      return k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 1) * 0x9e3779b97f4a7c15ULL);
+    }
+  };
+  std::unordered_map<SearchedPair, double, SearchedPairHash> searched;
   // With stability: the first pieces' orbits, so that the first menu needs one table per orbit.
   std::optional<FirstPieceOrbits<W>> orbits;
   CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
@@ -145,16 +150,21 @@ struct TaskAdvisor<W>::Impl {
   /// the task `last`, searched once for each (state, pose) and kept.
   double searched_value(PieceId first, const State& next, int pose, const Budget& budget,
                         const std::vector<PieceId>& pieces, const PlannedTask& last) {
-    std::vector<Searched>& bucket =
-        searched[next.hash() ^ (static_cast<std::uint64_t>(pose + 1) * 0x9e3779b97f4a7c15ULL)];
-    for (const Searched& k : bucket) {
-      if (k.pose == pose && k.state == next) return k.value;
-    }
+    const SearchedPair key{next, pose};
+    if (const auto found = searched.find(key); found != searched.end()) return found->second;
     const PlanResult r = searches->complete(pieces, last, first, budget);
     if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
     const double value = r.status == PlanStatus::Optimal ? r.objective : kInfinity;
-    bucket.push_back({next, pose, value});
+    searched.emplace(key, value);
     return value;
+  }
+
+  /// The pieces `done` installs, in its order.
+  static std::vector<PieceId> pieces_of(const std::vector<PlannedTask>& done) {
+    std::vector<PieceId> pieces;
+    for (const PlannedTask& t : done)
+      pieces.push_back(t.piece);
+    return pieces;
   }
 
   /// An optimal completion of `done` past one word: one search (A* from the empty state, or a
@@ -170,10 +180,7 @@ struct TaskAdvisor<W>::Impl {
       options.budget = budget;
       r = plan_assembly(rules, completable, costs, options);
     } else {
-      std::vector<PieceId> pieces;
-      for (const PlannedTask& t : done)
-        pieces.push_back(t.piece);
-      r = searches->complete(pieces, done.back(), done.front().piece, budget);
+      r = searches->complete(pieces_of(done), done.back(), done.front().piece, budget);
     }
     if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
     return r.status == PlanStatus::Optimal ? r.tasks : std::vector<PlannedTask>{};
@@ -271,11 +278,7 @@ struct TaskAdvisor<W>::Impl {
     const double inertia = model.inertia(at.state);
     const std::vector<std::uint64_t> present = model.present(at.state);
     // Past one word a value's search starts from the pieces in an installable order.
-    std::vector<PieceId> pieces;
-    if (searches) {
-      for (const PlannedTask& t : done)
-        pieces.push_back(t.piece);
-    }
+    const std::vector<PieceId> pieces = searches ? pieces_of(done) : std::vector<PieceId>{};
     const auto pieces_after = [&](int rule) {
       std::vector<PieceId> out = pieces;
       if (searches) out.push_back(rules.rule(rule).piece);

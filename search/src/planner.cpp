@@ -527,8 +527,9 @@ class AssemblySearch {
     plain.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
                                             fixture, plain.tasks);
     Completion best = plain.cost < ahead.cost ? std::move(plain) : std::move(ahead);
-    // A long search's greedy dives stray where the bound is weak (the 3-ring under translation:
-    // after 20 s, greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives are rare enough to afford a beam.
+    // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
+    // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
+    // are rare enough to afford a beam.
     if (search_.expansions() >= kBeamAfter) {
       Completion beam = beam_dive(id, fixture);
       if (beam.cost < best.cost) best = std::move(beam);

@@ -295,7 +295,16 @@ class RemainingCostBound {
   /// (Prim's algorithm; `near` the distances from here).
   double spanning_tree(const std::array<std::uint16_t, 256>& units,
                        const std::array<double, 256>& near, std::size_t count) const {
-    std::array<double, 256> best = near;  // distance of each unit to the tree (here, at first)
+    // Here is the tree's first node: each unit starts at its distance from here.
+    return prim(near, count, [&](std::size_t a, std::size_t b) {
+      return unit_distance_[units[a] * units_ + units[b]];
+    });
+  }
+
+  /// Prim's algorithm over `count` nodes: the weight of the tree that starts from nodes at
+  /// distances `best` from it and joins every node, `distance(a, b)` apart.
+  template <typename Distance>
+  static double prim(std::array<double, 256> best, std::size_t count, Distance&& distance) {
     std::array<bool, 256> in_tree{};
     double weight = 0.0;
     for (std::size_t step = 0; step < count; ++step) {
@@ -305,9 +314,8 @@ class RemainingCostBound {
       }
       in_tree[pick] = true;
       weight += best[pick];
-      const double* row = &unit_distance_[units[pick] * units_];
       for (std::size_t k = 0; k < count; ++k) {
-        if (!in_tree[k]) best[k] = std::min(best[k], row[units[k]]);
+        if (!in_tree[k]) best[k] = std::min(best[k], distance(pick, k));
       }
     }
     return weight;
@@ -324,41 +332,32 @@ class RemainingCostBound {
                     const std::array<std::uint8_t, 256>& directions, std::size_t count) const {
     if (count == 0) return 0.0;
     std::array<std::uint64_t, 256> points{};  // of each group, the lab points still usable
+    std::array<bool, 256> seen{};
     std::array<std::uint16_t, 256> present{};
     std::size_t groups = 0;
     double first = kInf;
     for (std::size_t k = 0; k < count; ++k) {
+      if (directions[k] == 0) return kInf;  // a unit no task may still visit: no plan
       const std::size_t u = units[k];
       const std::uint16_t g = group_of_[u];
-      if (points[g] == 0) present[groups++] = g;
+      if (!seen[g]) {
+        seen[g] = true;
+        present[groups++] = g;
+      }
       for (unsigned d = directions[k]; d != 0; d &= d - 1)
         points[g] |= point_bit_[u * 6 + static_cast<std::size_t>(std::countr_zero(d))];
       first = std::min(first, near[k]);
-      if (points[g] == 0) return kInf;  // a unit with no pose left: no plan
     }
     std::array<double, 256> best;
     std::fill_n(best.begin(), groups, kInf);
-    best[0] = 0.0;
-    std::array<bool, 256> in_tree{};
-    double weight = 0.0;
-    for (std::size_t step = 0; step < groups; ++step) {
-      std::size_t pick = groups;
-      for (std::size_t k = 0; k < groups; ++k) {
-        if (!in_tree[k] && (pick == groups || best[k] < best[pick])) pick = k;
-      }
-      in_tree[pick] = true;
-      weight += best[pick];
-      const std::uint16_t from = present[pick];
-      for (std::size_t k = 0; k < groups; ++k) {
-        if (!in_tree[k])
-          best[k] =
-              std::min(best[k], group_distance(from, points[from], present[k], points[present[k]]));
-      }
-    }
-    return weight + first;
+    best[0] = 0.0;  // any group may start the tree
+    return first + prim(best, groups, [&](std::size_t a, std::size_t b) {
+             return group_distance(present[a], points[present[a]], present[b], points[present[b]]);
+           });
   }
 
-  /// The least distance between the lab points `a_points` of group a and `b_points` of group b.
+  /// The least distance between the lab points `a_points` of group a and `b_points` of group b
+  /// (a group of more than 64 points has no bits: then the least over all their points).
   double group_distance(std::size_t a, std::uint64_t a_points, std::size_t b,
                         std::uint64_t b_points) const {
     const std::size_t width = group_points_[b].size();
