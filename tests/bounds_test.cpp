@@ -308,6 +308,22 @@ TEST(TranslationBound, AveragesMostOfTheCostToGoOnTheNasaTruss) {
   EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), 0.5);
 }
 
+// The time and energy bounds' strength on the NASA truss. Both count the whole rest of the plan:
+// the turntable's turns through the headings still to visit, a spanning tree of the linear axes'
+// costs over the remaining units, and (installing only) one step into each remaining unit. With
+// only the dearest single step to one remaining unit they averaged 0.937 (time) and 0.225
+// (energy), and A* under time expanded 1,603,469 nodes instead of 277,746.
+TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const TrussTables tables(s);
+  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.38}}) {
+    EngineModel engine(tables, default_facility(), parse_cost_expression(objective));
+    const Tally t = check_alive_pairs(engine, nullptr);
+    expect_admissible(t, std::string("nasa-102 free ") + objective);
+    EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), least_mean) << objective;
+  }
+}
+
 // The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
 // free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
 // have none), the 3 x 8 strip on the free table (the travel limits are checked above too).

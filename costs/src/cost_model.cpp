@@ -60,6 +60,17 @@ AxisMove trapezoidal_move(double distance, const AxisLimits& limits) {
   return {2.0 * std::sqrt(distance / a), std::sqrt(a * distance)};
 }
 
+double axis_energy(double distance, const AxisLimits& axis) {
+  const double v = trapezoidal_move(distance, axis).peak_speed;
+  return axis.moving_mass * v * v + axis.friction * distance;
+}
+
+double turntable_energy(double degrees, const AxisLimits& turntable, double structure_inertia) {
+  const double omega = trapezoidal_move(degrees, turntable).peak_speed * kRadiansPerDegree;
+  return (turntable.moving_mass + structure_inertia) * omega * omega +
+         turntable.friction * degrees * kRadiansPerDegree;
+}
+
 struct CostEvaluator::Impl {
   Structure structure;
   Facility facility;
@@ -168,16 +179,10 @@ double CostEvaluator::motion_energy(Pose from, Pose to, double structure_inertia
   const LabPose a = lab_pose(from);
   const LabPose b = lab_pose(to);
   const Facility& f = impl_->facility;
-  const auto linear = [](double distance, const AxisLimits& axis) {
-    const double v = trapezoidal_move(distance, axis).peak_speed;
-    return axis.moving_mass * v * v + axis.friction * distance;
-  };
   const double angle = rotation(from, to);
   if (!std::isfinite(angle)) return kInfinity;
-  const double omega = trapezoidal_move(angle, f.turntable).peak_speed * kRadiansPerDegree;
-  const double turntable = (f.turntable.moving_mass + structure_inertia) * omega * omega +
-                           f.turntable.friction * angle * kRadiansPerDegree;
-  return turntable + linear(std::abs(b.x - a.x), f.carriage) + linear(std::abs(b.y - a.y), f.base);
+  return turntable_energy(angle, f.turntable, structure_inertia) +
+         axis_energy(std::abs(b.x - a.x), f.carriage) + axis_energy(std::abs(b.y - a.y), f.base);
 }
 
 double CostEvaluator::structure_inertia(std::span<const StrutId> installed) const {

@@ -49,6 +49,11 @@ struct AxisMove {
 };
 /// d >= v^2/a: t = d/v + v/a at peak v; shorter: t = 2 sqrt(d/a) at peak sqrt(a d); d = 0: 0.
 AxisMove trapezoidal_move(double distance, const AxisLimits& limits);
+/// The energy of one linear axis moving `distance` metres: m v_peak^2 + friction * distance.
+double axis_energy(double distance, const AxisLimits& axis);
+/// The energy of the turntable turning `degrees`, carrying `structure_inertia` kg m^2 besides its
+/// own: (m + I) omega_peak^2 + friction * angle, speed and angle in radians.
+double turntable_energy(double degrees, const AxisLimits& turntable, double structure_inertia);
 
 class CostEvaluator {
  public:

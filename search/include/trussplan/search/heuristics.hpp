@@ -38,12 +38,25 @@
 // - time: per axis, the trapezoidal move time t(d) is non-decreasing and subadditive
 //   (t(d1 + d2) <= t(d1) + t(d2): concave with t(0) = 0), and per-axis distances obey the triangle
 //   inequality, so the time of the max-of-axes move obeys it too: the farthest remaining unit's
-//   nearest pose is again a bound. The install time of the struts not yet present is paid
-//   exactly (each strut is installed once, by a task that is not the first).
+//   nearest pose is again a bound. A step takes at least its turntable's time and at least its
+//   linear axes' time, so the rest of the plan takes at least (the largest of):
+//   - the cheapest set of turns that covers the rotation bound's walk (a turn of angle a covers
+//     ceil(a / 60) of its sixths: tabulate_turns);
+//   - the first leg plus a spanning tree over the remaining units, as for translation, each
+//     edge the linear axes' time between the two groups' points (path_bound);
+//   - installing only, the sum over the remaining units of the cheapest step into one of the
+//     unit's poses from another unit's: every unit is entered by a step of its own, and the
+//     step before a unit's task is another unit's (an octahedron's second half is installed
+//     from its first half's pose, but only after that half, a task of the same unit).
+//   The install time of the struts not yet present is paid exactly (each strut is installed
+//   once, by a task that is not the first).
 // - energy: per axis m * min(vmax^2, a * d) + friction * d is non-decreasing and subadditive in
 //   the distance, so the sum over axes obeys the triangle inequality for a fixed turntable
 //   inertia; the inertia only grows as struts are added, so evaluating with the current one is
-//   a bound. Again the farthest remaining unit's nearest pose.
+//   a bound. Again the farthest remaining unit's nearest pose. A step's energy is its
+//   turntable's plus its linear axes', so the rest is at least the cheapest turns covering the
+//   rotation walk plus the first leg and spanning tree of the linear axes' energy; or, installing
+//   only, the sum of the cheapest steps into each remaining unit.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -58,6 +71,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <limits>
 #include <span>
 #include <vector>
@@ -122,6 +136,9 @@ class RemainingCostBound {
         d = std::min(d, translation_[p * poses_ + q]);
       }
     }
+    lab_.resize(poses_);
+    for (std::size_t p = 0; p < poses_; ++p)
+      lab_[p] = costs.lab_pose(pose(p));
     group_units(usable);
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
@@ -130,13 +147,36 @@ class RemainingCostBound {
     // The nearest pose of each unit from each pose, over every reachable direction.
     nearest_translation_.assign(poses_ * units_, kInf);
     nearest_time_.assign(poses_ * units_, kInf);
+    nearest_moving_energy_.assign(poses_ * units_, kInf);
     for (std::size_t p = 0; p < poses_; ++p) {
       for (std::size_t q = 0; q < poses_; ++q) {
         if (!reachable_[q]) continue;
         const std::size_t at = p * units_ + q / 6;
         nearest_translation_[at] = std::min(nearest_translation_[at], translation_[p * poses_ + q]);
         nearest_time_[at] = std::min(nearest_time_[at], time_[p * poses_ + q]);
+        nearest_moving_energy_[at] =
+            std::min(nearest_moving_energy_[at], moving_cost(Metric::Energy, p, q));
       }
+    }
+    tabulate_turns();
+    // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
+    // unit (entry_time_[poses_ + u]); energy at structure inertia I: energy0 + I * energy1.
+    entry_time_.assign(poses_ + units_, kInf);
+    entry_energy0_.assign(poses_ + units_, kInf);
+    entry_energy1_.assign(poses_ + units_, kInf);
+    for (std::size_t q = 0; q < poses_; ++q) {
+      if (!reachable_[q]) continue;
+      for (std::size_t p = 0; p < poses_; ++p) {
+        if (p / 6 == q / 6 || !reachable_[p]) continue;
+        const std::size_t at = p * poses_ + q;
+        entry_time_[q] = std::min(entry_time_[q], time_[at]);
+        entry_energy0_[q] = std::min(entry_energy0_[q], energy0_[at]);
+        entry_energy1_[q] = std::min(entry_energy1_[q], energy1_[at]);
+      }
+      const std::size_t unit = poses_ + q / 6;
+      entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
+      entry_energy0_[unit] = std::min(entry_energy0_[unit], entry_energy0_[q]);
+      entry_energy1_[unit] = std::min(entry_energy1_[unit], entry_energy1_[q]);
     }
   }
 
@@ -176,6 +216,13 @@ class RemainingCostBound {
     std::array<double, 256> near{};
     std::array<std::uint8_t, 256> directions{};  // of each remaining unit, those it may still use
     std::size_t remaining_count = 0;
+    double first_time = kInf;           // the least motion time to a remaining unit
+    double first_moving_energy = kInf;  // the least energy of the linear axes to one
+    // Installing only, every remaining unit is entered by a step of its own from another unit's
+    // pose (a first half's task stands between its octahedron's two steps): these sum the
+    // cheapest such steps.
+    double entering_time = 0.0;
+    double entering_energy = 0.0;
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -198,6 +245,18 @@ class RemainingCostBound {
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
       if (!need_motion) continue;
       const std::size_t from = static_cast<std::size_t>(pose);
+      if (installs_only) {
+        const std::size_t q = fixed_direction >= 0
+                                  ? u * 6 + static_cast<std::size_t>(fixed_direction)
+                                  : poses_ + u;  // the unit's cheapest entry over its poses
+        // The robot may stand at one of the unit's poses already (a second half is installed
+        // from its first half's; a rebuild may start where a removal ended): then it may cost
+        // nothing.
+        if (from / 6 != u) {
+          entering_time += entry_time_[q];
+          entering_energy += entry_energy0_[q] + inertia * entry_energy1_[q];
+        }
+      }
       if (fixed_direction >= 0) {
         const std::size_t q = u * 6 + static_cast<std::size_t>(fixed_direction);
         const std::size_t at = from * poses_ + q;
@@ -205,6 +264,11 @@ class RemainingCostBound {
         translation = std::max(translation, ok ? translation_[at] : kInf);
         time = std::max(time, ok ? time_[at] : kInf);
         energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
+        if (ok) {
+          first_time = std::min(first_time, time_[at]);
+          first_moving_energy =
+              std::min(first_moving_energy, nearest_moving_energy_[from * units_ + u]);
+        }
         if (ok && remaining_count < remaining.size()) {
           remaining[remaining_count] = static_cast<std::uint16_t>(u);
           directions[remaining_count] = static_cast<std::uint8_t>(1u << fixed_direction);
@@ -235,6 +299,9 @@ class RemainingCostBound {
         near[remaining_count++] = near_u;
       }
       time = std::max(time, nearest_time_[from * units_ + u]);
+      first_time = std::min(first_time, nearest_time_[from * units_ + u]);
+      first_moving_energy =
+          std::min(first_moving_energy, nearest_moving_energy_[from * units_ + u]);
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
       for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
@@ -248,8 +315,26 @@ class RemainingCostBound {
     // it, so the rest is at least min(d(here, u), d(here, v)) + d(u, v).
     // Any set of pairs gives a bound; the pairs among the kPairUnits farthest units give nearly
     // all of it at a fraction of the cost of every pair.
+    if (need_motion) {
+      const GroupPoints groups = group_points(remaining, directions, remaining_count);
+      const std::size_t sixths = std::min<std::size_t>(
+          static_cast<std::size_t>(std::lround(rotation_table_[pose % 6][headings] / 60.0)),
+          kSixths - 1);
+      if (weights_.uses(CostTerm::Time)) {
+        time = std::max({time, turning_time_[sixths], entering_time,
+                         path_bound(Metric::Time, first_time, groups)});
+      }
+      if (weights_.uses(CostTerm::Energy)) {
+        energy = std::max({energy, entering_energy,
+                           turning_energy(sixths, inertia) +
+                               path_bound(Metric::Energy, first_moving_energy, groups)});
+      }
+      if (weights_.uses(CostTerm::Translation)) {
+        const double first = *std::min_element(near.begin(), near.begin() + remaining_count);
+        translation = std::max(translation, path_bound(Metric::Translation, first, groups));
+      }
+    }
     if (weights_.uses(CostTerm::Translation)) {
-      translation = std::max(translation, path_bound(remaining, near, directions, remaining_count));
       if (remaining_count > kPairUnits) {
         // The kPairUnits farthest by insertion into a short list, farthest first: a few dozen
         // units, so cheaper than a general partial sort.
@@ -290,6 +375,11 @@ class RemainingCostBound {
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr std::size_t kPairUnits = 8;
+  static constexpr std::size_t kSixths = 16;  // more than any circle walk's sixths (7)
+
+  /// The linear axes' share of a step (moving_cost): translation, motion time, energy.
+  enum class Metric : std::uint8_t { Translation, Time, Energy };
+  static constexpr std::size_t kMetrics = 3;
 
   /// The weight of a minimum spanning tree over here and the first `count` units of `units`
   /// (Prim's algorithm; `near` the distances from here).
@@ -321,48 +411,70 @@ class RemainingCostBound {
     return weight;
   }
 
-  /// The rest of the plan goes from here to a first remaining unit, then through all of them:
-  /// at least the nearest of them plus a minimum spanning tree over them, each unit at a pose
-  /// it may still use. The tree is taken over groups of units whose poses meet at the same lab
-  /// points (the images of a unit under the truss's rotations: the turntable turns them onto
-  /// one another), at distance 0 within a group; two groups are as far apart as their nearest
-  /// two points that some remaining unit of each may still use.
-  double path_bound(const std::array<std::uint16_t, 256>& units,
-                    const std::array<double, 256>& near,
-                    const std::array<std::uint8_t, 256>& directions, std::size_t count) const {
-    if (count == 0) return 0.0;
-    std::array<std::uint64_t, 256> points{};  // of each group, the lab points still usable
+  /// The groups of the remaining units (group_units) and, of each, the lab points still usable.
+  struct GroupPoints {
+    std::array<std::uint16_t, 256> present{};  // the groups with a remaining unit
+    std::array<std::uint64_t, 256> points{};   // [group]: its points some remaining unit may use
+    std::size_t count = 0;
+    bool feasible = true;  // false: a remaining unit has no pose left, so there is no plan
+  };
+
+  /// A truss of more than 256 groups keeps the first 256: a path through every remaining unit
+  /// is at least as long as one through some of them (each metric obeys the triangle
+  /// inequality).
+  GroupPoints group_points(const std::array<std::uint16_t, 256>& units,
+                           const std::array<std::uint8_t, 256>& directions,
+                           std::size_t count) const {
+    GroupPoints out;
     std::array<bool, 256> seen{};
-    std::array<std::uint16_t, 256> present{};
-    std::size_t groups = 0;
-    double first = kInf;
     for (std::size_t k = 0; k < count; ++k) {
-      if (directions[k] == 0) return kInf;  // a unit no task may still visit: no plan
+      if (directions[k] == 0) {
+        out.feasible = false;
+        return out;
+      }
       const std::size_t u = units[k];
       const std::uint16_t g = group_of_[u];
+      if (g >= seen.size()) continue;
       if (!seen[g]) {
         seen[g] = true;
-        present[groups++] = g;
+        out.present[out.count++] = g;
       }
       for (unsigned d = directions[k]; d != 0; d &= d - 1)
-        points[g] |= point_bit_[u * 6 + static_cast<std::size_t>(std::countr_zero(d))];
-      first = std::min(first, near[k]);
+        out.points[g] |= point_bit_[u * 6 + static_cast<std::size_t>(std::countr_zero(d))];
     }
+    return out;
+  }
+
+  /// The rest of the plan goes from here to a first remaining unit (at least `first`), then
+  /// through all of them: at least a minimum spanning tree over them, each unit at a pose it
+  /// may still use, under metric `m` of the linear axes (a step costs at least its carriage and
+  /// base part, and that part depends only on the two lab points). The tree is taken over
+  /// groups of units whose poses meet at the same lab points (the images of a unit under the
+  /// truss's rotations: the turntable turns them onto one another), at 0 within a group; two
+  /// groups are as far apart as their nearest two points that some remaining unit of each may
+  /// still use.
+  double path_bound(Metric m, double first, const GroupPoints& groups) const {
+    if (!groups.feasible) return kInf;
+    if (groups.count == 0) return 0.0;
     std::array<double, 256> best;
-    std::fill_n(best.begin(), groups, kInf);
+    std::fill_n(best.begin(), groups.count, kInf);
     best[0] = 0.0;  // any group may start the tree
-    return first + prim(best, groups, [&](std::size_t a, std::size_t b) {
-             return group_distance(present[a], points[present[a]], present[b], points[present[b]]);
+    return first + prim(best, groups.count, [&](std::size_t a, std::size_t b) {
+             const std::uint16_t ga = groups.present[a];
+             const std::uint16_t gb = groups.present[b];
+             return group_distance(m, ga, groups.points[ga], gb, groups.points[gb]);
            });
   }
 
-  /// The least distance between the lab points `a_points` of group a and `b_points` of group b
-  /// (a group of more than 64 points has no bits: then the least over all their points).
-  double group_distance(std::size_t a, std::uint64_t a_points, std::size_t b,
+  /// The least cost under `m` between the lab points `a_points` of group a and `b_points` of
+  /// group b (a group of more than 64 points has no bits: then the least over all their points).
+  double group_distance(Metric m, std::size_t a, std::uint64_t a_points, std::size_t b,
                         std::uint64_t b_points) const {
+    const std::size_t metric = static_cast<std::size_t>(m);
     const std::size_t width = group_points_[b].size();
-    if (width > 64 || group_points_[a].size() > 64) return group_distance_[a * group_count_ + b];
-    const double* table = &point_distance_[point_distance_at_[a * group_count_ + b]];
+    if (width > 64 || group_points_[a].size() > 64)
+      return group_least_[metric][a * group_count_ + b];
+    const double* table = &point_cost_[metric][point_cost_at_[a * group_count_ + b]];
     double d = kInf;
     for (std::uint64_t i = a_points; i != 0; i &= i - 1) {
       const double* row = table + static_cast<std::size_t>(std::countr_zero(i)) * width;
@@ -370,6 +482,63 @@ class RemainingCostBound {
         d = std::min(d, row[std::countr_zero(j)]);
     }
     return d;
+  }
+
+  /// What the linear axes alone cost between poses p and q under `m`: a lower bound on a
+  /// step's translation, motion time and energy alike.
+  double moving_cost(Metric m, std::size_t p, std::size_t q) const {
+    if (m == Metric::Translation) return translation_[p * poses_ + q];
+    const double dx = std::abs(lab_[q].x - lab_[p].x);
+    const double dy = std::abs(lab_[q].y - lab_[p].y);
+    const Facility& f = costs_.facility();
+    if (m == Metric::Time)
+      return std::max(trapezoidal_move(dx, f.carriage).time, trapezoidal_move(dy, f.base).time);
+    return axis_energy(dx, f.carriage) + axis_energy(dy, f.base);
+  }
+
+  /// The turntable's share: the rest of the plan turns at least the circle walk, in turns
+  /// between two headings. A turn of angle t counts for ceil(t / 60) sixths of that walk, so
+  /// the cheapest set of turns that counts for the walk's sixths is a bound on the turning
+  /// (its time, and its energy at the current structure inertia, which only grows).
+  void tabulate_turns() {
+    const Facility& f = costs_.facility();
+    turns_.assign(kSixths, Turn{kInf, kInf, kInf});  // kInf: no turn counts for so many
+    for (std::size_t a = 0; a < 6; ++a) {
+      for (std::size_t b = 0; b < 6; ++b) {
+        // A turn depends only on the two directions: unit 0's poses serve for every unit.
+        const double angle = costs_.rotation(pose(a), pose(b));
+        if (!(angle > 0.0) || !std::isfinite(angle)) continue;
+        const auto sixths = std::min<std::size_t>(
+            static_cast<std::size_t>(std::ceil(angle / 60.0 - 1e-9)), kSixths - 1);
+        Turn& t = turns_[sixths];
+        t.time = std::min(t.time, trapezoidal_move(angle, f.turntable).time);
+        const double e0 = turntable_energy(angle, f.turntable, 0.0);
+        t.energy0 = std::min(t.energy0, e0);
+        t.energy1 = std::min(t.energy1, turntable_energy(angle, f.turntable, 1.0) - e0);
+      }
+    }
+    turning_time_[0] = 0.0;
+    for (std::size_t n = 1; n < kSixths; ++n) {
+      turning_time_[n] = kInf;
+      for (std::size_t k = 1; k < kSixths; ++k) {
+        turning_time_[n] =
+            std::min(turning_time_[n], turning_time_[n - std::min(n, k)] + turns_[k].time);
+      }
+    }
+  }
+
+  /// The least energy of turns that count for `sixths` sixths at structure inertia `inertia`.
+  double turning_energy(std::size_t sixths, double inertia) const {
+    std::array<double, kSixths> best{};
+    for (std::size_t n = 1; n <= sixths; ++n) {
+      best[n] = kInf;
+      for (std::size_t k = 1; k < kSixths; ++k) {
+        if (!std::isfinite(turns_[k].energy0)) continue;  // no such turn (0 * inf is no number)
+        best[n] = std::min(
+            best[n], best[n - std::min(n, k)] + turns_[k].energy0 + inertia * turns_[k].energy1);
+      }
+    }
+    return best[sixths];
   }
 
   /// Groups the units joined by distance-0 pairs (group_of_); gives each group's distinct lab
@@ -409,22 +578,30 @@ class RemainingCostBound {
       if (at == pts.size()) pts.push_back(p);
       point_bit_[p] = at < 64 ? std::uint64_t{1} << at : 0;
     }
-    group_distance_.assign(group_count_ * group_count_, kInf);
-    for (std::size_t u = 0; u < units_; ++u) {
-      for (std::size_t v = 0; v < units_; ++v) {
-        double& d = group_distance_[group_of_[u] * group_count_ + group_of_[v]];
-        d = std::min(d, group_of_[u] == group_of_[v] ? 0.0 : unit_distance_[u * units_ + v]);
+    for (std::size_t m = 0; m < kMetrics; ++m) {
+      const auto metric = static_cast<Metric>(m);
+      std::vector<double>& least = group_least_[m];
+      least.assign(group_count_ * group_count_, kInf);
+      for (std::size_t p = 0; p < poses_; ++p) {
+        if (!reachable_[p] || !usable[p]) continue;
+        for (std::size_t q = 0; q < poses_; ++q) {
+          if (!reachable_[q] || !usable[q]) continue;
+          const std::size_t a = group_of_[p / 6];
+          const std::size_t b = group_of_[q / 6];
+          double& d = least[a * group_count_ + b];
+          d = std::min(d, a == b ? 0.0 : moving_cost(metric, p, q));
+        }
       }
-    }
-    point_distance_at_.assign(group_count_ * group_count_, 0);
-    point_distance_.clear();
-    for (std::size_t a = 0; a < group_count_; ++a) {
-      for (std::size_t b = 0; b < group_count_; ++b) {
-        point_distance_at_[a * group_count_ + b] = point_distance_.size();
-        if (group_points_[a].size() > 64 || group_points_[b].size() > 64) continue;
-        for (std::size_t p : group_points_[a]) {
-          for (std::size_t q : group_points_[b])
-            point_distance_.push_back(a == b ? 0.0 : translation_[p * poses_ + q]);
+      point_cost_at_.assign(group_count_ * group_count_, 0);
+      point_cost_[m].clear();
+      for (std::size_t a = 0; a < group_count_; ++a) {
+        for (std::size_t b = 0; b < group_count_; ++b) {
+          point_cost_at_[a * group_count_ + b] = point_cost_[m].size();
+          if (group_points_[a].size() > 64 || group_points_[b].size() > 64) continue;
+          for (std::size_t p : group_points_[a]) {
+            for (std::size_t q : group_points_[b])
+              point_cost_[m].push_back(a == b ? 0.0 : moving_cost(metric, p, q));
+          }
         }
       }
     }
@@ -468,9 +645,18 @@ class RemainingCostBound {
   std::vector<std::uint16_t> group_of_;                         // [unit]
   std::vector<std::vector<std::size_t>> group_points_;          // [group]: a pose at each point
   std::vector<std::uint64_t> point_bit_;                        // [pose]: its point in its group
-  std::vector<double> point_distance_;          // [group a][group b][point of a][point of b]
-  std::vector<std::size_t> point_distance_at_;  // [group a][group b]: where a's rows start
-  std::vector<double> group_distance_;          // [group][group]
+  // [metric][group a][group b][point of a][point of b]
+  std::array<std::vector<double>, kMetrics> point_cost_;
+  std::vector<std::size_t> point_cost_at_;  // [group a][group b]: where a's rows start
+  std::array<std::vector<double>, kMetrics> group_least_;           // [metric][group][group]
+  std::vector<LabPose> lab_;                                        // [pose]
+  std::vector<double> entry_time_, entry_energy0_, entry_energy1_;  // [pose, then unit]
+  std::vector<double> nearest_moving_energy_;  // [from pose][unit]: linear axes
+  struct Turn {
+    double time, energy0, energy1;  // energy at structure inertia I: energy0 + I * energy1
+  };
+  std::vector<Turn> turns_;                   // [sixths of the circle it counts for]: cheapest
+  std::array<double, kSixths> turning_time_;  // [sixths]: least time of turns counting for them
   std::size_t group_count_ = 0;
   std::vector<char> reachable_;
   std::vector<Bits<W>> tetrahedron_blocked_;  // [pose of a tetrahedron]: its clearance mask
