@@ -127,13 +127,22 @@ class RemainingCostBound {
         usable[static_cast<std::size_t>(r.unit) * 6 +
                static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
     }
-    // The nearest poses of two units, over every usable reachable direction of each.
+    // The nearest poses of two units, over every usable reachable direction of each, and the
+    // cheapest step between them in time and in energy (at structure inertia I: energy0 + I *
+    // energy1, each part the least over the poses).
     unit_distance_.assign(units_ * units_, kInf);
+    unit_time_.assign(units_ * units_, kInf);
+    unit_energy0_.assign(units_ * units_, kInf);
+    unit_energy1_.assign(units_ * units_, kInf);
     for (std::size_t p = 0; p < poses_; ++p) {
       for (std::size_t q = 0; q < poses_; ++q) {
         if (!reachable_[p] || !reachable_[q] || !usable[p] || !usable[q]) continue;
-        double& d = unit_distance_[(p / 6) * units_ + q / 6];
-        d = std::min(d, translation_[p * poses_ + q]);
+        const std::size_t units_at = (p / 6) * units_ + q / 6;
+        const std::size_t at = p * poses_ + q;
+        unit_distance_[units_at] = std::min(unit_distance_[units_at], translation_[at]);
+        unit_time_[units_at] = std::min(unit_time_[units_at], time_[at]);
+        unit_energy0_[units_at] = std::min(unit_energy0_[units_at], energy0_[at]);
+        unit_energy1_[units_at] = std::min(unit_energy1_[units_at], energy1_[at]);
       }
     }
     lab_.resize(poses_);
@@ -215,6 +224,8 @@ class RemainingCostBound {
     std::array<std::uint16_t, 256> remaining{};
     std::array<double, 256> near{};
     std::array<std::uint8_t, 256> directions{};  // of each remaining unit, those it may still use
+    std::array<double, 256> near_time{};         // the least motion time to each remaining unit
+    std::array<double, 256> near_energy{};       // and the least energy
     std::size_t remaining_count = 0;
     double first_time = kInf;           // the least motion time to a remaining unit
     double first_moving_energy = kInf;  // the least energy of the linear axes to one
@@ -272,6 +283,8 @@ class RemainingCostBound {
         if (ok && remaining_count < remaining.size()) {
           remaining[remaining_count] = static_cast<std::uint16_t>(u);
           directions[remaining_count] = static_cast<std::uint8_t>(1u << fixed_direction);
+          near_time[remaining_count] = time_[at];
+          near_energy[remaining_count] = energy0_[at] + inertia * energy1_[at];
           near[remaining_count++] = translation_[at];
         }
         continue;
@@ -293,9 +306,11 @@ class RemainingCostBound {
         open &= usable_directions_[u];
       }
       translation = std::max(translation, near_u);
+      const std::size_t listed_at = remaining_count;  // remaining.size(): not listed
       if (remaining_count < remaining.size()) {
         remaining[remaining_count] = static_cast<std::uint16_t>(u);
         directions[remaining_count] = static_cast<std::uint8_t>(open);
+        near_time[remaining_count] = nearest_time_[from * units_ + u];
         near[remaining_count++] = near_u;
       }
       time = std::max(time, nearest_time_[from * units_ + u]);
@@ -310,22 +325,26 @@ class RemainingCostBound {
               std::min(best_e, energy0_[from * poses_ + q] + inertia * energy1_[from * poses_ + q]);
       }
       energy = std::max(energy, best_e);
+      if (listed_at < remaining.size()) near_energy[listed_at] = best_e;
     }
-    // Two remaining units u, v: whichever comes first is reached from here, then the other from
-    // it, so the rest is at least min(d(here, u), d(here, v)) + d(u, v).
-    // Any set of pairs gives a bound; the pairs among the kPairUnits farthest units give nearly
-    // all of it at a fraction of the cost of every pair.
     if (need_motion) {
       const GroupPoints groups = group_points(remaining, directions, remaining_count);
       const std::size_t sixths = std::min<std::size_t>(
           static_cast<std::size_t>(std::lround(rotation_table_[pose % 6][headings] / 60.0)),
           kSixths - 1);
       if (weights_.uses(CostTerm::Time)) {
-        time = std::max({time, turning_time_[sixths], entering_time,
+        const double tree = prim(near_time, remaining_count, [&](std::size_t a, std::size_t b) {
+          return unit_time_[remaining[a] * units_ + remaining[b]];
+        });
+        time = std::max({time, turning_time_[sixths], entering_time, tree,
                          path_bound(Metric::Time, first_time, groups)});
       }
       if (weights_.uses(CostTerm::Energy)) {
-        energy = std::max({energy, entering_energy,
+        const double tree = prim(near_energy, remaining_count, [&](std::size_t a, std::size_t b) {
+          const std::size_t at = remaining[a] * units_ + remaining[b];
+          return unit_energy0_[at] + inertia * unit_energy1_[at];
+        });
+        energy = std::max({energy, entering_energy, tree,
                            turning_energy(sixths, inertia) +
                                path_bound(Metric::Energy, first_moving_energy, groups)});
       }
@@ -334,6 +353,10 @@ class RemainingCostBound {
         translation = std::max(translation, path_bound(Metric::Translation, first, groups));
       }
     }
+    // Two remaining units u, v: whichever comes first is reached from here, then the other from
+    // it, so the rest is at least min(d(here, u), d(here, v)) + d(u, v).
+    // Any set of pairs gives a bound; the pairs among the kPairUnits farthest units give nearly
+    // all of it at a fraction of the cost of every pair.
     if (weights_.uses(CostTerm::Translation)) {
       if (remaining_count > kPairUnits) {
         // The kPairUnits farthest by insertion into a short list, farthest first: a few dozen
@@ -638,13 +661,14 @@ class RemainingCostBound {
   std::size_t units_ = 0;
   std::size_t poses_ = 0;
   std::array<std::array<double, 64>, 6> rotation_table_{};
-  std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
-  std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
-  std::vector<double> unit_distance_;                           // [unit][unit]
-  std::vector<unsigned> usable_directions_;                     // [unit]: reachable, some task's
-  std::vector<std::uint16_t> group_of_;                         // [unit]
-  std::vector<std::vector<std::size_t>> group_points_;          // [group]: a pose at each point
-  std::vector<std::uint64_t> point_bit_;                        // [pose]: its point in its group
+  std::vector<double> translation_, time_, energy0_, energy1_;   // [from pose][to pose]
+  std::vector<double> nearest_translation_, nearest_time_;       // [from pose][unit]
+  std::vector<double> unit_distance_;                            // [unit][unit]
+  std::vector<double> unit_time_, unit_energy0_, unit_energy1_;  // [unit][unit]
+  std::vector<unsigned> usable_directions_;                      // [unit]: reachable, some task's
+  std::vector<std::uint16_t> group_of_;                          // [unit]
+  std::vector<std::vector<std::size_t>> group_points_;           // [group]: a pose at each point
+  std::vector<std::uint64_t> point_bit_;                         // [pose]: its point in its group
   // [metric][group a][group b][point of a][point of b]
   std::array<std::vector<double>, kMetrics> point_cost_;
   std::vector<std::size_t> point_cost_at_;  // [group a][group b]: where a's rows start
