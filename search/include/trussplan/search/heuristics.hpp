@@ -418,17 +418,29 @@ class RemainingCostBound {
   /// distances `best` from it and joins every node, `distance(a, b)` apart.
   template <typename Distance>
   static double prim(std::array<double, 256> best, std::size_t count, Distance&& distance) {
-    std::array<bool, 256> in_tree{};
+    // The nodes not yet in the tree are the first `left` of `outside`; each pass adds the one
+    // nearest the tree, then lowers the others' distances and finds the next in the same loop.
+    std::array<std::uint16_t, 256> outside;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      outside[k] = static_cast<std::uint16_t>(k);
+      if (best[k] < best[next]) next = k;
+    }
     double weight = 0.0;
-    for (std::size_t step = 0; step < count; ++step) {
-      std::size_t pick = count;
-      for (std::size_t k = 0; k < count; ++k) {
-        if (!in_tree[k] && (pick == count || best[k] < best[pick])) pick = k;
-      }
-      in_tree[pick] = true;
+    for (std::size_t left = count; left > 0;) {
+      const std::size_t pick = outside[next];
       weight += best[pick];
-      for (std::size_t k = 0; k < count; ++k) {
-        if (!in_tree[k]) best[k] = std::min(best[k], distance(pick, k));
+      outside[next] = outside[--left];
+      double least = kInf;
+      next = 0;
+      for (std::size_t i = 0; i < left; ++i) {
+        const std::size_t k = outside[i];
+        const double d = std::min(best[k], distance(pick, k));
+        best[k] = d;
+        if (d < least) {
+          least = d;
+          next = i;
+        }
       }
     }
     return weight;
