@@ -506,17 +506,16 @@ class RemainingCostBound {
   double group_distance(Metric m, std::size_t a, std::uint64_t a_points, std::size_t b,
                         std::uint64_t b_points) const {
     const std::size_t metric = static_cast<std::size_t>(m);
-    const std::size_t width = group_points_[b].size();
-    if (width > 64 || group_points_[a].size() > 64)
+    if (group_points_[a].size() > 64 || group_points_[b].size() > 64)
       return group_least_[metric][a * group_count_ + b];
-    const double* table = &point_cost_[metric][point_cost_at_[a * group_count_ + b]];
-    double d = kInf;
-    for (std::uint64_t i = a_points; i != 0; i &= i - 1) {
-      const double* row = table + static_cast<std::size_t>(std::countr_zero(i)) * width;
-      for (std::uint64_t j = b_points; j != 0; j &= j - 1)
-        d = std::min(d, row[std::countr_zero(j)]);
+    // Cheapest first: most states leave most points usable, so the first pair or two serve.
+    const std::vector<PointPair>& pairs = point_pairs_[metric];
+    const std::size_t at = a * group_count_ + b;
+    for (std::size_t k = point_pairs_at_[at]; k < point_pairs_at_[at + 1]; ++k) {
+      const PointPair& pair = pairs[k];
+      if ((a_points >> pair.a & b_points >> pair.b & 1u) != 0) return pair.cost;
     }
-    return d;
+    return kInf;
   }
 
   /// What the linear axes alone cost between poses p and q under `m`: a lower bound on a
@@ -577,9 +576,9 @@ class RemainingCostBound {
   }
 
   /// Groups the units joined by distance-0 pairs (group_of_); gives each group's distinct lab
-  /// points (group_points_, a pose at each; point_bit_ of each pose), the distances between the
-  /// points of every two groups (point_distance_), and each pair of groups' least distance
-  /// (group_distance_, for a group of more than 64 points).
+  /// points (group_points_, a pose at each; point_bit_ of each pose) and, per metric, every
+  /// pair of points of every two groups, cheapest first (point_pairs_), and each pair of groups'
+  /// least cost (group_least_, for a group of more than 64 points).
   void group_units(const std::vector<char>& usable) {
     std::vector<std::size_t> parent(units_);
     for (std::size_t u = 0; u < units_; ++u)
@@ -627,16 +626,24 @@ class RemainingCostBound {
           d = std::min(d, a == b ? 0.0 : moving_cost(metric, p, q));
         }
       }
-      point_cost_at_.assign(group_count_ * group_count_, 0);
-      point_cost_[m].clear();
+      point_pairs_at_.assign(group_count_ * group_count_ + 1, 0);
+      std::vector<PointPair>& pairs = point_pairs_[m];
+      pairs.clear();
       for (std::size_t a = 0; a < group_count_; ++a) {
         for (std::size_t b = 0; b < group_count_; ++b) {
-          point_cost_at_[a * group_count_ + b] = point_cost_[m].size();
-          if (group_points_[a].size() > 64 || group_points_[b].size() > 64) continue;
-          for (std::size_t p : group_points_[a]) {
-            for (std::size_t q : group_points_[b])
-              point_cost_[m].push_back(a == b ? 0.0 : moving_cost(metric, p, q));
+          const std::size_t first = pairs.size();
+          if (group_points_[a].size() <= 64 && group_points_[b].size() <= 64) {
+            for (std::size_t i = 0; i < group_points_[a].size(); ++i) {
+              for (std::size_t j = 0; j < group_points_[b].size(); ++j) {
+                const double cost =
+                    a == b ? 0.0 : moving_cost(metric, group_points_[a][i], group_points_[b][j]);
+                pairs.push_back({cost, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(j)});
+              }
+            }
           }
+          std::stable_sort(pairs.begin() + static_cast<std::ptrdiff_t>(first), pairs.end(),
+                           [](const PointPair& x, const PointPair& y) { return x.cost < y.cost; });
+          point_pairs_at_[a * group_count_ + b + 1] = pairs.size();
         }
       }
     }
@@ -681,9 +688,13 @@ class RemainingCostBound {
   std::vector<std::uint16_t> group_of_;                          // [unit]
   std::vector<std::vector<std::size_t>> group_points_;           // [group]: a pose at each point
   std::vector<std::uint64_t> point_bit_;                         // [pose]: its point in its group
-  // [metric][group a][group b][point of a][point of b]
-  std::array<std::vector<double>, kMetrics> point_cost_;
-  std::vector<std::size_t> point_cost_at_;  // [group a][group b]: where a's rows start
+  struct PointPair {
+    double cost;
+    std::uint8_t a, b;  // a point of each group (its index in group_points_)
+  };
+  // [metric][group a][group b]: every pair of their points, cheapest first
+  std::array<std::vector<PointPair>, kMetrics> point_pairs_;
+  std::vector<std::size_t> point_pairs_at_;  // [group a][group b]: where their pairs start
   std::array<std::vector<double>, kMetrics> group_least_;           // [metric][group][group]
   std::vector<LabPose> lab_;                                        // [pose]
   std::vector<double> entry_time_, entry_energy0_, entry_energy1_;  // [pose, then unit]
