@@ -221,11 +221,14 @@ class RemainingCostBound {
     double energy = 0.0;
     const bool need_motion = weights_.uses(CostTerm::Translation) ||
                              weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
-    std::array<std::uint16_t, 256> remaining{};
-    std::array<double, 256> near{};
-    std::array<std::uint8_t, 256> directions{};  // of each remaining unit, those it may still use
-    std::array<double, 256> near_time{};         // the least motion time to each remaining unit
-    std::array<double, 256> near_energy{};       // and the least energy
+    // Of each remaining unit (the first remaining_count entries, left unset beyond: zeroing
+    // them was a tenth of a bound's time): its id, translation from here, the directions it may
+    // still use, the least motion time and the least energy from here.
+    std::array<std::uint16_t, 256> remaining;
+    std::array<double, 256> near;
+    std::array<std::uint8_t, 256> directions;
+    std::array<double, 256> near_time;
+    std::array<double, 256> near_energy;
     std::size_t remaining_count = 0;
     double first_time = kInf;           // the least motion time to a remaining unit
     double first_moving_energy = kInf;  // the least energy of the linear axes to one
@@ -349,7 +352,9 @@ class RemainingCostBound {
                                path_bound(Metric::Energy, first_moving_energy, groups)});
       }
       if (weights_.uses(CostTerm::Translation)) {
-        const double first = *std::min_element(near.begin(), near.begin() + remaining_count);
+        const double first = remaining_count == 0
+                                 ? 0.0
+                                 : *std::min_element(near.begin(), near.begin() + remaining_count);
         translation = std::max(translation, path_bound(Metric::Translation, first, groups));
       }
     }
@@ -417,7 +422,9 @@ class RemainingCostBound {
   /// Prim's algorithm over `count` nodes: the weight of the tree that starts from nodes at
   /// distances `best` from it and joins every node, `distance(a, b)` apart.
   template <typename Distance>
-  static double prim(std::array<double, 256> best, std::size_t count, Distance&& distance) {
+  static double prim(const std::array<double, 256>& start, std::size_t count, Distance&& distance) {
+    std::array<double, 256> best;
+    std::copy_n(start.begin(), count, best.begin());
     // The nodes not yet in the tree are the first `left` of `outside`; each pass adds the one
     // nearest the tree, then lowers the others' distances and finds the next in the same loop.
     std::array<std::uint16_t, 256> outside;
@@ -448,8 +455,8 @@ class RemainingCostBound {
 
   /// The groups of the remaining units (group_units) and, of each, the lab points still usable.
   struct GroupPoints {
-    std::array<std::uint16_t, 256> present{};  // the groups with a remaining unit
-    std::array<std::uint64_t, 256> points{};   // [group]: its points some remaining unit may use
+    std::array<std::uint16_t, 256> present;  // the groups with a remaining unit (the first count)
+    std::array<std::uint64_t, 256> points;   // [present group]: its points a remaining unit may use
     std::size_t count = 0;
     bool feasible = true;  // false: a remaining unit has no pose left, so there is no plan
   };
@@ -473,6 +480,7 @@ class RemainingCostBound {
       if (!seen[g]) {
         seen[g] = true;
         out.present[out.count++] = g;
+        out.points[g] = 0;
       }
       for (unsigned d = directions[k]; d != 0; d &= d - 1)
         out.points[g] |= point_bit_[u * 6 + static_cast<std::size_t>(std::countr_zero(d))];
