@@ -636,9 +636,9 @@ class StoppedPlanTest : public CliTest {
 };
 
 TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
-  // A* on time alone needs about 7 s here: its bound is weak.
+  // A* on energy alone needs about 4.5 s here: its bound is the weakest of the motion terms.
   const nlohmann::json plan =
-      expect_partial_plan("--cost time --method astar --time-limit 1.5", 21, "out of time");
+      expect_partial_plan("--cost energy --method astar --time-limit 1.5", 21, "out of time");
   EXPECT_EQ(plan["method"], "astar");
   EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);  // the least f of the open list
 }
