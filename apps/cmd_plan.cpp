@@ -54,7 +54,7 @@ Subcommand add_plan_command(CLI::App& app) {
   options->cost.add_options(*command);
   command
       ->add_option("--method", options->method,
-                   "auto (A* for rotation/translation, DP otherwise), dp, astar or greedy")
+                   "auto (A* unless energy or stability is costed, then DP), dp, astar or greedy")
       ->check(CLI::IsMember({"auto", "dp", "astar", "greedy"}))
       ->capture_default_str();
   command->add_option("--first", options->first, "The first piece, CELL:PIECE (e.g. 1,1:P8)");

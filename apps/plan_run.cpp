@@ -14,10 +14,9 @@ PlanMethod choose_plan_method(const std::string& option, const std::string& name
   if (name != "auto") {
     throw UsageError(option + " " + name + ": expected auto, dp, astar or greedy");
   }
-  const bool motion_only = !weights.uses(CostTerm::Time) && !weights.uses(CostTerm::Energy) &&
-                           !weights.uses(CostTerm::Stability);
+  const bool informed = !weights.uses(CostTerm::Energy) && !weights.uses(CostTerm::Stability);
   const bool alive_graph_fits = StateLayout(s).word_count() == 1;
-  return motion_only || !alive_graph_fits ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
+  return informed || !alive_graph_fits ? PlanMethod::AStar : PlanMethod::DynamicProgramming;
 }
 
 AssemblyPlanRun plan_with_greedy_comparison(const Structure& s, const CostEvaluator& costs,

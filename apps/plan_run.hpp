@@ -14,7 +14,8 @@
 namespace trussplan::apps {
 
 /// "auto", "dp", "astar" or "greedy" (UsageError naming `option` otherwise). Auto is A* where its
-/// bounds are informative (rotation and translation alone), DP otherwise, but only where DP's
+/// bounds are informative (rotation, translation, time and their sums), DP otherwise (energy or
+/// stability in the objective), but only where DP's
 /// alive graph fits: trusses of one state word (the NASA truss: 239,958 alive states); past
 /// that (the 3-ring: some 10^8) A*, which at a budget stop still has a plan and a bound. Both
 /// are exact; docs/performance.md has the measurements behind the choice.

@@ -279,10 +279,11 @@ std::vector<PlanCase> plan_cases() {
     }
   }
   // The 102-strut truss: a handful, each term once and both engines, to keep the suite fast (DP
-  // takes 0.8 s there whatever the cost, and A* on time alone, whose bound is weak, 7 s).
+  // takes 0.8 s there whatever the cost, A* on time 0.15 s).
   cases.push_back({"nasa-102.json", "rotation", "astar"});
   cases.push_back({"nasa-102.json", "translation", "astar"});
   cases.push_back({"nasa-102.json", "time", "dp"});
+  cases.push_back({"nasa-102.json", "time", "astar"});
   cases.push_back({"nasa-102.json", "1*rotation+0.5*time", "dp"});
   return cases;
 }

@@ -103,11 +103,10 @@ struct PlanResult {
 enum class PlanMethod : std::uint8_t { DynamicProgramming, AStar, Greedy };
 const char* to_string(PlanMethod method);
 /// The method for one cost term alone, as `plan`'s auto picks it where DP's alive graph fits:
-/// A* where its bounds are informative (rotation, translation), DP otherwise.
+/// A* where its bounds are informative (rotation, translation, time), DP otherwise.
 inline PlanMethod single_term_method(CostTerm term) {
-  return term == CostTerm::Rotation || term == CostTerm::Translation
-             ? PlanMethod::AStar
-             : PlanMethod::DynamicProgramming;
+  return term == CostTerm::Energy || term == CostTerm::Stability ? PlanMethod::DynamicProgramming
+                                                                 : PlanMethod::AStar;
 }
 
 struct PlanOptions {
