@@ -1,7 +1,8 @@
 // Optimal plans of the NASA 102-strut truss, end to end: read the truss file, plan (dead ends
 // recognised by the lazy completion oracle, as `trussplan plan` does), write the plan file; then
-// the 3- and 4-ring hexagons: their rotation optima, and anytime plans under translation within a
-// time limit (the bounds reached are the counters). One core. Run: build/bench/plan_bench
+// the 3- and 4-ring hexagons: their rotation optima, the 3-ring's translation optimum, and anytime
+// plans under translation and time within a time limit (the bounds reached are the counters). One
+// core. Run: build/bench/plan_bench
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -57,6 +58,8 @@ BENCHMARK_CAPTURE(plan_end_to_end, translation_dp, "translation", PlanMethod::Dy
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(plan_end_to_end, time_dp, "time", PlanMethod::DynamicProgramming, 5915.547005)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(plan_end_to_end, time_astar, "time", PlanMethod::AStar, 5915.547005)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(plan_end_to_end, energy_dp, "energy", PlanMethod::DynamicProgramming, 1969.094524)
     ->Unit(benchmark::kMillisecond);
 
@@ -99,6 +102,13 @@ BENCHMARK_CAPTURE(plan_hexagon, ring4_rotation, 4, "rotation", 0.0, 240.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(plan_hexagon, ring3_translation_60s, 3, "translation", 60.0, 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+// The proof: about 2.4 minutes and 3.5 GiB (docs/performance.md).
+BENCHMARK_CAPTURE(plan_hexagon, ring3_translation, 3, "translation", 0.0, 21.7735027)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(plan_hexagon, ring3_time_60s, 3, "time", 60.0, 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(plan_hexagon, ring4_translation_60s, 4, "translation", 60.0, 0.0)
