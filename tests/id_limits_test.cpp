@@ -42,6 +42,28 @@ TEST(IdLimits, TheRegistryRefusesAStatePastItsLimitAndKeepsItsIds) {
   }
 }
 
+// A budget poll must see the peak before it happens: the doubled hash table is allocated while
+// the old one is still held, and nodes come in chunks of 2^16.
+TEST(IdLimits, TheNodeTableForeseesItsPeakWhileGrowing) {
+  using Table = detail::NodeTable<std::uint64_t>;
+  Table table(0);  // 2^16 slots
+  const std::size_t slots = std::size_t{1} << 16;
+  const std::size_t chunk = (std::size_t{1} << 16) * sizeof(std::uint64_t);
+  EXPECT_EQ(table.memory_bytes(), slots * sizeof(std::uint64_t));
+  EXPECT_EQ(table.peak_bytes_adding(0), table.memory_bytes());
+  EXPECT_EQ(table.peak_bytes_adding(1), table.memory_bytes() + chunk);
+  EXPECT_EQ(table.peak_bytes_adding(slots / 2), table.memory_bytes() + chunk);
+  EXPECT_EQ(table.peak_bytes_adding(slots / 2 + 1),
+            table.memory_bytes() + chunk + 2 * slots * sizeof(std::uint64_t));
+  for (std::uint64_t key = 0; key < slots / 2; ++key)
+    table.find_or_add(key * 0x9e3779b97f4a7c15ULL, key, [&](std::uint64_t k) { return k == key; });
+  const std::size_t before = table.memory_bytes();
+  EXPECT_EQ(table.peak_bytes_adding(0), before);
+  EXPECT_EQ(table.peak_bytes_adding(1), before + 2 * slots * sizeof(std::uint64_t));
+  table.find_or_add(~std::uint64_t{0}, 7, [](std::uint64_t) { return false; });
+  EXPECT_EQ(table.memory_bytes(), before + slots * sizeof(std::uint64_t));  // the old one freed
+}
+
 TEST(IdLimits, TheNodeTableRefusesANodePastItsLimitAndKeepsItsIds) {
   using Table = detail::NodeTable<std::uint64_t>;
   EXPECT_EQ(Table(0).id_limit(), std::size_t{std::numeric_limits<std::int32_t>::max()});

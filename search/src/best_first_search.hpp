@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <queue>
@@ -130,8 +131,8 @@ class BestFirstSearch {
       // in this expansion stops as out of memory, before the table would refuse a node.
       const bool ids_left = nodes_.size() + max_successors_ <= nodes_.id_limit();
       if (++expansions_ % kPollInterval == 0 || !ids_left) {
-        out.run_status =
-            budget_status(budget, memory_bytes() + planner.memory_bytes(), planner.status());
+        out.run_status = budget_status(
+            budget, peak_bytes_until_next_poll() + planner.memory_bytes(), planner.status());
         if (!ids_left) out.run_status = RunStatus::OutOfMemory;
         if (out.run_status != RunStatus::Complete) {
           // Not expanded: it stays open. Its f, the least of the open list, is a proven lower
@@ -184,6 +185,12 @@ class BestFirstSearch {
   std::uint64_t expansions() const { return expansions_; }
   std::uint64_t generated() const { return generated_; }
   std::size_t memory_bytes() const { return nodes_.memory_bytes() + open_.size() * sizeof(Entry); }
+  /// What the engine may hold before its next budget poll: the node table through the growth
+  /// that many expansions could set off, and the open list's vector, whose capacity doubles.
+  std::size_t peak_bytes_until_next_poll() const {
+    const std::size_t more = kPollInterval * max_successors_;
+    return nodes_.peak_bytes_adding(more) + std::bit_ceil(open_.size() + more) * sizeof(Entry);
+  }
 
  private:
   struct Entry {
