@@ -131,8 +131,11 @@ class BestFirstSearch {
       // in this expansion stops as out of memory, before the table would refuse a node.
       const bool ids_left = nodes_.size() + max_successors_ <= nodes_.id_limit();
       if (++expansions_ % kPollInterval == 0 || !ids_left) {
-        out.run_status = budget_status(
-            budget, peak_bytes_until_next_poll() + planner.memory_bytes(), planner.status());
+        // The growth the next expansions may set off is planned, so that both the engine's
+        // count and the process's resident memory are held to the budget during it.
+        out.run_status =
+            budget_status(budget, memory_bytes() + planner.memory_bytes(), bytes_until_next_poll());
+        if (out.run_status == RunStatus::Complete) out.run_status = planner.status();
         if (!ids_left) out.run_status = RunStatus::OutOfMemory;
         if (out.run_status != RunStatus::Complete) {
           // Not expanded: it stays open. Its f, the least of the open list, is a proven lower
@@ -185,11 +188,13 @@ class BestFirstSearch {
   std::uint64_t expansions() const { return expansions_; }
   std::uint64_t generated() const { return generated_; }
   std::size_t memory_bytes() const { return nodes_.memory_bytes() + open_.size() * sizeof(Entry); }
-  /// What the engine may hold before its next budget poll: the node table through the growth
-  /// that many expansions could set off, and the open list's vector, whose capacity doubles.
-  std::size_t peak_bytes_until_next_poll() const {
+  /// What the engine may allocate beyond memory_bytes() before its next budget poll: the node
+  /// table's growth that many expansions could set off, and the open list's vector, whose
+  /// capacity doubles.
+  std::size_t bytes_until_next_poll() const {
     const std::size_t more = kPollInterval * max_successors_;
-    return nodes_.peak_bytes_adding(more) + std::bit_ceil(open_.size() + more) * sizeof(Entry);
+    return nodes_.peak_bytes_adding(more) - nodes_.memory_bytes() +
+           std::bit_ceil(open_.size() + more) * sizeof(Entry) - open_.size() * sizeof(Entry);
   }
 
  private:
