@@ -50,16 +50,15 @@ TEST(IdLimits, TheNodeTableForeseesItsPeakWhileGrowing) {
   const std::size_t slots = std::size_t{1} << 16;
   const std::size_t chunk = (std::size_t{1} << 16) * sizeof(std::uint64_t);
   EXPECT_EQ(table.memory_bytes(), slots * sizeof(std::uint64_t));
-  EXPECT_EQ(table.peak_bytes_adding(0), table.memory_bytes());
-  EXPECT_EQ(table.peak_bytes_adding(1), table.memory_bytes() + chunk);
-  EXPECT_EQ(table.peak_bytes_adding(slots / 2), table.memory_bytes() + chunk);
-  EXPECT_EQ(table.peak_bytes_adding(slots / 2 + 1),
-            table.memory_bytes() + chunk + 2 * slots * sizeof(std::uint64_t));
+  EXPECT_EQ(table.bytes_to_add(0), 0u);
+  EXPECT_EQ(table.bytes_to_add(1), chunk);
+  EXPECT_EQ(table.bytes_to_add(slots / 2), chunk);
+  EXPECT_EQ(table.bytes_to_add(slots / 2 + 1), chunk + 2 * slots * sizeof(std::uint64_t));
   for (std::uint64_t key = 0; key < slots / 2; ++key)
     table.find_or_add(key * 0x9e3779b97f4a7c15ULL, key, [&](std::uint64_t k) { return k == key; });
   const std::size_t before = table.memory_bytes();
-  EXPECT_EQ(table.peak_bytes_adding(0), before);
-  EXPECT_EQ(table.peak_bytes_adding(1), before + 2 * slots * sizeof(std::uint64_t));
+  EXPECT_EQ(table.bytes_to_add(0), 0u);
+  EXPECT_EQ(table.bytes_to_add(1), 2 * slots * sizeof(std::uint64_t));
   table.find_or_add(~std::uint64_t{0}, 7, [](std::uint64_t) { return false; });
   EXPECT_EQ(table.memory_bytes(), before + slots * sizeof(std::uint64_t));  // the old one freed
 }

@@ -193,8 +193,8 @@ class BestFirstSearch {
   /// capacity doubles.
   std::size_t bytes_until_next_poll() const {
     const std::size_t more = kPollInterval * max_successors_;
-    return nodes_.peak_bytes_adding(more) - nodes_.memory_bytes() +
-           std::bit_ceil(open_.size() + more) * sizeof(Entry) - open_.size() * sizeof(Entry);
+    return nodes_.bytes_to_add(more) +
+           (std::bit_ceil(open_.size() + more) - open_.size()) * sizeof(Entry);
   }
 
  private:

@@ -68,15 +68,15 @@ class NodeTable {
   std::size_t memory_bytes() const {
     return chunks_.size() * kChunk * sizeof(Node) + slots_.size() * sizeof(std::uint64_t);
   }
-  /// The most the table will hold while `more` nodes are added: a growth allocates the doubled
-  /// hash table while the old one is still there (a 3-ring search at 67 M nodes held 1 GiB of
-  /// old table beside 2 GiB of new), and the nodes' chunks grow 2^16 nodes at a time.
-  std::size_t peak_bytes_adding(std::size_t more) const {
+  /// What adding `more` nodes may allocate beyond memory_bytes() at its peak: a growth
+  /// allocates the doubled hash table while the old one is still there (a 3-ring search at 67 M
+  /// nodes held 1 GiB of old table beside 2 GiB of new), and the nodes' chunks grow 2^16 nodes
+  /// at a time.
+  std::size_t bytes_to_add(std::size_t more) const {
     const std::size_t chunks_then = (size_ + more + kChunk - 1) / kChunk;
     const std::size_t growth =
         (size_ + more) * 2 > slots_.size() ? 2 * slots_.size() * sizeof(std::uint64_t) : 0;
-    return memory_bytes() +
-           (std::max(chunks_then, chunks_.size()) - chunks_.size()) * kChunk * sizeof(Node) +
+    return (std::max(chunks_then, chunks_.size()) - chunks_.size()) * kChunk * sizeof(Node) +
            growth;
   }
 

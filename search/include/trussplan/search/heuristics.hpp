@@ -230,8 +230,6 @@ class RemainingCostBound {
     std::array<double, 256> near_time;
     std::array<double, 256> near_energy;
     std::size_t remaining_count = 0;
-    double first_time = kInf;           // the least motion time to a remaining unit
-    double first_moving_energy = kInf;  // the least energy of the linear axes to one
     // Installing only, every remaining unit is entered by a step of its own from another unit's
     // pose (a first half's task stands between its octahedron's two steps): these sum the
     // cheapest such steps.
@@ -278,11 +276,6 @@ class RemainingCostBound {
         translation = std::max(translation, ok ? translation_[at] : kInf);
         time = std::max(time, ok ? time_[at] : kInf);
         energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
-        if (ok) {
-          first_time = std::min(first_time, time_[at]);
-          first_moving_energy =
-              std::min(first_moving_energy, nearest_moving_energy_[from * units_ + u]);
-        }
         if (ok && remaining_count < remaining.size()) {
           remaining[remaining_count] = static_cast<std::uint16_t>(u);
           directions[remaining_count] = static_cast<std::uint8_t>(1u << fixed_direction);
@@ -317,9 +310,6 @@ class RemainingCostBound {
         near[remaining_count++] = near_u;
       }
       time = std::max(time, nearest_time_[from * units_ + u]);
-      first_time = std::min(first_time, nearest_time_[from * units_ + u]);
-      first_moving_energy =
-          std::min(first_moving_energy, nearest_moving_energy_[from * units_ + u]);
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
       for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
@@ -331,6 +321,14 @@ class RemainingCostBound {
       if (listed_at < remaining.size()) near_energy[listed_at] = best_e;
     }
     if (need_motion) {
+      // The first leg of a path through the listed units: at least the least of `cost` to one.
+      const auto first_leg = [&](auto&& cost) {
+        double least = remaining_count == 0 ? 0.0 : kInf;
+        for (std::size_t k = 0; k < remaining_count; ++k)
+          least = std::min(least, cost(k));
+        return least;
+      };
+      const std::size_t from = static_cast<std::size_t>(pose);
       const GroupPoints groups = group_points(remaining, directions, remaining_count);
       const std::size_t sixths = std::min<std::size_t>(
           static_cast<std::size_t>(std::lround(rotation_table_[pose % 6][headings] / 60.0)),
@@ -339,22 +337,23 @@ class RemainingCostBound {
         const double tree = prim(near_time, remaining_count, [&](std::size_t a, std::size_t b) {
           return unit_time_[remaining[a] * units_ + remaining[b]];
         });
+        const double first = first_leg([&](std::size_t k) { return near_time[k]; });
         time = std::max({time, turning_time_[sixths], entering_time, tree,
-                         path_bound(Metric::Time, first_time, groups)});
+                         path_bound(Metric::Time, first, groups)});
       }
       if (weights_.uses(CostTerm::Energy)) {
         const double tree = prim(near_energy, remaining_count, [&](std::size_t a, std::size_t b) {
           const std::size_t at = remaining[a] * units_ + remaining[b];
           return unit_energy0_[at] + inertia * unit_energy1_[at];
         });
-        energy = std::max({energy, entering_energy, tree,
-                           turning_energy(sixths, inertia) +
-                               path_bound(Metric::Energy, first_moving_energy, groups)});
+        const double first = first_leg(
+            [&](std::size_t k) { return nearest_moving_energy_[from * units_ + remaining[k]]; });
+        energy =
+            std::max({energy, entering_energy, tree,
+                      turning_energy(sixths, inertia) + path_bound(Metric::Energy, first, groups)});
       }
       if (weights_.uses(CostTerm::Translation)) {
-        const double first = remaining_count == 0
-                                 ? 0.0
-                                 : *std::min_element(near.begin(), near.begin() + remaining_count);
+        const double first = first_leg([&](std::size_t k) { return near[k]; });
         translation = std::max(translation, path_bound(Metric::Translation, first, groups));
       }
     }
