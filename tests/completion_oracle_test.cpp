@@ -87,6 +87,42 @@ TEST(CompletionOracle, LazyAnswersEqualTheBackwardSetOnEveryReachableState) {
   });
 }
 
+TEST(DeadEndTest, TheWordParallelTestAfterATaskEqualsTheWholeTest) {
+  // Every generated shape up to the 2-ring and the 3-ring (four state words): the first states
+  // a forward walk meets, dead ends included, each with every successor.
+  std::vector<Structure> shapes = structures();
+  shapes.push_back(generate::hexagon(3, LargeFace::Top));
+  for (const Structure& s : shapes) {
+    SCOPED_TRACE(s.name());
+    dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+      constexpr int W = decltype(w)::value;
+      const RuleTables<W> rules(s);
+      const DeadEndTest<W> test(rules);
+      typename DeadEndTest<W>::Context context;
+      std::vector<Bits<W>> layer{Bits<W>{}};
+      std::size_t tested = 0, dead = 0;
+      while (!layer.empty() && tested < 200000) {
+        FlatStateSet<W> seen;
+        seen.reset(layer.size() * 8);
+        std::vector<Bits<W>> next_layer;
+        for (const Bits<W>& state : layer) {
+          test.prepare(state, context);
+          rules.for_each_successor(state, [&](int rule, const Bits<W>& next, unsigned) {
+            const bool expected = test.dead(next);
+            ASSERT_EQ(test.dead_after(context, rule), expected);
+            ++tested;
+            dead += expected ? 1 : 0;
+            if (seen.insert(next) && next_layer.size() < 2000) next_layer.push_back(next);
+          });
+        }
+        layer.swap(next_layer);
+      }
+      EXPECT_GT(tested, 0u);
+      if (rules.task_count() > 20) EXPECT_GT(dead, 0u);  // the walk met dead ends to tell apart
+    });
+  }
+}
+
 TEST(CompletionOracle, AliveGraphsAndSequenceCountsAgree) {
   for_each_structure([](const auto& rules, const auto& backward) {
     constexpr int W = std::decay_t<decltype(rules.complete_state())>::kWords;

@@ -490,10 +490,11 @@ class AssemblySearch {
     const bool first_task = s.none();
     const double inertia = first_task ? 0.0 : model_.inertia(s);
     const std::vector<std::uint64_t> present = model_.present(s);
+    oracle_.prepare(s, successors_of_);
     rules_.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
       const TaskRule<W>& r = rules_.rule(rule_index);
       if (first_task && !first_allowed_[static_cast<std::size_t>(r.piece)]) return;
-      if (!oracle_.may_complete(next)) return;
+      if (!oracle_.may_complete_after(successors_of_, next, rule_index)) return;
       const std::int32_t first = fixture_matters_ ? (first_task ? r.piece : node.tag) : -1;
       const double paid = first_task ? 0.0
                                      : model_.install(model_.struts_added(present, rule_index)) +
@@ -629,7 +630,8 @@ class AssemblySearch {
   Search& search_;
   bool fixture_matters_;
   std::vector<PieceId> firsts_;
-  std::vector<char> first_allowed_;  // by piece
+  std::vector<char> first_allowed_;                      // by piece
+  typename CompletionOracle<W>::Context successors_of_;  // the expanded state's, for the oracle
 };
 
 template <int W>

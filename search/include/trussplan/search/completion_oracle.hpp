@@ -71,6 +71,18 @@ class CompletionOracle {
     return !test_.dead(s) && !dead_.contains(s);
   }
 
+  /// may_complete for the successors of one state s: prepare(s, c) once, then
+  /// may_complete_after(c, next, rule_index) for each state `next` that a task makes of s (the
+  /// dead-end test's word-parallel form, dead_after).
+  using Context = typename DeadEndTest<W>::Context;
+  void prepare(const State& s, Context& c) const {
+    if (backward_ == nullptr) test_.prepare(s, c);
+  }
+  bool may_complete_after(const Context& c, const State& next, int rule_index) const {
+    if (backward_ != nullptr) return completable_.contains(next);
+    return !test_.dead_after(c, rule_index) && !dead_.contains(next);
+  }
+
   /// The complete backward enumeration, or nullptr for the lazy oracle.
   const LayeredStates<W>* backward() const { return backward_; }
   bool lazy() const { return backward_ == nullptr; }

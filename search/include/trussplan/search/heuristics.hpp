@@ -235,6 +235,7 @@ class RemainingCostBound {
     // cheapest such steps.
     double entering_time = 0.0;
     double entering_energy = 0.0;
+    const bool entering_counts = weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -257,7 +258,7 @@ class RemainingCostBound {
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
       if (!need_motion) continue;
       const std::size_t from = static_cast<std::size_t>(pose);
-      if (installs_only) {
+      if (installs_only && entering_counts) {
         const std::size_t q = fixed_direction >= 0
                                   ? u * 6 + static_cast<std::size_t>(fixed_direction)
                                   : poses_ + u;  // the unit's cheapest entry over its poses
