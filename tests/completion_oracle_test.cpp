@@ -69,7 +69,9 @@ TEST(CompletionOracle, LazyAnswersEqualTheBackwardSetOnEveryReachableState) {
         const bool completable = exact.can_complete(s);
         ASSERT_EQ(lazy.can_complete(s), completable);
         // The monotone test never calls a completable state dead.
-        if (completable) ASSERT_FALSE(test.dead(s));
+        if (completable) {
+          ASSERT_FALSE(test.dead(s));
+        }
         ++asked;
         rules.for_each_successor(s, [&](int, const State& n, unsigned) {
           if (!seen.insert(n)) return;
@@ -118,7 +120,9 @@ TEST(DeadEndTest, TheWordParallelTestAfterATaskEqualsTheWholeTest) {
         layer.swap(next_layer);
       }
       EXPECT_GT(tested, 0u);
-      if (rules.task_count() > 20) EXPECT_GT(dead, 0u);  // the walk met dead ends to tell apart
+      if (rules.task_count() > 20) {
+        EXPECT_GT(dead, 0u);  // the walk met dead ends to tell apart
+      }
     });
   }
 }
@@ -155,8 +159,9 @@ TEST(CompletionOracle, PlansOnTheLazyOracleEqualPlansOnTheFullSet) {
         const PlanResult b = plan_assembly(rules, lazy, costs, options);
         EXPECT_EQ(a.status, b.status);
         // Tied optimal plans can sum their costs in another order; no plan is +infinity.
-        if (a.objective != b.objective)
+        if (a.objective != b.objective) {
           EXPECT_NEAR(a.objective, b.objective, 1e-9 * (1 + std::abs(a.objective)));
+        }
         EXPECT_EQ(a.dead_end_after, b.dead_end_after);
         ASSERT_EQ(a.tasks.size(), b.tasks.size());
         // A* on the lazy oracle may also open the few dead ends the test misses, which can

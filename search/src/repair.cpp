@@ -295,6 +295,7 @@ struct RestructurePlanner<W>::Impl {
     const FlatStateSet<W>* alive;  // the removals stay in these states, when set
     RemovalOracle<W>* down;        // or in those this passes (may_take_down), when set
     State fixture_mask;
+    typename CompletionOracle<W>::Context successors_of;  // the state install_from expands
 
     bool is_goal(const Node& n) const {
       return n.tag == kInstalling ? n.state == impl.rules.complete_state()
@@ -524,10 +525,11 @@ struct RestructurePlanner<W>::Impl {
       const State s = node.state;
       const bool has_before = node.pose >= 0;
       const std::vector<std::uint64_t> present = impl.model.present(s);
+      impl.oracle.prepare(s, successors_of);
       impl.rules.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
         const TaskRule<W>& r = impl.rules.rule(rule_index);
         if (s.none() && job.fixture != kNone && r.piece != job.fixture) return;
-        if (!impl.oracle.may_complete(next)) return;
+        if (!impl.oracle.may_complete_after(successors_of, next, rule_index)) return;
         const double paid = has_before
                                 ? impl.model.install(impl.model.struts_added(present, rule_index)) +
                                       impl.stability_of(next, job.fixture)
@@ -664,7 +666,7 @@ struct RestructurePlanner<W>::Impl {
     const std::uint64_t analyses_before = model.analyses();
 
     Search search(1 << 16, detail::successor_bound(rules), searching);
-    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture)};
+    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), {}};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()

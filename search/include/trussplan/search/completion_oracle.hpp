@@ -127,7 +127,7 @@ class CompletionOracle {
           remember(completable_, state_of(k, start));
         return true;
       }
-      if (test_.dead(next) || dead_.contains(next)) continue;
+      if (dead_.contains(next)) continue;  // push() left out those the test rules out
       if (++expansions_ % kPollInterval == 0 && status_ == RunStatus::Complete) {
         status_ = budget_.check_time();
         if (status_ == RunStatus::Complete && budget_.memory_exceeded(memory_bytes()))
@@ -157,10 +157,13 @@ class CompletionOracle {
     return k == 0 ? start : path_[k - 1];
   }
 
+  /// A frame for `s`, with its successors that the dead-end test passes.
   void push(const State& s) {
     const std::size_t first = successors_.size();
-    rules_.for_each_successor(
-        s, [&](int, const State& next, unsigned) { successors_.push_back(next); });
+    test_.prepare(s, successors_of_);
+    rules_.for_each_successor(s, [&](int rule, const State& next, unsigned) {
+      if (!test_.dead_after(successors_of_, rule)) successors_.push_back(next);
+    });
     stack_.push_back({first, successors_.size(), first});
   }
 
@@ -173,7 +176,8 @@ class CompletionOracle {
   RunStatus status_ = RunStatus::Complete;
   std::vector<Frame> stack_;
   std::vector<State> successors_;
-  std::vector<State> path_;  // path_[k]: the state of frame k + 1
+  typename DeadEndTest<W>::Context successors_of_;  // of the state push() is framing
+  std::vector<State> path_;                         // path_[k]: the state of frame k + 1
   std::uint64_t searches_ = 0;
   std::uint64_t expansions_ = 0;
 };
