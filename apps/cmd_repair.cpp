@@ -53,8 +53,14 @@ ExitCode repair_one(const RepairOptions& options, RestructureSession<W>& session
         io::format_quantity(teardown.objective), io::format_quantity(saving),
         teardown.objective > 0 ? 100.0 * saving / teardown.objective : 0.0);
   } else {
-    std::cout << "the teardown and rebuild to compare with was stopped: "
-              << to_string(teardown.run_status) << "\n";
+    // A stopped comparison still bounds the teardown's cost, and with it the saving.
+    std::cout << io::wrap_long_lines(fmt::format(
+        "the teardown and rebuild to compare with was stopped ({}): it costs between {} and {}, "
+        "so the repair saves between {} and {}\n",
+        to_string(teardown.run_status), io::format_quantity(teardown.lower_bound),
+        io::format_quantity(teardown.upper_bound),
+        io::format_quantity(teardown.lower_bound - result.objective),
+        io::format_quantity(teardown.upper_bound - result.objective)));
   }
   return exit_code_of(result);
 }

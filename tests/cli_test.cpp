@@ -836,6 +836,26 @@ TEST_F(RestructureCliTest, DisassemblyRemovesEveryPieceTheFixtureLast) {
                         "tetrahedron fixture");
 }
 
+TEST_F(RestructureCliTest, ARepairWhoseTeardownStopsStillReportsItsBounds) {
+  // The repair fits 20M, the teardown and rebuild it is compared with does not.
+  const std::string args = "repair " + data("nasa-102.json") +
+                           " --strut 17 --cost rotation --max-memory 20M -q -o " +
+                           scratch("r.json");
+  const Result r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the teardown and rebuild to compare with was stopped (out of memory "
+                       "budget): it\n  costs between 240 and 480, so the repair saves between "
+                       "240 and 480"),
+            std::string::npos)
+      << r.out;
+  const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "r.json"));
+  EXPECT_EQ(plan["status"], "optimal");
+  EXPECT_EQ(plan["teardown"]["stopped"], "out of memory budget");
+  EXPECT_EQ(plan["teardown"]["lower_bound"], 240.0);
+  EXPECT_EQ(plan["teardown"]["upper_bound"], 480.0);
+  expect_checked("r.json", "repair");
+}
+
 TEST_F(RestructureCliTest, RepairNamesTheStrutByIdOrNodesAndReportsItsPhases) {
   const Result by_nodes =
       run("repair " + data("rhombus-3x3.json") + " --strut 3,3-5,3 --json -o " + scratch("r.json"));
