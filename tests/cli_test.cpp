@@ -14,6 +14,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -837,22 +838,28 @@ TEST_F(RestructureCliTest, DisassemblyRemovesEveryPieceTheFixtureLast) {
 }
 
 TEST_F(RestructureCliTest, ARepairWhoseTeardownStopsStillReportsItsBounds) {
-  // The repair fits 20M, the teardown and rebuild it is compared with does not.
-  const std::string args = "repair " + data("nasa-102.json") +
-                           " --strut 17 --cost rotation --max-memory 20M -q -o " +
-                           scratch("r.json");
-  const Result r = run(args);
+  const std::string repair = "repair " + data("nasa-102.json") + " --strut 17 --cost rotation -q";
+  const Result whole = run(repair + " --json");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const double teardown = nlohmann::json::parse(whole.out)["teardown"]["objective"];
+  // The repair fits 20M, the teardown and rebuild it is compared with does not (where it stops
+  // depends on the resident memory, larger under a sanitizer).
+  const Result r = run(repair + " --max-memory 20M -o " + scratch("r.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("the teardown and rebuild to compare with was stopped (out of memory "
-                       "budget): it\n  costs between 240 and 480, so the repair saves between "
-                       "240 and 480"),
-            std::string::npos)
-      << r.out;
   const auto plan = nlohmann::ordered_json::parse(read_text(scratch_ / "r.json"));
   EXPECT_EQ(plan["status"], "optimal");
-  EXPECT_EQ(plan["teardown"]["stopped"], "out of memory budget");
-  EXPECT_EQ(plan["teardown"]["lower_bound"], 240.0);
-  EXPECT_EQ(plan["teardown"]["upper_bound"], 480.0);
+  EXPECT_EQ(plan["objective"], 0.0);  // so the saving's range is the teardown's
+  const nlohmann::ordered_json& stopped = plan["teardown"];
+  EXPECT_EQ(stopped["stopped"], "out of memory budget");
+  const double lower = stopped["lower_bound"];
+  const double upper = stopped["upper_bound"];
+  EXPECT_LE(lower, teardown);
+  EXPECT_GE(upper, teardown);
+  std::ostringstream line;
+  line << "the teardown and rebuild to compare with was stopped (out of memory budget): it\n"
+       << "  costs between " << lower << " and " << upper << ", so the repair saves between "
+       << lower << " and " << upper << "\n";
+  EXPECT_NE(r.out.find(line.str()), std::string::npos) << r.out;
   expect_checked("r.json", "repair");
 }
 
