@@ -107,7 +107,7 @@ ordered_json plan_view_json(const Structure& s, const CostEvaluator& costs,
   out["source"] = source;
   out["status"] = status;
   out["cost"] = weights.expression;
-  out["objective"] = number_or_null(total);
+  out["objective"] = io::number_or_null(total);
   std::size_t struts = 0;
   auto& cumulative = out["struts_after_step"] = ordered_json::array({0});
   for (const ordered_json& t : list) {
@@ -128,11 +128,11 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
   }
   ordered_json out;
   std::vector<ordered_json> done_list = tasks_json(s, done);
-  out["cost_so_far"] = number_or_null(add_task_costs(s, costs, weights, done, done_list));
+  out["cost_so_far"] = io::number_or_null(add_task_costs(s, costs, weights, done, done_list));
   out["step"] = done.size();
   out["complete"] = advisor.complete(done);
   const double to_go = advisor.cost_to_go(done, budget);
-  out["cost_to_go"] = number_or_null(to_go);
+  out["cost_to_go"] = io::number_or_null(to_go);
   out["dead_end"] = !out["complete"].get<bool>() && !std::isfinite(to_go);
   auto& options = out["options"] = ordered_json::array();
   AssemblyReplay replay(s);
@@ -140,9 +140,9 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
     replay.install(t.piece);
   for (const TaskOption& o : advisor.options(done, budget)) {
     ordered_json j = next_task_json(s, replay, o.task, done.size() + 1);
-    j["immediate"] = number_or_null(o.immediate);
-    j["cost_to_go"] = number_or_null(o.cost_to_go);
-    j["total"] = number_or_null(o.total());
+    j["immediate"] = io::number_or_null(o.immediate);
+    j["cost_to_go"] = io::number_or_null(o.cost_to_go);
+    j["total"] = io::number_or_null(o.total());
     j["dead_end"] = o.dead_end;
     options.push_back(std::move(j));
   }

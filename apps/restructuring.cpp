@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cctype>
-#include <cmath>
 
 #include "plan_run.hpp"
 #include "trussplan/io/errors.hpp"
@@ -114,12 +113,9 @@ std::string repair_file_text(const Structure& s, const CostEvaluator& costs,
                      {"saving", teardown.objective - result.objective}};
   } else {
     // Stopped: its bounds (null for no plan found, an upper bound of +infinity).
-    const auto finite_or_null = [](double x) {
-      return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-    };
     j["teardown"] = {{"stopped", to_string(teardown.run_status)},
                      {"lower_bound", teardown.lower_bound},
-                     {"upper_bound", finite_or_null(teardown.upper_bound)}};
+                     {"upper_bound", io::number_or_null(teardown.upper_bound)}};
   }
   return j.dump(2) + "\n";
 }

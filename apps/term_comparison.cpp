@@ -10,6 +10,7 @@
 
 #include "byte_size.hpp"
 #include "plan_run.hpp"
+#include "trussplan/io/plan_file.hpp"
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/pareto.hpp"
 #include "trussplan/search/reference_rules.hpp"
@@ -27,10 +28,6 @@ CostVector totals_of(const Structure& s, const CostEvaluator& costs,
       totals[t] += c[t];
   }
   return totals;
-}
-
-ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? ordered_json(v) : ordered_json();
 }
 
 ordered_json tasks_json(const Structure& s, const std::vector<PlannedTask>& tasks) {
@@ -79,13 +76,13 @@ void write_plans(const Structure& s, const CostEvaluator& costs,
     for (CostTerm t : kAllCostTerms) {
       const double v = p.totals[index_of(t)];
       std::string cell = format_cost(v);
-      totals[to_string(t)] = number_or_null(v);
+      totals[to_string(t)] = io::number_or_null(v);
       for (const OptimalPlan& column : plans) {
         if (column.term != t) continue;
         const double optimum = column.totals[index_of(t)];
         const double ratio = optimum > 0.0 ? v / optimum : (v <= 0.0 ? 1.0 : INFINITY);
         cell += " [" + (std::isfinite(ratio) ? fmt::format("{:.3f}", ratio) : "inf") + "]";
-        relative[to_string(t)] = number_or_null(ratio);
+        relative[to_string(t)] = io::number_or_null(ratio);
       }
       text << fmt::format("{:>24}", cell);
     }
@@ -94,7 +91,7 @@ void write_plans(const Structure& s, const CostEvaluator& costs,
                           {"method", p.result.method},
                           {"seconds", p.result.stats.seconds},
                           {"status", to_string(p.result.status)},
-                          {"lower_bound", number_or_null(p.result.lower_bound)},
+                          {"lower_bound", io::number_or_null(p.result.lower_bound)},
                           {"totals", totals},
                           {"relative_to_optimum", relative},
                           {"tasks", tasks_json(s, p.result.tasks)}});
@@ -345,7 +342,7 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
         point[to_string(pair.second)] = p.second;
         ordered_json all;
         for (CostTerm t : kAllCostTerms)
-          all[to_string(t)] = number_or_null(totals[index_of(t)]);
+          all[to_string(t)] = io::number_or_null(totals[index_of(t)]);
         point["totals"] = all;
         point["tasks"] = tasks_json(s, p.tasks);
         points.push_back(std::move(point));

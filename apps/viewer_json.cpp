@@ -12,11 +12,6 @@ namespace trussplan::apps {
 
 using nlohmann::ordered_json;
 
-ordered_json number_or_null(double value) {
-  if (!std::isfinite(value)) return nullptr;
-  return value;
-}
-
 namespace {
 
 ordered_json cell_json(Cell c) {
@@ -129,10 +124,10 @@ double add_task_costs(const Structure& s, const CostEvaluator& costs, const Cost
   for (std::size_t k = 0; k < tasks_out.size() && k < breakdown.size(); ++k) {
     const double cost = weights.combine(breakdown[k]);
     total += cost;
-    tasks_out[k]["cost"] = number_or_null(cost);
+    tasks_out[k]["cost"] = io::number_or_null(cost);
     ordered_json terms;
     for (CostTerm term : kAllCostTerms)
-      terms[to_string(term)] = number_or_null(breakdown[k][index_of(term)]);
+      terms[to_string(term)] = io::number_or_null(breakdown[k][index_of(term)]);
     tasks_out[k]["costs"] = std::move(terms);
   }
   return total;

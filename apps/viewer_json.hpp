@@ -51,7 +51,4 @@ double add_task_costs(const Structure& s, const CostEvaluator& costs, const Cost
 /// the wrong shape, 422 when a task names no piece or is infeasible after the ones before it.
 std::vector<PlannedTask> parse_task_sequence(const Structure& s, const std::string& body);
 
-/// A finite number, or null for +infinity (JSON has no infinity).
-nlohmann::ordered_json number_or_null(double value);
-
 }  // namespace trussplan::apps

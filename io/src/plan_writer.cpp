@@ -45,13 +45,9 @@ ordered_json costs_json(const CostVector& v) {
   ordered_json j = ordered_json::object();
   for (CostTerm t : kAllCostTerms) {
     const double x = v[index_of(t)];
-    j[to_string(t)] = std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
+    j[to_string(t)] = number_or_null(x);
   }
   return j;
-}
-
-ordered_json number_or_null(double x) {
-  return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
 }
 
 /// A lab coordinate without the rounding noise of the rotation (3.8e-17 for 0) or a "-0".
@@ -413,6 +409,10 @@ std::string plan_table(const Structure& s, const CostEvaluator& costs, const Cos
                   r.stats.seconds, static_cast<double>(r.stats.memory_bytes) / kMiB,
                   static_cast<double>(peak_resident_bytes()) / kMiB);
   return wrap_long_lines(out);
+}
+
+ordered_json number_or_null(double x) {
+  return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr);
 }
 
 }  // namespace trussplan::io

@@ -82,6 +82,10 @@ struct StrutMotion {
 std::vector<StrutMotion> strut_motions(const Structure& structure, const PlannedTask& task,
                                        const std::vector<StrutId>& added);
 
+/// A finite number as itself, anything else as null: JSON has no infinity (no plan's upper
+/// bound, a mechanism's stability).
+nlohmann::ordered_json number_or_null(double x);
+
 /// Everything a plan file says: the truss, the facility, the objective, the engine's result,
 /// each task in full and the totals of every term. `greedy` (optional) is summarised beside an
 /// optimal plan with the saving against it.
