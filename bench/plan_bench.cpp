@@ -104,7 +104,7 @@ BENCHMARK_CAPTURE(plan_hexagon, ring4_rotation, 4, "rotation", 0.0, 240.0)
 BENCHMARK_CAPTURE(plan_hexagon, ring3_translation_60s, 3, "translation", 60.0, 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-// The proof: about 2.4 minutes and 3.5 GiB (docs/performance.md).
+// The proof: about 100 s and 3.5 GiB (docs/performance.md).
 BENCHMARK_CAPTURE(plan_hexagon, ring3_translation, 3, "translation", 0.0, 21.7735027)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);

@@ -178,6 +178,7 @@ class DeadEndTest {
     for (std::size_t u = 0; u < units_.size(); ++u) {
       for (std::size_t j = 0; j < units_[u].clear_any.size(); ++j)
         mark(u, j, units_[u].clear_any[j]);
+      if (!units_[u].octahedron) continue;
       for (std::size_t m = 0; m < 6; ++m)
         mark(u, begin_slots_ + m, units_[u].completing[m]);
     }
