@@ -67,6 +67,7 @@ trussplan_add_test(bounds_test bounds_test.cpp LIBS trussplan::io)
 trussplan_add_test(id_limits_test id_limits_test.cpp LIBS trussplan::search)
 target_include_directories(bounds_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 target_include_directories(id_limits_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
+target_include_directories(planner_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 trussplan_add_test(advisor_test advisor_test.cpp LIBS trussplan::search)
 trussplan_add_test(costs_test costs_test.cpp LIBS trussplan::costs Eigen3::Eigen)
 # The stability solver against the CHOLMOD reference on real states of four trusses; the states'

@@ -638,9 +638,10 @@ class StoppedPlanTest : public CliTest {
 };
 
 TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
-  // A* on energy alone needs about 4.5 s here: its bound is the weakest of the motion terms.
+  // A* on energy alone needs about 0.6 s here (its bound is the weakest of the motion terms),
+  // most of it after the first 0.3 s.
   const nlohmann::json plan =
-      expect_partial_plan("--cost energy --method astar --time-limit 1.5", 21, "out of time");
+      expect_partial_plan("--cost energy --method astar --time-limit 0.3", 21, "out of time");
   EXPECT_EQ(plan["method"], "astar");
   EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);  // the least f of the open list
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 
+#include "node_symmetry.hpp"  // search/src: the symmetries A* folds by
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/cost_model.hpp"
 #include "trussplan/search/planner.hpp"
@@ -79,9 +80,10 @@ class BruteForceOptimum {
   PieceId first_ = kNone;
 };
 
+/// `fold`: A* files one node per orbit of the symmetries that keep the cost (node_symmetry.hpp).
 PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                 PlanMethod method, std::optional<PieceId> first = std::nullopt,
-                const Budget& budget = {}) {
+                const Budget& budget = {}, bool fold = true) {
   return dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
     constexpr int W = decltype(w)::value;
     const RuleTables<W> rules(s);
@@ -91,6 +93,7 @@ PlanResult plan(const Structure& s, const CostEvaluator& costs, const CostWeight
     options.weights = weights;
     options.first_piece = first;
     options.budget = budget;
+    options.fold_symmetries = fold;
     return plan_assembly(rules, backward, costs, options);
   });
 }
@@ -267,6 +270,82 @@ TEST(StabilityOrbits, AMappedPlanPassesTheCheckerWithTheSameStabilityTotal) {
   }
 }
 
+// A* folds its nodes by the truss's symmetries that keep the cost, one node per orbit
+// (search/src/node_symmetry.hpp): the same optimum as the unfolded search and DP, a plan that
+// replays in the real frame, and far fewer expansions where the group is large.
+TEST(SymmetricAStar, EveryHexagonSymmetryKeepsEveryMotionTerm) {
+  for (int rings : {1, 2, 3}) {
+    const Structure s = generate::hexagon(rings);
+    const CostEvaluator costs(s, default_facility());
+    dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+      constexpr int W = decltype(w)::value;
+      const RuleTables<W> rules(s);
+      for (CostTerm t :
+           {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time, CostTerm::Energy}) {
+        const detail::TaskCostModel<W> model(rules, costs, single_term_weights(t));
+        // Translation once kept only the reflection on the 3-ring: two poses at one lab point
+        // were 0 apart in one frame and 1e-16 in another, beyond a purely relative tolerance.
+        EXPECT_EQ(detail::cost_keeping_symmetries(rules, {&model}).size(), 6u)
+            << rings << "-ring, " << to_string(t);
+      }
+    });
+  }
+  const Structure off = hexagon_turning_off_centre();
+  const CostEvaluator costs(off, default_facility());
+  const RuleTables<1> rules(off);
+  const detail::TaskCostModel<1> model(rules, costs, single_term_weights(CostTerm::Translation));
+  EXPECT_EQ(detail::cost_keeping_symmetries(rules, {&model}).size(), 1u);
+}
+
+TEST(SymmetricAStar, FoldedAndUnfoldedSearchesProveTheSameOptimum) {
+  std::uint64_t folded_expansions = 0;
+  std::uint64_t unfolded_expansions = 0;
+  for (const Structure& s :
+       {generate::hexagon(1), generate::hexagon(2), generate::parallelogram(3, 3),
+        generate::triangle(3), generate::hexagon(1, LargeFace::Bottom),
+        hexagon_turning_off_centre()}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const char* expression :
+         {"rotation", "translation", "time", "energy", "1*rotation+0.5*time+2*translation"}) {
+      const CostWeights w = parse_cost_expression(expression);
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      // A* under time and energy expands nearly every node of the 2-ring: DP checks those.
+      const bool large = s.units().size() > 20;
+      if (large && (w.uses(CostTerm::Time) || w.uses(CostTerm::Energy))) continue;
+      const PlanResult folded = plan(s, costs, w, PlanMethod::AStar);
+      const PlanResult unfolded = plan(s, costs, w, PlanMethod::AStar, std::nullopt, {}, false);
+      const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
+      ASSERT_EQ(folded.status, PlanStatus::Optimal);
+      ASSERT_EQ(unfolded.status, PlanStatus::Optimal);
+      EXPECT_NEAR(folded.objective, dp.objective, 1e-7 * (1 + dp.objective));
+      EXPECT_NEAR(unfolded.objective, dp.objective, 1e-7 * (1 + dp.objective));
+      expect_valid(s, costs, w, folded);
+      folded_expansions += folded.stats.states_expanded;
+      unfolded_expansions += unfolded.stats.states_expanded;
+    }
+  }
+  // Most orbits of the hexagons' six symmetries have six nodes.
+  EXPECT_LT(3 * folded_expansions, unfolded_expansions);
+}
+
+TEST(SymmetricAStar, AFoldedSearchKeepsTheFirstPieceAskedFor) {
+  const Structure s = generate::hexagon(1);
+  const CostEvaluator costs(s, default_facility());
+  for (CostTerm t : {CostTerm::Translation, CostTerm::Time}) {
+    const CostWeights w = single_term_weights(t);
+    for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+      SCOPED_TRACE(piece_label(s.piece(p)) + " / " + w.expression);
+      const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming, p);
+      const PlanResult folded = plan(s, costs, w, PlanMethod::AStar, p);
+      ASSERT_EQ(folded.status, dp.status);
+      if (dp.status != PlanStatus::Optimal) continue;
+      EXPECT_NEAR(folded.objective, dp.objective, 1e-7 * (1 + dp.objective));
+      EXPECT_EQ(folded.tasks.front().piece, p);
+      expect_valid(s, costs, w, folded);
+    }
+  }
+}
+
 TEST(Planner, UnassemblableStructureIsProvenInfeasible) {
   const Structure s = generate::parallelogram(2, 4);
   const CostEvaluator costs(s, default_facility());
@@ -378,14 +457,16 @@ TEST(PlannerBudget, AStarAndDynamicProgrammingStopAsOutOfMemoryBeforeTheirIdsRun
   const Structure s = generate::parallelogram(4, 4);
   const CostEvaluator costs(s, default_facility());
   const CostWeights w = single_term_weights(CostTerm::Rotation);
-  const PlanResult astar = plan(s, costs, w, PlanMethod::AStar);
+  // Unfolded (every node of each orbit), so that A* generates enough nodes to stop part way.
+  const PlanResult astar = plan(s, costs, w, PlanMethod::AStar, std::nullopt, {}, false);
   const PlanResult dp = plan(s, costs, w, PlanMethod::DynamicProgramming);
   ASSERT_EQ(astar.status, PlanStatus::Optimal);
   // A* expands some nodes before it stops: the limit leaves room for several expansions.
   Budget budget;
   budget.max_ids = astar.stats.states_generated / 2;
   ASSERT_GT(budget.max_ids, 4000u);
-  const PlanResult stopped_astar = plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget);
+  const PlanResult stopped_astar =
+      plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget, false);
   // The alive graph's registry: DP needs an id per alive state.
   budget.max_ids = dp.stats.alive_states / 2;
   const PlanResult stopped_dp =
@@ -411,7 +492,8 @@ TEST(PlannerBudget, AStarsStoppedBoundNeverFallsAsItRunsLonger) {
   const Structure s = generate::hexagon(2);
   const CostEvaluator costs(s, default_facility());
   const CostWeights w = single_term_weights(CostTerm::Translation);
-  const PlanResult full = plan(s, costs, w, PlanMethod::AStar);
+  // Unfolded: the ids below are where the unfolded search once reported a falling bound.
+  const PlanResult full = plan(s, costs, w, PlanMethod::AStar, std::nullopt, {}, false);
   ASSERT_EQ(full.status, PlanStatus::Optimal);
   double before = 0.0;
   // Stops every 97 ids around where the least open f of the old report fell (at 12,961 ids it
@@ -420,7 +502,7 @@ TEST(PlannerBudget, AStarsStoppedBoundNeverFallsAsItRunsLonger) {
   for (std::size_t ids = 11000; ids < 15000; ids += 97) {
     Budget budget;
     budget.max_ids = ids;
-    const PlanResult r = plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget);
+    const PlanResult r = plan(s, costs, w, PlanMethod::AStar, std::nullopt, budget, false);
     ASSERT_EQ(r.status, PlanStatus::Incomplete) << ids;
     EXPECT_GE(r.lower_bound, before - 1e-12) << ids << " ids";
     EXPECT_LE(r.lower_bound, full.objective + 1e-9) << ids << " ids";

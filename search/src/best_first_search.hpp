@@ -51,7 +51,17 @@ class BestFirstSearch {
     std::int32_t rule;      // the task that reached it; -1: an edge that is no task
     std::int32_t progress;  // the planner's tie-breaker: more goes first among equal f
     std::int8_t slot;       // the task's direction slot
+    std::int8_t frame;      // the symmetry that filed it (node_symmetry.hpp); 0: none
     bool closed;
+  };
+
+  /// How a node is reached: from `parent` (-1: a start) by `rule` (-1: an edge that is no task) in
+  /// direction `slot`, the successor then filed as its image under symmetry `frame`.
+  struct Arrival {
+    Id parent = -1;
+    std::int32_t rule = -1;
+    int slot = -1;
+    int frame = 0;
   };
 
   /// How a run ended: a goal popped (goal >= 0), the incumbent proven optimal, the open list
@@ -69,16 +79,24 @@ class BestFirstSearch {
       : nodes_(expected, budget.id_limit(NodeTable<Node>::kMaxNodes)),
         max_successors_(max_successors) {}
 
-  /// Offers the node (state, pose, tag) reached from `parent` (-1: a start) at cost g through
-  /// `rule` in direction `slot`, with the given progress; bound() gives its h, asked only when
-  /// the node is new.
+  /// Offers the node (state, pose, tag) reached at cost g as `via` says, with the given
+  /// progress; bound() gives its h, asked only when the node is new.
   template <typename Bound>
-  void offer(const State& state, std::int32_t pose, std::int32_t tag, double g, Id parent,
-             std::int32_t rule, int slot, std::int32_t progress, Bound&& bound) {
+  void offer(const State& state, std::int32_t pose, std::int32_t tag, double g, const Arrival& via,
+             std::int32_t progress, Bound&& bound) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
     h ^= static_cast<std::uint64_t>(tag + 3) * 0xc2b2ae3d27d4eb4fULL;
-    const Node fresh{
-        state, pose, tag, g, 0.0, parent, rule, progress, static_cast<std::int8_t>(slot), false};
+    const Node fresh{state,
+                     pose,
+                     tag,
+                     g,
+                     0.0,
+                     via.parent,
+                     via.rule,
+                     progress,
+                     static_cast<std::int8_t>(via.slot),
+                     static_cast<std::int8_t>(via.frame),
+                     false};
     const auto [id, inserted] = nodes_.find_or_add(h ^ (h >> 29), fresh, [&](const Node& n) {
       return n.pose == pose && n.tag == tag && n.state == state;
     });
@@ -89,9 +107,10 @@ class BestFirstSearch {
     } else {
       if (g >= node.g - 1e-12) return;
       node.g = g;
-      node.parent = parent;
-      node.rule = rule;
-      node.slot = static_cast<std::int8_t>(slot);
+      node.parent = via.parent;
+      node.rule = via.rule;
+      node.slot = static_cast<std::int8_t>(via.slot);
+      node.frame = static_cast<std::int8_t>(via.frame);
       node.progress = progress;
       node.closed = false;
     }
@@ -229,22 +248,41 @@ std::size_t successor_bound(const RuleTables<W>& rules) {
   return rules.rules().size() * 6 + 1;
 }
 
+/// Where a successor is filed: the state and pose the node table keys it by, and the symmetry
+/// that maps it there (node_symmetry.hpp; 0: none).
+template <int W>
+struct Filed {
+  const Bits<W>& state;
+  int pose;
+  int frame;
+};
+
+/// Files every successor as it is: a search that folds no symmetry.
+struct Unfolded {
+  template <int W>
+  Filed<W> operator()(const Bits<W>& state, int pose) const {
+    return {state, pose, 0};
+  }
+};
+
 /// Offers `to`, what rule `rule_index` makes of node `from_id`'s state, once for each direction in
 /// `dirs` whose pose the facility reaches: at g = from's g + `paid` + the motion from from's pose
-/// (none when from has no pose: the first task pays nothing), with h = bound(pose).
-template <int W, typename Bound>
+/// (none when from has no pose: the first task pays nothing), with h = bound(pose), filed where
+/// `file`(to, pose) says.
+template <int W, typename Bound, typename File = Unfolded>
 void offer_task(BestFirstSearch<W>& search, TaskCostModel<W>& model, const TaskRule<W>& rule,
                 int rule_index, typename BestFirstSearch<W>::Id from_id,
                 const typename BestFirstSearch<W>::Node& from, const Bits<W>& to, unsigned dirs,
-                double paid, double inertia, std::int32_t tag, std::int32_t progress,
-                Bound&& bound) {
+                double paid, double inertia, std::int32_t tag, std::int32_t progress, Bound&& bound,
+                const File& file = {}) {
   for (int d = 0; d < rule.direction_count; ++d) {
     if (!(dirs & (1u << d))) continue;
     const int q = model.pose_of(rule_index, d);
     if (!model.reachable(q)) continue;
     const double motion = from.pose >= 0 ? model.motion(from.pose, q, inertia) : 0.0;
-    search.offer(to, q, tag, from.g + paid + motion, from_id, rule_index, d, progress,
-                 [&] { return bound(q); });
+    const Filed<W> at = file(to, q);
+    search.offer(at.state, at.pose, tag, from.g + paid + motion, {from_id, rule_index, d, at.frame},
+                 progress, [&] { return bound(q); });
   }
 }
 

@@ -18,6 +18,21 @@
 
 namespace trussplan::detail {
 
+/// The symmetries of the rules' structure that keep the weighted terms of every one of
+/// `models`, the identity first (a subgroup: what keeps a cost, its compositions keep too).
+template <int W>
+std::vector<Symmetry> cost_keeping_symmetries(
+    const RuleTables<W>& rules, std::initializer_list<const TaskCostModel<W>*> models) {
+  std::vector<Symmetry> kept;
+  for (Symmetry& g : vertical_symmetries(rules.structure())) {
+    const bool keeps = std::all_of(models.begin(), models.end(), [&](const TaskCostModel<W>* m) {
+      return g.is_identity() || m->keeps_motion(g);
+    });
+    if (keeps) kept.push_back(std::move(g));
+  }
+  return kept;
+}
+
 template <int W>
 class FirstPieceOrbits {
  public:
@@ -26,12 +41,8 @@ class FirstPieceOrbits {
   FirstPieceOrbits(const RuleTables<W>& rules,
                    std::initializer_list<const TaskCostModel<W>*> models,
                    const std::vector<PieceId>& firsts) {
-    for (Symmetry& g : vertical_symmetries(rules.structure())) {
-      const bool kept = std::all_of(models.begin(), models.end(), [&](const TaskCostModel<W>* m) {
-        return g.is_identity() || m->keeps_motion(g);
-      });
-      if (kept) symmetries_.emplace_back(rules, std::move(g));
-    }
+    for (Symmetry& g : cost_keeping_symmetries(rules, models))
+      symmetries_.emplace_back(rules, std::move(g));
     const std::size_t pieces = rules.structure().pieces().size();
     to_representative_.assign(pieces, -1);
     for (const PieceId p : firsts) {

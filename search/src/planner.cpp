@@ -8,6 +8,7 @@
 #include "best_first_search.hpp"
 #include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
+#include "node_symmetry.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -457,6 +458,17 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 // into states that may still be completed, heuristic from heuristics.hpp, on the shared engine
 // (best_first_search.hpp).
 
+/// The symmetries A* folds its nodes by: those that keep the weighted terms, unless the options
+/// say not to or the stability term counts (its nodes carry the first piece, which a fold would
+/// have to map too; the first pieces' orbits serve it instead).
+template <int W>
+std::vector<Symmetry> folded_symmetries(const RuleTables<W>& rules, const TaskCostModel<W>& model,
+                                        const PlanOptions& options) {
+  std::vector<Symmetry> group = cost_keeping_symmetries(rules, {&model});
+  if (!options.fold_symmetries || options.weights.uses(CostTerm::Stability)) group.resize(1);
+  return group;
+}
+
 /// The assembly side of the search: a node's successors, the goal, dives.
 template <int W>
 class AssemblySearch {
@@ -474,6 +486,7 @@ class AssemblySearch {
         heuristic_(heuristic),
         options_(options),
         search_(search),
+        symmetry_(rules, folded_symmetries(rules, model, options)),
         fixture_matters_(options.weights.uses(CostTerm::Stability)),
         firsts_(planned_first_pieces(rules, model, options)),
         first_allowed_(rules.structure().pieces().size(), 0) {
@@ -491,6 +504,7 @@ class AssemblySearch {
     const double inertia = first_task ? 0.0 : model_.inertia(s);
     const std::vector<std::uint64_t> present = model_.present(s);
     oracle_.prepare(s, successors_of_);
+    symmetry_.images(s, images_);
     rules_.for_each_successor(s, [&](int rule_index, const State& next, unsigned dirs) {
       const TaskRule<W>& r = rules_.rule(rule_index);
       if (first_task && !first_allowed_[static_cast<std::size_t>(r.piece)]) return;
@@ -501,9 +515,16 @@ class AssemblySearch {
                                            model_.stability(next, first);
       const int missing = model_.missing_after(present, rule_index);
       const double next_inertia = model_.inertia(next);
-      offer_task(search_, model_, r, rule_index, id, node, next, dirs, paid, inertia, first,
-                 next.count(),
-                 [&](int q) { return heuristic_.lower_bound(next, q, next_inertia, missing); });
+      // Filed as the least image of (next, pose); h is taken on the node as reached, which the
+      // symmetry maps onto the filed one at the same cost to go.
+      const auto least = symmetry_.successor(images_, rule_index);
+      const auto file = [&](const State&, int q) {
+        const auto [pose, frame] = symmetry_.pose(least.symmetries, q);
+        return Filed<W>{least.state, pose, frame};
+      };
+      offer_task(
+          search_, model_, r, rule_index, id, node, next, dirs, paid, inertia, first, next.count(),
+          [&](int q) { return heuristic_.lower_bound(next, q, next_inertia, missing); }, file);
     });
   }
 
@@ -519,15 +540,19 @@ class AssemblySearch {
     // Both rankings, the better kept: with the bound's look-ahead the dives found the rotation
     // optima; adding the plain cheapest next task cut the 3-ring's translation plan after 20 s
     // from 46.2 to 38.2 m, where the bound is weak. Dives are few (after 1, 2, 4, ... expansions).
-    Completion ahead;
-    ahead.tasks = tasks_to(id);
-    Completion plain = ahead;
-    const PieceId fixture = node.tag >= 0 ? node.tag : ahead.tasks.front().piece;
-    ahead.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                            fixture, ahead.tasks, lookahead);
-    plain.cost = node.g + complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                            fixture, plain.tasks);
-    Completion best = plain.cost < ahead.cost ? std::move(plain) : std::move(ahead);
+    // The completions are found in the node's frame and mapped to the real one.
+    const RealPath path = real_path(id);
+    const PieceId fixture =
+        node.tag >= 0 ? node.tag
+                      : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
+    std::vector<PlannedTask> ahead_rest;
+    std::vector<PlannedTask> plain_rest;
+    const double ahead = complete_greedily(rules_, model_, completable, node.state, node.pose,
+                                           fixture, ahead_rest, lookahead);
+    const double plain =
+        complete_greedily(rules_, model_, completable, node.state, node.pose, fixture, plain_rest);
+    Completion best = plain < ahead ? completed(path, node.g + plain, plain_rest)
+                                    : completed(path, node.g + ahead, ahead_rest);
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
@@ -599,26 +624,41 @@ class AssemblySearch {
         std::min_element(last.begin(), last.end(),
                          [](const Entry& a, const Entry& b) { return a.g < b.g; }) -
         last.begin());
-    Completion out;
-    out.cost = last[at].g;
+    const double cost = last[at].g;
     std::vector<PlannedTask> rest;
     for (std::size_t l = layers.size() - 1; l > 0; --l) {
       const Entry& e = layers[l][at];
       rest.push_back(planned_task(rules_.rule(e.rule), e.slot));
       at = static_cast<std::size_t>(e.parent);
     }
-    out.tasks = tasks_to(id);
-    out.tasks.insert(out.tasks.end(), rest.rbegin(), rest.rend());
-    return out;
+    std::reverse(rest.begin(), rest.end());
+    return completed(real_path(id), cost, rest);
   }
 
-  std::vector<PlannedTask> tasks_to(Id id) const {
+  /// The real tasks from the start to a node, and the frame that maps the node's to the real one.
+  struct RealPath {
     std::vector<PlannedTask> tasks;
+    int frame = 0;
+  };
+  RealPath real_path(Id id) const {
+    RealPath path;
     for (Id at : search_.path_to(id)) {
       const Node& n = search_.node(at);
-      tasks.push_back(planned_task(rules_.rule(n.rule), n.slot));
+      path.tasks.push_back(symmetry_.image(path.frame, planned_task(rules_.rule(n.rule), n.slot)));
+      path.frame = symmetry_.compose(path.frame, symmetry_.inverse(n.frame));
     }
-    return tasks;
+    return path;
+  }
+  std::vector<PlannedTask> tasks_to(Id id) const { return real_path(id).tasks; }
+
+  /// The plan of cost `cost` that follows `path` with `rest`, tasks found in its node's frame.
+  Completion completed(const RealPath& path, double cost,
+                       const std::vector<PlannedTask>& rest) const {
+    Completion out;
+    out.cost = cost;
+    out.tasks = path.tasks;
+    symmetry_.append_images(path.frame, rest, out.tasks);
+    return out;
   }
 
  private:
@@ -628,6 +668,8 @@ class AssemblySearch {
   const RemainingCostBound<W>& heuristic_;
   const PlanOptions& options_;
   Search& search_;
+  NodeSymmetry<W> symmetry_;
+  typename NodeSymmetry<W>::Images images_;  // the expanded state's
   bool fixture_matters_;
   std::vector<PieceId> firsts_;
   std::vector<char> first_allowed_;                      // by piece
@@ -651,7 +693,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
                             successor_bound(rules), options.budget);
   AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
-  search.offer(Bits<W>{}, -1, -1, 0.0, -1, -1, -1, 0, [] { return 0.0; });
+  search.offer(Bits<W>{}, -1, -1, 0.0, {}, 0, [] { return 0.0; });
   const auto outcome = search.run(assembly, options.budget);
   result.stats.states_expanded = search.expansions();
   result.stats.states_generated = search.generated();

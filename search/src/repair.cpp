@@ -504,7 +504,7 @@ struct RestructurePlanner<W>::Impl {
       }
       if (impl.may_switch(job, s)) {
         const int missing = impl.total_struts - impl.struts_present(s);
-        search.offer(s, node.pose, kInstalling, node.g + impl.switch_cost(job), id, -1, -1, depth,
+        search.offer(s, node.pose, kInstalling, node.g + impl.switch_cost(job), {id}, depth,
                      [&] { return impl.heuristic.lower_bound(s, node.pose, inertia, missing); });
       }
       impl.rules.for_each_predecessor(s, [&](int rule_index, const State& before, unsigned dirs) {
@@ -671,8 +671,8 @@ struct RestructurePlanner<W>::Impl {
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
                                : -1;
-    search.offer(job.start, start_pose, job.installs_only ? kInstalling : kRemoving, 0.0, -1, -1,
-                 -1, 0, [] { return 0.0; });
+    search.offer(job.start, start_pose, job.installs_only ? kInstalling : kRemoving, 0.0, {}, 0,
+                 [] { return 0.0; });
     // Past one word, where the removals are no longer held to the exact alive set, an incumbent
     // from the start: the reversed assembly.
     if (down != nullptr && (job.when == Switch::Never || job.when == Switch::Empty))

@@ -114,15 +114,27 @@ class TaskCostModel {
       image[p] = static_cast<std::size_t>(pose_image(g, static_cast<int>(p)));
       if (reachable_[p] != reachable_[image[p]]) return false;
     }
-    const auto same = [](double a, double b) {
-      return a == b || (std::isnan(a) && std::isnan(b)) ||
-             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+    // Rounding is relative to the table's scale too: two poses at one lab point are a distance
+    // 0 apart in one frame and 1e-16 in another (the 3-ring's rotations under translation).
+    const auto scale = [](const std::vector<double>& table) {
+      double most = 0.0;
+      for (const double v : table) {
+        if (std::isfinite(v)) most = std::max(most, std::abs(v));
+      }
+      return most;
     };
+    const auto same = [](double a, double b, double table_scale) {
+      return a == b || (std::isnan(a) && std::isnan(b)) ||
+             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-12 * table_scale;
+    };
+    const double motion_scale = scale(motion_);
+    const double per_inertia_scale = scale(per_inertia_);
     for (std::size_t p = 0; p < poses_; ++p) {
       for (std::size_t q = 0; q < poses_; ++q) {
         const std::size_t at = p * poses_ + q;
         const std::size_t mapped = image[p] * poses_ + image[q];
-        if (!same(motion_[at], motion_[mapped]) || !same(per_inertia_[at], per_inertia_[mapped]))
+        if (!same(motion_[at], motion_[mapped], motion_scale) ||
+            !same(per_inertia_[at], per_inertia_[mapped], per_inertia_scale))
           return false;
       }
     }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -34,6 +35,11 @@ class CanonicalForm {
   struct Canonical {
     State state;
     int orbit = 1;
+  };
+  /// The least image of a state and the symmetries that give it (bit g for the group's g-th).
+  struct Least {
+    State state;
+    unsigned symmetries = 1;
   };
 
   /// `group`: symmetries of the rules' structure closed under composition, the identity first.
@@ -82,12 +88,20 @@ class CanonicalForm {
 
   /// The canonical form of the state whose images these are.
   Canonical canonical(const Images& images) const {
-    return least(images, [](const State& s, int) { return s; });
+    const Least l = least(images, [](const State& s, int) { return s; });
+    return {l.state, order_ / std::popcount(l.symmetries)};
   }
 
   /// The canonical form of `s` ^ rule(`rule`).adds, the neighbour of the state whose images
   /// these are through that rule (a successor or a predecessor).
   Canonical neighbour(const Images& images, int rule) const {
+    const Least l = least_neighbour(images, rule);
+    return {l.state, order_ / std::popcount(l.symmetries)};
+  }
+
+  /// The least image of the neighbour through `rule` (as neighbour()), and which symmetries
+  /// give it: a search whose nodes carry more than the state (a pose) breaks the tie among them.
+  Least least_neighbour(const Images& images, int rule) const {
     const State* adds = &adds_image_[static_cast<std::size_t>(rule) * order_];
     return least(images, [adds](const State& s, int g) { return s ^ adds[g]; });
   }
@@ -106,22 +120,19 @@ class CanonicalForm {
            value;
   }
 
-  /// The least of image(images[g], g) over the group, and its orbit: as many symmetries give the
-  /// least image as fix the state.
+  /// The least of image(images[g], g) over the group, and the symmetries that give it: as many
+  /// as fix the state, so the orbit's size is the group's order over their number.
   template <typename Image>
-  Canonical least(const Images& images, const Image& image) const {
-    Canonical best{image(images[0], 0), 1};
-    int fixing = 1;
+  Least least(const Images& images, const Image& image) const {
+    Least best{image(images[0], 0), 1};
     for (int g = 1; g < order_; ++g) {
       const State s = image(images[static_cast<std::size_t>(g)], g);
       if (s < best.state) {
-        best.state = s;
-        fixing = 1;
+        best = {s, 1u << g};
       } else if (s == best.state) {
-        ++fixing;
+        best.symmetries |= 1u << g;
       }
     }
-    best.orbit = order_ / fixing;
     return best;
   }
 

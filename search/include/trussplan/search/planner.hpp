@@ -117,6 +117,9 @@ struct PlanOptions {
   ProgressObserver* progress = nullptr;
   /// Worker threads for the stability analyses of DP (the values do not depend on the count).
   int threads = 1;
+  /// A*: one node per orbit of the truss's symmetries that keep the cost (false: every node; the
+  /// optimum is the same, tests compare the two). Not with the stability term.
+  bool fold_symmetries = true;
 };
 
 /// Plans with `options.method`. Every engine recognises dead ends by asking `oracle`, exact
