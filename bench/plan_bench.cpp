@@ -101,14 +101,15 @@ BENCHMARK_CAPTURE(plan_hexagon, ring3_rotation, 3, "rotation", 0.0, 240.0)
 BENCHMARK_CAPTURE(plan_hexagon, ring4_rotation, 4, "rotation", 0.0, 240.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(plan_hexagon, ring3_translation_60s, 3, "translation", 60.0, 0.0)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
-// The proof: about 100 s and 3.5 GiB (docs/performance.md).
+// The proofs: about 16 s and 0.7 GiB, 2 minutes and 2.7 GiB (docs/performance.md).
 BENCHMARK_CAPTURE(plan_hexagon, ring3_translation, 3, "translation", 0.0, 21.7735027)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(plan_hexagon, ring3_time_60s, 3, "time", 60.0, 0.0)
+BENCHMARK_CAPTURE(plan_hexagon, ring3_time, 3, "time", 0.0, 14229.547005)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+// Not proven in minutes: the bound and plan after 60 s.
+BENCHMARK_CAPTURE(plan_hexagon, ring3_energy_60s, 3, "energy", 60.0, 0.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(plan_hexagon, ring4_translation_60s, 4, "translation", 60.0, 0.0)

@@ -28,6 +28,16 @@
 
 namespace trussplan::detail {
 
+/// Those of `group` that fix `piece` and `strut` (kNone: no condition), the identity first: a
+/// plan that holds a fixture piece or replaces a strut is folded by the symmetries keeping them.
+inline std::vector<Symmetry> fixing(std::vector<Symmetry> group, PieceId piece, StrutId strut) {
+  std::erase_if(group, [&](const Symmetry& g) {
+    return (piece != kNone && g.piece_image[static_cast<std::size_t>(piece)] != piece) ||
+           (strut != kNone && g.strut_image[static_cast<std::size_t>(strut)] != strut);
+  });
+  return group;
+}
+
 template <int W>
 class NodeSymmetry {
  public:

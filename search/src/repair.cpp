@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "best_first_search.hpp"
+#include "node_symmetry.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/removal_oracle.hpp"
@@ -295,7 +296,9 @@ struct RestructurePlanner<W>::Impl {
     const FlatStateSet<W>* alive;  // the removals stay in these states, when set
     RemovalOracle<W>* down;        // or in those this passes (may_take_down), when set
     State fixture_mask;
+    const detail::NodeSymmetry<W>& symmetry;              // what the nodes are folded by
     typename CompletionOracle<W>::Context successors_of;  // the state install_from expands
+    typename detail::NodeSymmetry<W>::Images images;      // the expanded state's
 
     bool is_goal(const Node& n) const {
       return n.tag == kInstalling ? n.state == impl.rules.complete_state()
@@ -319,17 +322,33 @@ struct RestructurePlanner<W>::Impl {
       return down == nullptr || down->may_take_down(before);
     }
 
-    /// The tasks from the start to node `id` (a phase switch is none).
-    std::vector<PlannedTask> tasks_to(Id id) const {
+    /// The real tasks from the start to node `id` (a phase switch is none), and the frame that
+    /// maps the node's to the real one (node_symmetry.hpp).
+    struct RealPath {
       std::vector<PlannedTask> tasks;
+      int frame = 0;
+    };
+    RealPath real_path(Id id) const {
+      RealPath path;
       for (Id at : search.path_to(id)) {
         const Node& n = search.node(at);
         if (n.rule < 0) continue;
         PlannedTask t = detail::planned_task(impl.rules.rule(n.rule), n.slot);
         t.action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
-        tasks.push_back(t);
+        path.tasks.push_back(symmetry.image(path.frame, t));
+        path.frame = symmetry.compose(path.frame, symmetry.inverse(n.frame));
       }
-      return tasks;
+      return path;
+    }
+    std::vector<PlannedTask> tasks_to(Id id) const { return real_path(id).tasks; }
+
+    /// Files a neighbour of the expanded state (through `rule`) as its least image.
+    auto filed_through(int rule) const {
+      const auto least = symmetry.successor(images, rule);
+      return [this, least](const State&, int q) {
+        const auto [pose, frame] = symmetry.pose(least.symmetries, q);
+        return detail::Filed<W>{least.state, pose, frame};
+      };
     }
 
     /// One greedy step of a dive: the task, its cost and the state and pose it leaves.
@@ -485,16 +504,22 @@ struct RestructurePlanner<W>::Impl {
       const int pose = node.pose;
       const std::int32_t phase = node.tag;
       const double g = node.g;
-      detail::Completion ahead;
-      ahead.tasks = tasks_to(id);
-      detail::Completion plain = ahead;
-      ahead.cost = g + complete_greedily(s, pose, phase, true, ahead.tasks);
-      plain.cost = g + complete_greedily(s, pose, phase, false, plain.tasks);
-      return plain.cost < ahead.cost ? plain : ahead;
+      // Found in the node's frame, then mapped to the real one.
+      const RealPath path = real_path(id);
+      std::vector<PlannedTask> ahead_rest;
+      std::vector<PlannedTask> plain_rest;
+      const double ahead = complete_greedily(s, pose, phase, true, ahead_rest);
+      const double plain = complete_greedily(s, pose, phase, false, plain_rest);
+      detail::Completion best;
+      best.cost = g + std::min(ahead, plain);
+      best.tasks = path.tasks;
+      symmetry.append_images(path.frame, plain < ahead ? plain_rest : ahead_rest, best.tasks);
+      return best;
     }
 
     void expand(Id id, const Node& node) {
       const State s = node.state;
+      symmetry.images(s, images);
       const bool has_before = node.pose >= 0;
       const double inertia = has_before ? impl.model.inertia(s) : 0.0;
       const std::int32_t depth = node.progress + 1;  // ties on f go to the deeper node
@@ -515,9 +540,10 @@ struct RestructurePlanner<W>::Impl {
                                              impl.model.present(before), rule_index)) +
                                              impl.stability_of(before, job.fixture)
                                        : 0.0;
-        detail::offer_task(search, impl.model, r, rule_index, id, node, before, dirs, paid, inertia,
-                           kRemoving, depth,
-                           [&](int q) { return impl.removal_bound(job, before, q); });
+        detail::offer_task(
+            search, impl.model, r, rule_index, id, node, before, dirs, paid, inertia, kRemoving,
+            depth, [&](int q) { return impl.removal_bound(job, before, q); },
+            filed_through(rule_index));
       });
     }
 
@@ -536,10 +562,11 @@ struct RestructurePlanner<W>::Impl {
                                 : 0.0;
         const int missing = impl.model.missing_after(present, rule_index);
         const double next_inertia = impl.model.inertia(next);
-        detail::offer_task(search, impl.model, r, rule_index, id, node, next, dirs, paid, inertia,
-                           kInstalling, depth, [&](int q) {
-                             return impl.heuristic.lower_bound(next, q, next_inertia, missing);
-                           });
+        detail::offer_task(
+            search, impl.model, r, rule_index, id, node, next, dirs, paid, inertia, kInstalling,
+            depth,
+            [&](int q) { return impl.heuristic.lower_bound(next, q, next_inertia, missing); },
+            filed_through(rule_index));
       });
     }
   };
@@ -666,7 +693,12 @@ struct RestructurePlanner<W>::Impl {
     const std::uint64_t analyses_before = model.analyses();
 
     Search search(1 << 16, detail::successor_bound(rules), searching);
-    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), {}};
+    // Folded by the symmetries that keep the cost, the fixture and the faulty strut: they keep
+    // the job's rules (what must stay, what the removals must reach) as well as its costs.
+    const detail::NodeSymmetry<W> symmetry(
+        rules,
+        detail::fixing(detail::cost_keeping_symmetries(rules, {&model}), job.fixture, job.strut));
+    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), symmetry, {}, {}};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
