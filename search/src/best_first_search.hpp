@@ -17,10 +17,12 @@
 #include <bit>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <queue>
 #include <vector>
 
 #include "cost_to_go.hpp"
+#include "node_symmetry.hpp"
 #include "node_table.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/budget.hpp"
@@ -284,6 +286,40 @@ void offer_task(BestFirstSearch<W>& search, TaskCostModel<W>& model, const TaskR
     search.offer(at.state, at.pose, tag, from.g + paid + motion, {from_id, rule_index, d, at.frame},
                  progress, [&] { return bound(q); });
   }
+}
+
+/// The real tasks from the start to a node of a folded search, and the frame that maps the
+/// node's to the real one (node_symmetry.hpp).
+struct RealPath {
+  std::vector<PlannedTask> tasks;
+  int frame = 0;
+};
+
+/// The path to node `id`: each node's task (`task_of`(node): none for an edge that is no task)
+/// mapped by the frames so far.
+template <int W, typename TaskOf>
+RealPath real_path(const BestFirstSearch<W>& search, const NodeSymmetry<W>& symmetry,
+                   typename BestFirstSearch<W>::Id id, const TaskOf& task_of) {
+  RealPath path;
+  for (const auto at : search.path_to(id)) {
+    const auto& n = search.node(at);
+    const std::optional<PlannedTask> task = task_of(n);
+    if (task) path.tasks.push_back(symmetry.image(path.frame, *task));
+    path.frame = symmetry.compose(path.frame, symmetry.inverse(n.frame));
+  }
+  return path;
+}
+
+/// The plan of cost `cost` that follows `path` with `rest`, whose tasks were found in the
+/// frame of the path's last node.
+template <int W>
+Completion completed(const NodeSymmetry<W>& symmetry, const RealPath& path, double cost,
+                     const std::vector<PlannedTask>& rest) {
+  Completion out;
+  out.cost = cost;
+  out.tasks = path.tasks;
+  symmetry.append_images(path.frame, rest, out.tasks);
+  return out;
 }
 
 }  // namespace trussplan::detail

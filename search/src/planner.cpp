@@ -551,8 +551,8 @@ class AssemblySearch {
                                            fixture, ahead_rest, lookahead);
     const double plain =
         complete_greedily(rules_, model_, completable, node.state, node.pose, fixture, plain_rest);
-    Completion best = plain < ahead ? completed(path, node.g + plain, plain_rest)
-                                    : completed(path, node.g + ahead, ahead_rest);
+    Completion best = plain < ahead ? completed(symmetry_, path, node.g + plain, plain_rest)
+                                    : completed(symmetry_, path, node.g + ahead, ahead_rest);
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
@@ -632,34 +632,15 @@ class AssemblySearch {
       at = static_cast<std::size_t>(e.parent);
     }
     std::reverse(rest.begin(), rest.end());
-    return completed(real_path(id), cost, rest);
+    return completed(symmetry_, real_path(id), cost, rest);
   }
 
-  /// The real tasks from the start to a node, and the frame that maps the node's to the real one.
-  struct RealPath {
-    std::vector<PlannedTask> tasks;
-    int frame = 0;
-  };
   RealPath real_path(Id id) const {
-    RealPath path;
-    for (Id at : search_.path_to(id)) {
-      const Node& n = search_.node(at);
-      path.tasks.push_back(symmetry_.image(path.frame, planned_task(rules_.rule(n.rule), n.slot)));
-      path.frame = symmetry_.compose(path.frame, symmetry_.inverse(n.frame));
-    }
-    return path;
+    return detail::real_path(search_, symmetry_, id, [this](const Node& n) {
+      return std::optional<PlannedTask>(planned_task(rules_.rule(n.rule), n.slot));
+    });
   }
   std::vector<PlannedTask> tasks_to(Id id) const { return real_path(id).tasks; }
-
-  /// The plan of cost `cost` that follows `path` with `rest`, tasks found in its node's frame.
-  Completion completed(const RealPath& path, double cost,
-                       const std::vector<PlannedTask>& rest) const {
-    Completion out;
-    out.cost = cost;
-    out.tasks = path.tasks;
-    symmetry_.append_images(path.frame, rest, out.tasks);
-    return out;
-  }
 
  private:
   const RuleTables<W>& rules_;

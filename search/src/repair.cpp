@@ -322,23 +322,15 @@ struct RestructurePlanner<W>::Impl {
       return down == nullptr || down->may_take_down(before);
     }
 
-    /// The real tasks from the start to node `id` (a phase switch is none), and the frame that
-    /// maps the node's to the real one (node_symmetry.hpp).
-    struct RealPath {
-      std::vector<PlannedTask> tasks;
-      int frame = 0;
-    };
-    RealPath real_path(Id id) const {
-      RealPath path;
-      for (Id at : search.path_to(id)) {
-        const Node& n = search.node(at);
-        if (n.rule < 0) continue;
-        PlannedTask t = detail::planned_task(impl.rules.rule(n.rule), n.slot);
-        t.action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
-        path.tasks.push_back(symmetry.image(path.frame, t));
-        path.frame = symmetry.compose(path.frame, symmetry.inverse(n.frame));
-      }
-      return path;
+    /// The real tasks from the start to node `id` (a phase switch is none).
+    detail::RealPath real_path(Id id) const {
+      return detail::real_path(search, symmetry, id, [this](const Node& n) {
+        std::optional<PlannedTask> t;
+        if (n.rule < 0) return t;
+        t = detail::planned_task(impl.rules.rule(n.rule), n.slot);
+        t->action = n.tag == kInstalling ? TaskAction::Install : TaskAction::Remove;
+        return t;
+      });
     }
     std::vector<PlannedTask> tasks_to(Id id) const { return real_path(id).tasks; }
 
@@ -505,16 +497,12 @@ struct RestructurePlanner<W>::Impl {
       const std::int32_t phase = node.tag;
       const double g = node.g;
       // Found in the node's frame, then mapped to the real one.
-      const RealPath path = real_path(id);
       std::vector<PlannedTask> ahead_rest;
       std::vector<PlannedTask> plain_rest;
       const double ahead = complete_greedily(s, pose, phase, true, ahead_rest);
       const double plain = complete_greedily(s, pose, phase, false, plain_rest);
-      detail::Completion best;
-      best.cost = g + std::min(ahead, plain);
-      best.tasks = path.tasks;
-      symmetry.append_images(path.frame, plain < ahead ? plain_rest : ahead_rest, best.tasks);
-      return best;
+      return detail::completed(symmetry, real_path(id), g + std::min(ahead, plain),
+                               plain < ahead ? plain_rest : ahead_rest);
     }
 
     void expand(Id id, const Node& node) {
