@@ -312,11 +312,13 @@ TEST(TranslationBound, AveragesMostOfTheCostToGoOnTheNasaTruss) {
 // the turntable's turns through the headings still to visit, a spanning tree of the linear axes'
 // costs over the remaining units, and (installing only) one step into each remaining unit. With
 // only the dearest single step to one remaining unit they averaged 0.937 (time) and 0.225
-// (energy), and A* under time expanded 1,603,469 nodes instead of 277,746.
+// (energy), and A* under time expanded 1,603,469 nodes instead of 277,746. Energy's cheapest steps
+// between units were then taken part by part (least at rest, least per inertia: 0.555); taken
+// whole at the inertia carried they average 0.719, and A* expands 12,862 nodes instead of 88,249.
 TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
   const Structure s = io::read_truss_file(truss_path("nasa-102"));
   const TrussTables tables(s);
-  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.38}}) {
+  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.7}}) {
     EngineModel engine(tables, default_facility(), parse_cost_expression(objective));
     const Tally t = check_alive_pairs(engine, nullptr);
     expect_admissible(t, std::string("nasa-102 free ") + objective);

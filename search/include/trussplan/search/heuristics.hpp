@@ -55,8 +55,12 @@
 //   inertia; the inertia only grows as struts are added, so evaluating with the current one is
 //   a bound. Again the farthest remaining unit's nearest pose. A step's energy is its
 //   turntable's plus its linear axes', so the rest is at least the cheapest turns covering the
-//   rotation walk plus the first leg and spanning tree of the linear axes' energy; or, installing
-//   only, the sum of the cheapest steps into each remaining unit.
+//   rotation walk plus the first leg and spanning tree of the linear axes' energy; or a spanning
+//   tree whose edges are the cheapest whole steps between two units; or, installing only, the
+//   sum of the cheapest steps into each remaining unit. A step's energy is linear in the
+//   inertia carried (energy0 + I * energy1, both parts non-negative), so the cheapest step is
+//   tabulated at a few inertias and read at the greatest one at most the current inertia, which
+//   every later step carries at least.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -128,12 +132,22 @@ class RemainingCostBound {
                static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
     }
     // The nearest poses of two units, over every usable reachable direction of each, and the
-    // cheapest step between them in time and in energy (at structure inertia I: energy0 + I *
-    // energy1, each part the least over the poses).
+    // cheapest step between them in time and in energy. A step's energy grows with the inertia
+    // I of the structure carried (energy0 + I * energy1), so the cheapest step between two units
+    // is taken at each of kInertiaSteps inertias from none to the whole truss's; a bound at
+    // inertia I reads the greatest of them at most I (energy only grows with I). Taking the two
+    // parts' least separately let a turn's small energy at rest and a same-heading step's zero
+    // turn meet in one step that no pair of poses offers.
     unit_distance_.assign(units_ * units_, kInf);
     unit_time_.assign(units_ * units_, kInf);
-    unit_energy0_.assign(units_ * units_, kInf);
-    unit_energy1_.assign(units_ * units_, kInf);
+    const bool energy = weights.uses(CostTerm::Energy);
+    if (energy) {
+      std::vector<StrutId> every(s.struts().size());
+      for (std::size_t k = 0; k < every.size(); ++k)
+        every[k] = static_cast<StrutId>(k);
+      inertia_step_ = costs.structure_inertia(every) / (kInertiaSteps - 1);
+      unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
+    }
     for (std::size_t p = 0; p < poses_; ++p) {
       for (std::size_t q = 0; q < poses_; ++q) {
         if (!reachable_[p] || !reachable_[q] || !usable[p] || !usable[q]) continue;
@@ -141,8 +155,10 @@ class RemainingCostBound {
         const std::size_t at = p * poses_ + q;
         unit_distance_[units_at] = std::min(unit_distance_[units_at], translation_[at]);
         unit_time_[units_at] = std::min(unit_time_[units_at], time_[at]);
-        unit_energy0_[units_at] = std::min(unit_energy0_[units_at], energy0_[at]);
-        unit_energy1_[units_at] = std::min(unit_energy1_[units_at], energy1_[at]);
+        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+          double& least = unit_energy_[k * units_ * units_ + units_at];
+          least = std::min(least, energy0_[at] + tabulated_inertia(k) * energy1_[at]);
+        }
       }
     }
     lab_.resize(poses_);
@@ -169,23 +185,26 @@ class RemainingCostBound {
     }
     tabulate_turns();
     // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
-    // unit (entry_time_[poses_ + u]); energy at structure inertia I: energy0 + I * energy1.
+    // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
     entry_time_.assign(poses_ + units_, kInf);
-    entry_energy0_.assign(poses_ + units_, kInf);
-    entry_energy1_.assign(poses_ + units_, kInf);
+    if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
     for (std::size_t q = 0; q < poses_; ++q) {
       if (!reachable_[q]) continue;
+      const std::size_t unit = poses_ + q / 6;
       for (std::size_t p = 0; p < poses_; ++p) {
         if (p / 6 == q / 6 || !reachable_[p]) continue;
         const std::size_t at = p * poses_ + q;
         entry_time_[q] = std::min(entry_time_[q], time_[at]);
-        entry_energy0_[q] = std::min(entry_energy0_[q], energy0_[at]);
-        entry_energy1_[q] = std::min(entry_energy1_[q], energy1_[at]);
+        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+          double& least = entry_energy_[k * (poses_ + units_) + q];
+          least = std::min(least, energy0_[at] + tabulated_inertia(k) * energy1_[at]);
+        }
       }
-      const std::size_t unit = poses_ + q / 6;
       entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
-      entry_energy0_[unit] = std::min(entry_energy0_[unit], entry_energy0_[q]);
-      entry_energy1_[unit] = std::min(entry_energy1_[unit], entry_energy1_[q]);
+      for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+        double* row = &entry_energy_[k * (poses_ + units_)];
+        row[unit] = std::min(row[unit], row[q]);
+      }
     }
   }
 
@@ -236,6 +255,9 @@ class RemainingCostBound {
     double entering_time = 0.0;
     double entering_energy = 0.0;
     const bool entering_counts = weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
+    const double* entries = weights_.uses(CostTerm::Energy)
+                                ? &entry_energy_[inertia_step(inertia) * (poses_ + units_)]
+                                : nullptr;
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -267,7 +289,7 @@ class RemainingCostBound {
         // nothing.
         if (from / 6 != u) {
           entering_time += entry_time_[q];
-          entering_energy += entry_energy0_[q] + inertia * entry_energy1_[q];
+          if (entries != nullptr) entering_energy += entries[q];
         }
       }
       if (fixed_direction >= 0) {
@@ -343,9 +365,9 @@ class RemainingCostBound {
                          path_bound(Metric::Time, first, groups)});
       }
       if (weights_.uses(CostTerm::Energy)) {
+        const double* step = &unit_energy_[inertia_step(inertia) * units_ * units_];
         const double tree = prim(near_energy, remaining_count, [&](std::size_t a, std::size_t b) {
-          const std::size_t at = remaining[a] * units_ + remaining[b];
-          return unit_energy0_[at] + inertia * unit_energy1_[at];
+          return step[remaining[a] * units_ + remaining[b]];
         });
         const double first = first_leg(
             [&](std::size_t k) { return nearest_moving_energy_[from * units_ + remaining[k]]; });
@@ -688,14 +710,31 @@ class RemainingCostBound {
   std::size_t units_ = 0;
   std::size_t poses_ = 0;
   std::array<std::array<double, 64>, 6> rotation_table_{};
-  std::vector<double> translation_, time_, energy0_, energy1_;   // [from pose][to pose]
-  std::vector<double> nearest_translation_, nearest_time_;       // [from pose][unit]
-  std::vector<double> unit_distance_;                            // [unit][unit]
-  std::vector<double> unit_time_, unit_energy0_, unit_energy1_;  // [unit][unit]
-  std::vector<unsigned> usable_directions_;                      // [unit]: reachable, some task's
-  std::vector<std::uint16_t> group_of_;                          // [unit]
-  std::vector<std::vector<std::size_t>> group_points_;           // [group]: a pose at each point
-  std::vector<std::uint64_t> point_bit_;                         // [pose]: its point in its group
+  std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
+  std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
+  std::vector<double> unit_distance_;                           // [unit][unit]
+  std::vector<double> unit_time_;                               // [unit][unit]
+  // A step's energy grows with the inertia of the structure carried; the cheapest steps are
+  // tabulated at kInertiaSteps inertias, evenly from none to the whole truss's.
+  static constexpr std::size_t kInertiaSteps = 32;
+  double inertia_step_ = 0.0;         // the whole truss's inertia / (kInertiaSteps - 1)
+  std::vector<double> unit_energy_;   // [inertia step][unit][unit], with energy costed
+  std::vector<double> entry_energy_;  // [inertia step][pose, then unit], with energy costed
+  double tabulated_inertia(std::size_t k) const { return inertia_step_ * static_cast<double>(k); }
+  /// The greatest tabulated inertia at most `inertia`: energy only grows with the inertia, so
+  /// the tables there are bounds at `inertia`.
+  std::size_t inertia_step(double inertia) const {
+    if (!(inertia_step_ > 0.0)) return 0;
+    auto k = static_cast<std::size_t>(
+        std::min(static_cast<double>(kInertiaSteps - 1), std::max(0.0, inertia / inertia_step_)));
+    while (k > 0 && tabulated_inertia(k) > inertia)
+      --k;
+    return k;
+  }
+  std::vector<unsigned> usable_directions_;             // [unit]: reachable, some task's
+  std::vector<std::uint16_t> group_of_;                 // [unit]
+  std::vector<std::vector<std::size_t>> group_points_;  // [group]: a pose at each point
+  std::vector<std::uint64_t> point_bit_;                // [pose]: its point in its group
   struct PointPair {
     double cost;
     std::uint8_t a, b;  // a point of each group (its index in group_points_)
@@ -703,10 +742,10 @@ class RemainingCostBound {
   // [metric][group a][group b]: every pair of their points, cheapest first
   std::array<std::vector<PointPair>, kMetrics> point_pairs_;
   std::vector<std::size_t> point_pairs_at_;  // [group a][group b]: where their pairs start
-  std::array<std::vector<double>, kMetrics> group_least_;           // [metric][group][group]
-  std::vector<LabPose> lab_;                                        // [pose]
-  std::vector<double> entry_time_, entry_energy0_, entry_energy1_;  // [pose, then unit]
-  std::vector<double> nearest_moving_energy_;  // [from pose][unit]: linear axes
+  std::array<std::vector<double>, kMetrics> group_least_;  // [metric][group][group]
+  std::vector<LabPose> lab_;                               // [pose]
+  std::vector<double> entry_time_;                         // [pose, then unit]
+  std::vector<double> nearest_moving_energy_;              // [from pose][unit]: linear axes
   struct Turn {
     double time, energy0, energy1;  // energy at structure inertia I: energy0 + I * energy1
   };
