@@ -25,6 +25,7 @@
 #include "first_piece_orbits.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/canonical_form.hpp"
+#include "trussplan/search/state_symmetry.hpp"
 
 namespace trussplan::detail {
 
@@ -62,8 +63,6 @@ class NodeSymmetry {
     }
   }
 
-  int order() const { return form_.group_order(); }
-
   /// The images of an expanded state, from which its successors are folded.
   void images(const State& s, Images& out) const { form_.images(s, out); }
   /// The least image of the successor through `rule` of the state whose images these are, and
@@ -91,10 +90,8 @@ class NodeSymmetry {
 
   /// The frame a after b: x -> a(b(x)). R(a) F^r R(b) F^s = R(a + (-1)^r b) F^(r xor s).
   int compose(int a, int b) const {
-    const Symmetry& x = group_[static_cast<std::size_t>(a)];
-    const Symmetry& y = group_[static_cast<std::size_t>(b)];
-    return index_[key(x.rotation_sixths + (x.reflects ? -y.rotation_sixths : y.rotation_sixths),
-                      x.reflects != y.reflects)];
+    return index_[composed(group_[static_cast<std::size_t>(a)],
+                           group_[static_cast<std::size_t>(b)])];
   }
   /// The inverse frame: a reflection is its own inverse, a rotation's turns back.
   int inverse(int a) const {
@@ -102,11 +99,8 @@ class NodeSymmetry {
     return x.reflects ? a : index_[key(-x.rotation_sixths, false)];
   }
   /// The task's image under frame `frame`.
-  PlannedTask image(int frame, PlannedTask t) const {
-    const Symmetry& g = group_[static_cast<std::size_t>(frame)];
-    t.piece = g.piece_image[static_cast<std::size_t>(t.piece)];
-    t.direction = g.image(t.direction);
-    return t;
+  PlannedTask image(int frame, const PlannedTask& t) const {
+    return image_of(group_[static_cast<std::size_t>(frame)], t);
   }
   /// Each of `tasks` (found in a node's frame) mapped by `frame` (that node's map to the real one),
   /// appended to `out`.
@@ -120,6 +114,11 @@ class NodeSymmetry {
   static std::size_t key(int rotation_sixths, bool reflects) {
     return static_cast<std::size_t>(((rotation_sixths % 6) + 6) % 6 + (reflects ? 6 : 0));
   }
+  /// The key of x after y.
+  static std::size_t composed(const Symmetry& x, const Symmetry& y) {
+    return key(x.rotation_sixths + (x.reflects ? -y.rotation_sixths : y.rotation_sixths),
+               x.reflects != y.reflects);
+  }
   static bool closed(const std::vector<Symmetry>& group) {
     if (group.empty() || !group.front().is_identity())
       throw std::invalid_argument("NodeSymmetry: a group with the identity first");
@@ -128,9 +127,7 @@ class NodeSymmetry {
       in[key(g.rotation_sixths, g.reflects)] = true;
     for (const Symmetry& x : group) {
       for (const Symmetry& y : group) {
-        if (!in[key(x.rotation_sixths + (x.reflects ? -y.rotation_sixths : y.rotation_sixths),
-                    x.reflects != y.reflects)])
-          return false;
+        if (!in[composed(x, y)]) return false;
       }
     }
     return true;

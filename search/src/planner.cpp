@@ -464,9 +464,9 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
 template <int W>
 std::vector<Symmetry> folded_symmetries(const RuleTables<W>& rules, const TaskCostModel<W>& model,
                                         const PlanOptions& options) {
-  std::vector<Symmetry> group = cost_keeping_symmetries(rules, {&model});
-  if (!options.fold_symmetries || options.weights.uses(CostTerm::Stability)) group.resize(1);
-  return group;
+  if (!options.fold_symmetries || options.weights.uses(CostTerm::Stability))
+    return {vertical_symmetries(rules.structure()).front()};  // the identity
+  return cost_keeping_symmetries(rules, {&model});
 }
 
 /// The assembly side of the search: a node's successors, the goal, dives.
@@ -557,7 +557,7 @@ class AssemblySearch {
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
     if (search_.expansions() >= kBeamAfter) {
-      Completion beam = beam_dive(id, fixture);
+      Completion beam = beam_dive(id, path, fixture);
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
@@ -565,8 +565,8 @@ class AssemblySearch {
 
   /// The node's path completed by a beam of kBeamWidth partial plans, task by task (every plan
   /// in a beam has done as many tasks), each ranked by its cost plus the bound on the rest and
-  /// kept only if its state can still be completed.
-  Completion beam_dive(Id id, PieceId fixture) {
+  /// kept only if its state can still be completed; `path` is the real path to the node.
+  Completion beam_dive(Id id, const RealPath& path, PieceId fixture) {
     struct Entry {
       State state;
       int pose;
@@ -632,7 +632,7 @@ class AssemblySearch {
       at = static_cast<std::size_t>(e.parent);
     }
     std::reverse(rest.begin(), rest.end());
-    return completed(symmetry_, real_path(id), cost, rest);
+    return completed(symmetry_, path, cost, rest);
   }
 
   RealPath real_path(Id id) const {

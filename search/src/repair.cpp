@@ -5,9 +5,12 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 #include "best_first_search.hpp"
 #include "node_symmetry.hpp"
@@ -103,6 +106,21 @@ struct RestructurePlanner<W>::Impl {
   /// Where those do not fit: the lazy answer to "can this state be taken down to the fixture?"
   /// (removal_oracle.hpp), by fixture.
   std::unordered_map<PieceId, std::unique_ptr<RemovalOracle<W>>> removal_oracles;
+  /// What a job's nodes are folded by: the symmetries that keep the cost, the fixture and the
+  /// faulty strut (they keep the job's rules, what must stay and what the removals must reach,
+  /// as well as its costs), built once per (fixture, strut): the advisor runs a job per option.
+  std::map<std::pair<PieceId, StrutId>, std::unique_ptr<detail::NodeSymmetry<W>>> folds;
+  std::optional<std::vector<Symmetry>> cost_symmetries;
+
+  const detail::NodeSymmetry<W>& fold_for(const Job& job) {
+    std::unique_ptr<detail::NodeSymmetry<W>>& fold = folds[{job.fixture, job.strut}];
+    if (!fold) {
+      if (!cost_symmetries) cost_symmetries = detail::cost_keeping_symmetries(rules, {&model});
+      fold = std::make_unique<detail::NodeSymmetry<W>>(
+          rules, detail::fixing(*cost_symmetries, job.fixture, job.strut));
+    }
+    return *fold;
+  }
 
   const Structure& structure() const { return rules.structure(); }
 
@@ -681,12 +699,8 @@ struct RestructurePlanner<W>::Impl {
     const std::uint64_t analyses_before = model.analyses();
 
     Search search(1 << 16, detail::successor_bound(rules), searching);
-    // Folded by the symmetries that keep the cost, the fixture and the faulty strut: they keep
-    // the job's rules (what must stay, what the removals must reach) as well as its costs.
-    const detail::NodeSymmetry<W> symmetry(
-        rules,
-        detail::fixing(detail::cost_keeping_symmetries(rules, {&model}), job.fixture, job.strut));
-    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), symmetry, {}, {}};
+    const detail::NodeSymmetry<W>& fold = fold_for(job);
+    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), fold, {}, {}};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()

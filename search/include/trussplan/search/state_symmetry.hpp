@@ -18,6 +18,13 @@
 
 namespace trussplan {
 
+/// The image of a task under `g`: the image piece, from the image direction.
+inline PlannedTask image_of(const Symmetry& g, PlannedTask t) {
+  t.piece = g.piece_image[static_cast<std::size_t>(t.piece)];
+  t.direction = g.image(t.direction);
+  return t;
+}
+
 template <int W>
 class StateSymmetry {
  public:
@@ -74,12 +81,7 @@ class StateSymmetry {
   int slot_image(int rule, int slot) const {
     return slot_image_[static_cast<std::size_t>(rule)][static_cast<std::size_t>(slot)];
   }
-  PlannedTask image(const PlannedTask& t) const {
-    PlannedTask out = t;
-    out.piece = map_.piece_image[static_cast<std::size_t>(t.piece)];
-    out.direction = map_.image(t.direction);
-    return out;
-  }
+  PlannedTask image(const PlannedTask& t) const { return image_of(map_, t); }
   std::vector<PlannedTask> image(const std::vector<PlannedTask>& tasks) const {
     std::vector<PlannedTask> out;
     for (const PlannedTask& t : tasks)
