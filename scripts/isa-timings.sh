@@ -18,13 +18,16 @@ cases=(
   "enumerate, forward pass, 2 threads|enumerate $data/nasa-102.json --threads 2"
   "plan rotation (A*), end to end|plan $data/nasa-102.json --cost rotation --threads 1 -o $work/p.json"
   "plan translation (A*), end to end|plan $data/nasa-102.json --cost translation --threads 1 -o $work/p.json"
-  "plan time (DP), end to end|plan $data/nasa-102.json --cost time --threads 1 -o $work/p.json"
+  "plan time (A*), end to end|plan $data/nasa-102.json --cost time --threads 1 -o $work/p.json"
   "plan energy (DP), end to end|plan $data/nasa-102.json --cost energy --threads 1 -o $work/p.json"
   "disassemble translation|disassemble $data/nasa-102.json --cost translation -o $work/p.json"
   "repair strut 17, rotation|repair $data/nasa-102.json --strut 17 --cost rotation -o $work/p.json"
   "score trimmed:2:0-6 (7 candidates), 2 threads|score trimmed:2:0-6 --csv $work/s.csv"
   "compare rhombus-3x3, all terms|compare $data/rhombus-3x3.json --terms all"
+  "enumerate --triangle 6 (81 bits, 2 words), forward pass, 1 thread|enumerate --triangle 6 --threads 1"
+  "enumerate --triangle 6 (81 bits, 2 words), backward pass, 1 thread|enumerate --triangle 6 --threads 1"
   "plan --hexagon 3 rotation (A*)|plan --hexagon 3 --cost rotation -o $work/p.json"
+  "plan --hexagon 3 translation (A*)|plan --hexagon 3 --cost translation -o $work/p.json"
   "plan --hexagon 4 rotation (A*)|plan --hexagon 4 --cost rotation -o $work/p.json"
 )
 
