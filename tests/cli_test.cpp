@@ -646,6 +646,21 @@ TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
   EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);  // the least f of the open list
 }
 
+TEST_F(StoppedPlanTest, AStarPastTheNasaSizeReturnsWithinItsTimeLimit) {
+  // On the 5-ring the dives become beams of partial plans after 2^16 expansions (about 7 s here),
+  // and a beam takes seconds: one begun near the deadline ran on past it, and this run returned
+  // after 11.9 s. Now a beam stops at the deadline, and the run returns with its best plan.
+  const std::string file = quoted((scratch_ / "plan.json").string());
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("plan --hexagon 5 --cost translation --time-limit 10 --quiet -o " + file);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 21) << r.out << r.err;
+  EXPECT_LT(seconds, 10.75) << r.out;
+  const Result checked = run("check " + file);
+  EXPECT_EQ(checked.exit_code, 0) << checked.out << checked.err;
+}
+
 TEST_F(StoppedPlanTest, AStarAtTheMemoryBudget) {
   // Its tables start at 3.5 MiB and grow past 4 MiB before the optimum is proven.
   const nlohmann::json plan = expect_partial_plan(

@@ -1,6 +1,7 @@
 // The budget poll every engine makes between chunks of work.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 
 #include "trussplan/search/budget.hpp"
@@ -25,6 +26,12 @@ inline RunStatus budget_status(const Budget& budget, std::size_t bytes, std::siz
 inline RunStatus budget_status(const Budget& budget, std::size_t bytes, RunStatus work) {
   const RunStatus own = budget_status(budget, bytes);
   return own != RunStatus::Complete ? own : work;
+}
+
+/// `s` seconds as the steady clock counts them: deadlines are that clock's time points.
+inline std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(s));
 }
 
 }  // namespace trussplan::detail

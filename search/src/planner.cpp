@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "best_first_search.hpp"
+#include "budget_poll.hpp"
 #include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
 #include "node_symmetry.hpp"
@@ -321,9 +322,7 @@ double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& c
 template <int W>
 std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& oracle,
                                                         const Budget& stopped) {
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(kCompletionSeconds));
+  const auto until = std::chrono::steady_clock::now() + seconds(kCompletionSeconds);
   Budget budget;
   budget.deadline = until;
   budget.max_resident_bytes = stopped.max_resident_bytes;  // the process's cap still holds
@@ -478,8 +477,10 @@ class AssemblySearch {
   using Node = typename Search::Node;
   using Id = typename Search::Id;
 
+  /// `search_ends`: the search's own deadline, by which its dives' beams end too.
   AssemblySearch(const RuleTables<W>& rules, CompletionOracle<W>& oracle, TaskCostModel<W>& model,
-                 const RemainingCostBound<W>& heuristic, const PlanOptions& options, Search& search)
+                 const RemainingCostBound<W>& heuristic, const PlanOptions& options, Search& search,
+                 std::chrono::steady_clock::time_point search_ends)
       : rules_(rules),
         oracle_(oracle),
         model_(model),
@@ -489,7 +490,8 @@ class AssemblySearch {
         symmetry_(rules, folded_symmetries(rules, model, options)),
         fixture_matters_(options.weights.uses(CostTerm::Stability)),
         firsts_(planned_first_pieces(rules, model, options)),
-        first_allowed_(rules.structure().pieces().size(), 0) {
+        first_allowed_(rules.structure().pieces().size(), 0),
+        search_ends_(search_ends) {
     for (const PieceId p : firsts_)
       first_allowed_[static_cast<std::size_t>(p)] = 1;
   }
@@ -529,7 +531,8 @@ class AssemblySearch {
   }
 
   /// The node's path completed greedily, each step the least cost plus bound on the rest (until:
-  /// from the empty state, the time after which no further first task is tried).
+  /// from the empty state, the time after which no further first task is tried), and by a beam
+  /// that stops, with no plan, at `until` or the search's deadline, whichever is later.
   Completion dive(Id id, std::chrono::steady_clock::time_point until = {}) {
     const Node& node = search_.node(id);
     const auto completable = [this](const State& s) { return oracle_.can_complete(s); };
@@ -557,7 +560,7 @@ class AssemblySearch {
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
     if (search_.expansions() >= kBeamAfter) {
-      Completion beam = beam_dive(id, path, fixture);
+      Completion beam = beam_dive(id, path, fixture, std::max(until, search_ends_));
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
@@ -565,8 +568,11 @@ class AssemblySearch {
 
   /// The node's path completed by a beam of kBeamWidth partial plans, task by task (every plan
   /// in a beam has done as many tasks), each ranked by its cost plus the bound on the rest and
-  /// kept only if its state can still be completed; `path` is the real path to the node.
-  Completion beam_dive(Id id, const RealPath& path, PieceId fixture) {
+  /// kept only if its state can still be completed; `path` is the real path to the node. None if
+  /// it is still short of the goal at `until`: on the 6-ring one beam took 8 s, and a beam
+  /// begun just before the deadline made `--time-limit 20` return after 28 s.
+  Completion beam_dive(Id id, const RealPath& path, PieceId fixture,
+                       std::chrono::steady_clock::time_point until) {
     struct Entry {
       State state;
       int pose;
@@ -583,6 +589,7 @@ class AssemblySearch {
     std::vector<std::vector<Entry>> layers{{Entry{node.state, node.pose, node.g, -1, -1, -1}}};
     std::vector<Candidate> candidates;
     while (layers.back().front().state != rules_.complete_state()) {
+      if (std::chrono::steady_clock::now() > until) return {};
       const std::vector<Entry>& layer = layers.back();
       candidates.clear();
       for (std::size_t k = 0; k < layer.size(); ++k) {
@@ -655,6 +662,7 @@ class AssemblySearch {
   std::vector<PieceId> firsts_;
   std::vector<char> first_allowed_;                      // by piece
   typename CompletionOracle<W>::Context successors_of_;  // the expanded state's, for the oracle
+  std::chrono::steady_clock::time_point search_ends_;
 };
 
 template <int W>
@@ -673,7 +681,9 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   // first-touch page faults) was a third of the search time on the NASA truss.
   BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
                             successor_bound(rules), options.budget);
-  AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
+  AssemblySearch<W> assembly(
+      rules, oracle, model, heuristic, options, search,
+      options.budget.deadline.value_or(std::chrono::steady_clock::time_point::max()));
   search.offer(Bits<W>{}, -1, -1, 0.0, {}, 0, [] { return 0.0; });
   const auto outcome = search.run(assembly, options.budget);
   result.stats.states_expanded = search.expansions();
@@ -803,9 +813,8 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
   // after a stop end by it, not after it.
   PlanOptions options = caller_options;
   if (options.budget.deadline) {
-    const auto completions = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(kCompletionSeconds));
-    options.budget.deadline = std::max(start, *options.budget.deadline - completions);
+    options.budget.deadline =
+        std::max(start, *options.budget.deadline - seconds(kCompletionSeconds));
   }
   oracle.set_budget(options.budget);
   PlanResult result;

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "best_first_search.hpp"
+#include "budget_poll.hpp"
 #include "node_symmetry.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/heuristics.hpp"
@@ -33,11 +34,6 @@ constexpr std::size_t kCompletionNodes = 32;
 // this share of the time left.
 constexpr double kSeedSeconds = 5.0;
 constexpr double kSeedShare = 0.25;
-
-std::chrono::steady_clock::duration seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(s));
-}
 
 }  // namespace
 
@@ -480,7 +476,7 @@ struct RestructurePlanner<W>::Impl {
       options.first_piece = job.fixture;
       options.budget = searching;
       const auto now = std::chrono::steady_clock::now();
-      auto until = now + seconds(kSeedSeconds);
+      auto until = now + detail::seconds(kSeedSeconds);
       if (searching.deadline) {
         until =
             std::min(until, now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -685,7 +681,8 @@ struct RestructurePlanner<W>::Impl {
     // after a stop end by it.
     Budget searching = budget;
     if (searching.deadline)
-      searching.deadline = std::max(started, *searching.deadline - seconds(kCompletionSeconds));
+      searching.deadline =
+          std::max(started, *searching.deadline - detail::seconds(kCompletionSeconds));
     oracle.set_budget(searching);
     // The alive states only prune; the lazy oracle's engines do without them on trusses past one
     // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring), and so does
@@ -718,7 +715,7 @@ struct RestructurePlanner<W>::Impl {
       // The best plan so far: the incumbent, or a dive from one of the best open nodes, with the
       // oracles answering exactly again until kCompletionSeconds from now.
       Budget completing;
-      const auto until = std::chrono::steady_clock::now() + seconds(kCompletionSeconds);
+      const auto until = std::chrono::steady_clock::now() + detail::seconds(kCompletionSeconds);
       completing.deadline = until;
       completing.max_resident_bytes = budget.max_resident_bytes;
       oracle.set_budget(completing);
