@@ -329,6 +329,23 @@ TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
 // The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
 // free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
 // have none), the 3 x 8 strip on the free table (the travel limits are checked above too).
+TEST(EngineTables, KeepTheWeightsTheyWereGiven) {
+  // The cost model and the bound kept a reference to the weights, so one built from a temporary
+  // read a dead object (AddressSanitizer: stack use after scope). Each now keeps its own copy.
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const Rules rules(s);
+  const CostEvaluator costs(s, default_facility());
+  const detail::TaskCostModel<1> model(rules, costs, parse_cost_expression("translation"));
+  const RemainingCostBound<1> bound(rules, costs, parse_cost_expression("2*translation"));
+  EXPECT_EQ(model.weights().expression, "translation");
+  const int from = 0;
+  const int to = 6 * 5 + 3;
+  EXPECT_DOUBLE_EQ(model.motion(from, to, 0.0),
+                   costs.translation(model.pose(from), model.pose(to)));
+  // Every unit is still to be visited from the empty state, so the bound is positive.
+  EXPECT_GT(bound.lower_bound(State{}, from, 0.0, 0), 0.0);
+}
+
 const TrussCase kNasa{"nasa-102.json", [] { return io::read_truss_file(truss_path("nasa-102")); }};
 const TrussCase kStrip{"strip-3x8.json",
                        [] { return io::read_truss_file(truss_path("strip-3x8")); }};

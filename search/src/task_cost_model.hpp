@@ -265,7 +265,9 @@ class TaskCostModel {
  private:
   const RuleTables<W>& rules_;
   const CostEvaluator& costs_;
-  const CostWeights& weights_;
+  // A copy: engines are handed temporaries (a term's weights made for one search), and a
+  // reference outlived one in a test.
+  const CostWeights weights_;
   const Structure& structure_;
   std::size_t poses_ = 0;
   std::vector<double> motion_;

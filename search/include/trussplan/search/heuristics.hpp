@@ -706,7 +706,7 @@ class RemainingCostBound {
 
   const RuleTables<W>& rules_;
   const CostEvaluator& costs_;
-  const CostWeights& weights_;
+  const CostWeights weights_;  // a copy, as TaskCostModel's: the caller's may be a temporary
   std::size_t units_ = 0;
   std::size_t poses_ = 0;
   std::array<std::array<double, 64>, 6> rotation_table_{};
