@@ -231,11 +231,13 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
 /// state), with `fixture` the first piece (it matters only to the stability term); returns its
 /// cost, +infinity when it found no way on.
 template <int W, typename Completable, typename Lookahead = NoLookahead>
-double complete_greedily(const RuleTables<W>& rules, TaskCostModel<W>& model,
-                         const Completable& completable, Bits<W> s, int pose, PieceId fixture,
-                         std::vector<PlannedTask>& tasks, const Lookahead& lookahead = {}) {
+double complete_greedily(
+    const RuleTables<W>& rules, TaskCostModel<W>& model, const Completable& completable, Bits<W> s,
+    int pose, PieceId fixture, std::vector<PlannedTask>& tasks, const Lookahead& lookahead = {},
+    std::chrono::steady_clock::time_point give_up = std::chrono::steady_clock::time_point::max()) {
   double total = 0.0;
   while (s != rules.complete_state()) {
+    if (std::chrono::steady_clock::now() > give_up) return kInfinity;
     const GreedyStep<W> pick =
         cheapest_next_task(rules, model, s, pose, fixture, completable, lookahead);
     if (pick.rule < 0) return kInfinity;
@@ -548,19 +550,23 @@ class AssemblySearch {
     const PieceId fixture =
         node.tag >= 0 ? node.tag
                       : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
+    // With a plan in hand, no dive runs past the deadline: on the 5-ring one takes 0.3 s.
+    const auto ends = std::max(until, search_ends_);
+    const auto give_up =
+        search_.incumbent().cost < kInfinity ? ends : std::chrono::steady_clock::time_point::max();
     std::vector<PlannedTask> ahead_rest;
     std::vector<PlannedTask> plain_rest;
     const double ahead = complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                           fixture, ahead_rest, lookahead);
-    const double plain =
-        complete_greedily(rules_, model_, completable, node.state, node.pose, fixture, plain_rest);
+                                           fixture, ahead_rest, lookahead, give_up);
+    const double plain = complete_greedily(rules_, model_, completable, node.state, node.pose,
+                                           fixture, plain_rest, NoLookahead{}, give_up);
     Completion best = plain < ahead ? completed(symmetry_, path, node.g + plain, plain_rest)
                                     : completed(symmetry_, path, node.g + ahead, ahead_rest);
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
     if (search_.expansions() >= kBeamAfter) {
-      Completion beam = beam_dive(id, path, fixture, std::max(until, search_ends_));
+      Completion beam = beam_dive(id, path, fixture, ends);
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
@@ -694,7 +700,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     result.run_status = outcome.run_status;
     const auto until = start_completions(oracle, options.budget);
     for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
-      if (tried > 0 && std::chrono::steady_clock::now() > until) break;
+      const bool planned = tried > 0 || search.incumbent().cost < kInfinity;
+      if (planned && std::chrono::steady_clock::now() > until) break;
       const auto id = search.take_best_open();
       if (id < 0) break;
       search.offer_plan(assembly.dive(id, until));
