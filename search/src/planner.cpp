@@ -142,9 +142,18 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 constexpr double kCompletionSeconds = 0.25;
 // A* completes a plan from at most this many of its best open nodes.
 constexpr std::size_t kCompletionNodes = 32;
-/// Dives after this many expansions also run a beam of kBeamWidth plans (planner dives).
+/// Dives after this many expansions also run a beam of kBeamWidth plans (planner dives); from an
+/// eighth of them a narrower one, kBeamWidth / 8 plans, doubling with the expansions.
 constexpr std::uint64_t kBeamAfter = std::uint64_t{1} << 16;
 constexpr std::size_t kBeamWidth = 64;
+
+/// The width of the beam a dive runs after `expansions` expansions; 0 for none.
+std::size_t beam_width(std::uint64_t expansions) {
+  std::size_t width = kBeamWidth;
+  for (std::uint64_t at = kBeamAfter; at > expansions && width > 0; at /= 2)
+    width /= 2;
+  return width >= kBeamWidth / 8 ? width : 0;
+}
 
 /// What the completion oracle holds while an engine runs, with the backward enumeration behind it
 /// (both are kept to the end).
@@ -565,19 +574,19 @@ class AssemblySearch {
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
-    if (search_.expansions() >= kBeamAfter) {
-      Completion beam = beam_dive(id, path, fixture, ends);
+    if (const std::size_t width = beam_width(search_.expansions()); width > 0) {
+      Completion beam = beam_dive(id, path, fixture, width, ends);
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
   }
 
-  /// The node's path completed by a beam of kBeamWidth partial plans, task by task (every plan
+  /// The node's path completed by a beam of `width` partial plans, task by task (every plan
   /// in a beam has done as many tasks), each ranked by its cost plus the bound on the rest and
   /// kept only if its state can still be completed; `path` is the real path to the node. None if
   /// it is still short of the goal at `until`: on the 6-ring one beam took 8 s, and a beam
   /// begun just before the deadline made `--time-limit 20` return after 28 s.
-  Completion beam_dive(Id id, const RealPath& path, PieceId fixture,
+  Completion beam_dive(Id id, const RealPath& path, PieceId fixture, std::size_t width,
                        std::chrono::steady_clock::time_point until) {
     struct Entry {
       State state;
@@ -622,7 +631,7 @@ class AssemblySearch {
                        [](const Candidate& a, const Candidate& b) { return a.rank < b.rank; });
       std::vector<Entry> kept;
       for (const Candidate& c : candidates) {
-        if (kept.size() == kBeamWidth) break;
+        if (kept.size() == width) break;
         const bool seen = std::any_of(kept.begin(), kept.end(), [&](const Entry& e) {
           return e.pose == c.entry.pose && e.state == c.entry.state;
         });
