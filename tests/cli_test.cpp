@@ -647,16 +647,16 @@ TEST_F(StoppedPlanTest, AStarAtTheTimeLimitReportsItsBestPlanAndLowerBound) {
 }
 
 TEST_F(StoppedPlanTest, AStarPastTheNasaSizeReturnsWithinItsTimeLimit) {
-  // On the 5-ring the dives become beams of partial plans after 2^16 expansions (about 7 s here),
-  // and a beam takes seconds: one begun near the deadline ran on past it, and this run returned
-  // after 11.9 s. Now a beam stops at the deadline, and the run returns with its best plan.
+  // On the 5-ring a dive's beam of partial plans takes seconds: one begun near the deadline ran
+  // on past it, and this run took 11.9 s. Now a beam stops at the deadline, and the run returns
+  // with its best plan. The engine's own time ("run: S s") is checked, not the process's: under
+  // the sanitizers, start-up and the exit's leak check add more than a second.
   const std::string file = quoted((scratch_ / "plan.json").string());
-  const auto start = std::chrono::steady_clock::now();
   const Result r = run("plan --hexagon 5 --cost translation --time-limit 10 --quiet -o " + file);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.exit_code, 21) << r.out << r.err;
-  EXPECT_LT(seconds, 10.75) << r.out;
+  const std::size_t at = r.out.find("\nrun: ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_LT(std::stod(r.out.substr(at + 6)), 10.5) << r.out.substr(at);
   const Result checked = run("check " + file);
   EXPECT_EQ(checked.exit_code, 0) << checked.out << checked.err;
 }
