@@ -326,9 +326,6 @@ TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
   }
 }
 
-// The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
-// free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
-// have none), the 3 x 8 strip on the free table (the travel limits are checked above too).
 TEST(EngineTables, KeepTheWeightsTheyWereGiven) {
   // The cost model and the bound kept a reference to the weights, so one built from a temporary
   // read a dead object (AddressSanitizer: stack use after scope). Each now keeps its own copy.
@@ -346,6 +343,9 @@ TEST(EngineTables, KeepTheWeightsTheyWereGiven) {
   EXPECT_GT(bound.lower_bound(State{}, from, 0.0, 0), 0.0);
 }
 
+// The large shipped trusses: their programme takes a second or two a run. The NASA truss on the
+// free table and at 90 degrees (at 30 only 325 pairs a run have a plan on, against 534,931 that
+// have none), the 3 x 8 strip on the free table (the travel limits are checked above too).
 const TrussCase kNasa{"nasa-102.json", [] { return io::read_truss_file(truss_path("nasa-102")); }};
 const TrussCase kStrip{"strip-3x8.json",
                        [] { return io::read_truss_file(truss_path("strip-3x8")); }};

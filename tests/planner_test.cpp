@@ -282,8 +282,7 @@ TEST(SymmetricAStar, EveryHexagonSymmetryKeepsEveryMotionTerm) {
       const RuleTables<W> rules(s);
       for (CostTerm t :
            {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time, CostTerm::Energy}) {
-        const CostWeights weights = single_term_weights(t);  // the model keeps a reference
-        const detail::TaskCostModel<W> model(rules, costs, weights);
+        const detail::TaskCostModel<W> model(rules, costs, single_term_weights(t));
         // Translation once kept only the reflection on the 3-ring: two poses at one lab point
         // were 0 apart in one frame and 1e-16 in another, beyond a purely relative tolerance.
         EXPECT_EQ(detail::cost_keeping_symmetries(rules, {&model}).size(), 6u)
@@ -294,8 +293,7 @@ TEST(SymmetricAStar, EveryHexagonSymmetryKeepsEveryMotionTerm) {
   const Structure off = hexagon_turning_off_centre();
   const CostEvaluator costs(off, default_facility());
   const RuleTables<1> rules(off);
-  const CostWeights translation = single_term_weights(CostTerm::Translation);
-  const detail::TaskCostModel<1> model(rules, costs, translation);
+  const detail::TaskCostModel<1> model(rules, costs, single_term_weights(CostTerm::Translation));
   EXPECT_EQ(detail::cost_keeping_symmetries(rules, {&model}).size(), 1u);
 }
 

@@ -238,7 +238,7 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
 
 /// Appends to `tasks` the greedy completion from state `s` after a task at `pose` (not the empty
 /// state), with `fixture` the first piece (it matters only to the stability term); returns its
-/// cost, +infinity when it found no way on.
+/// cost, +infinity when it found no way on or was still short of the goal at `give_up`.
 template <int W, typename Completable, typename Lookahead = NoLookahead>
 double complete_greedily(
     const RuleTables<W>& rules, TaskCostModel<W>& model, const Completable& completable, Bits<W> s,
