@@ -51,6 +51,8 @@ target_compile_definitions(newcomer_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FIL
 add_dependencies(newcomer_cli_test trussplan)
 trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search EVERY_KERNEL)
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
+# The flat state memo the cost model memoises inertias and deflections in.
+trussplan_add_test(state_set_test state_set_test.cpp LIBS trussplan::search)
 # The worked numbers and examples of docs/model.md, from the shipped data files.
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)

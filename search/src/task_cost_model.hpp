@@ -206,10 +206,9 @@ class TaskCostModel {
   }
   double inertia(const State& s) {
     if (!weights_.uses(CostTerm::Energy)) return 0.0;
-    const auto it = inertia_.find(s);
-    if (it != inertia_.end()) return it->second;
+    if (const double* known = inertia_.find(s)) return *known;
     const double value = costs_.structure_inertia(ids_of(present(s)));
-    inertia_.emplace(s, value);
+    inertia_.insert(s, value);
     return value;
   }
 
@@ -218,11 +217,10 @@ class TaskCostModel {
   double stability(const State& s, PieceId first) {
     if (!weights_.uses(CostTerm::Stability)) return 0.0;
     auto& memo = stability_[first];
-    const auto it = memo.find(s);
-    if (it != memo.end()) return it->second;
+    if (const double* known = memo.find(s)) return *known;
     ++analyses_;
     const double value = stability_unmemoised(s, first);
-    memo.emplace(s, value);
+    memo.insert(s, value);
     return value;
   }
   /// The same, not memoised and safe to call from several threads at once; the caller counts
@@ -244,10 +242,10 @@ class TaskCostModel {
   /// Drops the memoised deflections with `first` fixed (a caller done with that fixture).
   void forget_stability(PieceId first) { stability_.erase(first); }
   std::size_t memo_bytes() const {
-    std::size_t n = inertia_.size();
-    for (const auto& [k, m] : stability_)
-      n += m.size();
-    return n * (sizeof(State) + sizeof(double) + 32);
+    std::size_t bytes = inertia_.memory_bytes();
+    for (const auto& [first, memo] : stability_)
+      bytes += memo.memory_bytes();
+    return bytes;
   }
 
   /// The piece that made `unit`'s current state (an octahedron's full state: its 12 half).
@@ -313,8 +311,8 @@ class TaskCostModel {
   std::vector<std::size_t> unit_entry_;  // by unit
   std::vector<std::uint64_t> unit_struts_;
   double install_weight_ = 0.0;
-  std::unordered_map<State, double, StateHash<W>> inertia_;
-  std::unordered_map<PieceId, std::unordered_map<State, double, StateHash<W>>> stability_;
+  FlatStateMemo<W, double> inertia_;
+  std::unordered_map<PieceId, FlatStateMemo<W, double>> stability_;
   std::uint64_t analyses_ = 0;
 };
 

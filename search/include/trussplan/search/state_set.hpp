@@ -224,4 +224,30 @@ class StateRegistry {
   std::size_t id_limit_;
 };
 
+/// One value per state, memoised flat: a StateRegistry and a value array by id. Freeing
+/// millions of entries is a few deallocations, where a node-based map frees each one (a stopped
+/// 3-ring energy search spent 0.3-0.5 s past its deadline freeing its inertia memo).
+template <int W, typename Value>
+class FlatStateMemo {
+ public:
+  using State = Bits<W>;
+
+  const Value* find(const State& s) const {
+    const auto id = registry_.find(s);
+    return id == StateRegistry<W>::kAbsent ? nullptr : &values_[id];
+  }
+  /// Records `value` for `s` (a state already present keeps its value).
+  void insert(const State& s, Value value) {
+    if (registry_.intern(s) == values_.size()) values_.push_back(value);
+  }
+  std::size_t size() const { return values_.size(); }
+  std::size_t memory_bytes() const {
+    return registry_.memory_bytes() + values_.capacity() * sizeof(Value);
+  }
+
+ private:
+  StateRegistry<W> registry_;
+  std::vector<Value> values_;  // by registry id
+};
+
 }  // namespace trussplan
