@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "trussplan/costs/cost_model.hpp"
+#include "trussplan/costs/motion_costs.hpp"
 
 namespace trussplan {
 namespace {
@@ -169,6 +171,91 @@ TEST(Rotation, TravelLimitForbidsWrappingAndUnreachableAngles) {
   EXPECT_TRUE(std::isinf(narrow.motion_time(pose(0, 0, 12), pose(0, 0, 10))));
   EXPECT_TRUE(std::isinf(narrow.motion_energy(pose(0, 0, 12), pose(0, 0, 10), 0.0)));
   EXPECT_DOUBLE_EQ(narrow.rotation(pose(0, 0, 12), pose(0, 0, 6)), 180.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shared motion rows (motion_costs.hpp): what the engines read instead of tables of their own
+
+/// The pose the engines number `index`: unit index / 6, from direction index % 6.
+Pose pose_number(const Structure& s, std::size_t index) {
+  return {s.unit(static_cast<UnitId>(index / 6)).cell,
+          Hour::from_index(static_cast<int>(index % 6))};
+}
+
+/// Bit for bit, or both not a number (an unreachable pose's energy per inertia is inf - inf).
+bool same_bits(double a, double b) {
+  return a == b || (std::isnan(a) && std::isnan(b));
+}
+
+TEST(MotionCosts, EveryStepIsTheEvaluatorsOwnValueBitForBit) {
+  const Structure s = generate::hexagon(2);
+  for (const std::optional<double> limit :
+       {std::optional<double>{}, std::optional<double>{100.0}}) {
+    Facility f = default_facility();
+    f.turntable_travel_limit_degrees = limit;
+    const CostEvaluator costs(s, f);
+    const MotionCosts& motion = costs.motion_costs();
+    ASSERT_EQ(motion.pose_count(), s.units().size() * 6);
+    for (std::size_t p = 0; p < motion.pose_count(); ++p) {
+      const Pose a = pose_number(s, p);
+      EXPECT_EQ(motion.reachable(p), costs.reachable(a)) << p;
+      for (std::size_t q = 0; q < motion.pose_count(); ++q) {
+        const Pose b = pose_number(s, q);
+        const MotionStep& step = motion.step(p, q);
+        const double e0 = costs.motion_energy(a, b, 0.0);
+        ASSERT_TRUE(same_bits(motion.rotation(p, q), costs.rotation(a, b))) << p << " " << q;
+        ASSERT_TRUE(same_bits(step.translation, costs.translation(a, b))) << p << " " << q;
+        ASSERT_TRUE(same_bits(step.time, costs.motion_time(a, b))) << p << " " << q;
+        ASSERT_TRUE(same_bits(step.energy_at_rest, e0)) << p << " " << q;
+        ASSERT_TRUE(same_bits(step.energy_per_inertia, costs.motion_energy(a, b, 1.0) - e0))
+            << p << " " << q;
+        // The bounds read the steps into a pose from that pose's row.
+        const MotionStep& back = motion.step(q, p);
+        ASSERT_TRUE(same_bits(back.time, step.time) &&
+                    same_bits(back.translation, step.translation) &&
+                    same_bits(back.energy_at_rest, step.energy_at_rest) &&
+                    same_bits(back.energy_per_inertia, step.energy_per_inertia))
+            << p << " " << q;
+      }
+    }
+  }
+}
+
+TEST(MotionCosts, FillsARowOnFirstUseAndSharesItWithTheEvaluatorsCopies) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const MotionCosts& motion = costs.motion_costs();
+  EXPECT_EQ(motion.memory_bytes(), 0u);
+  const MotionStep* row = motion.from(7);
+  const std::size_t row_bytes = motion.pose_count() * sizeof(MotionStep);
+  EXPECT_EQ(motion.memory_bytes(), row_bytes);
+  EXPECT_EQ(motion.from(7), row);  // filled once
+  const CostEvaluator copy = costs;
+  EXPECT_EQ(&copy.motion_costs(), &motion);
+  EXPECT_EQ(copy.motion_costs().from(7), row);
+  // Another evaluator of the same truss has rows of its own.
+  const CostEvaluator other(s, default_facility());
+  EXPECT_NE(&other.motion_costs(), &motion);
+  EXPECT_EQ(other.motion_costs().memory_bytes(), 0u);
+}
+
+TEST(MotionCosts, ThreadsFillingTheSameRowsAgreeOnThem) {
+  const Structure s = generate::hexagon(3);
+  const CostEvaluator costs(s, default_facility());
+  const MotionCosts& motion = costs.motion_costs();
+  std::vector<const MotionStep*> seen_a(motion.pose_count()), seen_b(motion.pose_count());
+  std::thread a([&] {
+    for (std::size_t p = 0; p < motion.pose_count(); ++p)
+      seen_a[p] = motion.from(p);
+  });
+  std::thread b([&] {
+    for (std::size_t p = motion.pose_count(); p-- > 0;)
+      seen_b[p] = motion.from(p);
+  });
+  a.join();
+  b.join();
+  EXPECT_EQ(seen_a, seen_b);
+  EXPECT_EQ(motion.memory_bytes(), motion.pose_count() * motion.pose_count() * sizeof(MotionStep));
 }
 
 TEST(Translation, HandComputedLabDistances) {

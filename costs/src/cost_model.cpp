@@ -9,6 +9,7 @@
 
 #include "cholmod_truss_solver.hpp"
 #include "truss_solver.hpp"
+#include "trussplan/costs/motion_costs.hpp"
 
 namespace trussplan {
 namespace {
@@ -46,6 +47,47 @@ int turntable_degrees(Hour direction) {
   return normalised_degrees(90 - direction.heading_degrees());
 }
 
+// The closed forms of the motion terms, shared by CostEvaluator and MotionCosts so that the
+// engines' rows equal the evaluator's values bit for bit.
+
+LabPose lab_pose_in(const Structure& structure, Pose pose) {
+  const int theta = turntable_degrees(pose.direction);
+  const auto [c, s] = cos_sin_of_multiple_of_30(theta);
+  const LatticeGeometry& geometry = structure.geometry();
+  const auto [ox, oy] = structure.turntable_origin();
+  const double x = geometry.x_of(pose.cell) - ox;
+  const double y = geometry.y_of(pose.cell) - oy;
+  return {static_cast<double>(theta), c * x - s * y, s * x + c * y};
+}
+
+bool reachable_in(const Facility& facility, Hour direction) {
+  const auto& limit = facility.turntable_travel_limit_degrees;
+  return !limit || std::abs(turntable_degrees(direction)) <= *limit;
+}
+
+double rotation_in(const Facility& facility, Hour from, Hour to) {
+  if (!facility.turntable_travel_limit_degrees) {
+    const int difference = floor_mod(from.heading_degrees() - to.heading_degrees(), 360);
+    return static_cast<double>(std::min(difference, 360 - difference));
+  }
+  if (!reachable_in(facility, from) || !reachable_in(facility, to)) return kInfinity;
+  return static_cast<double>(std::abs(turntable_degrees(to) - turntable_degrees(from)));
+}
+
+/// The motion time of a step turning `angle` degrees between lab positions a and b.
+double motion_time_in(const Facility& f, double angle, const LabPose& a, const LabPose& b) {
+  return std::max({trapezoidal_move(angle, f.turntable).time,
+                   trapezoidal_move(std::abs(b.x - a.x), f.carriage).time,
+                   trapezoidal_move(std::abs(b.y - a.y), f.base).time});
+}
+
+double motion_energy_in(const Facility& f, double angle, const LabPose& a, const LabPose& b,
+                        double structure_inertia) {
+  if (!std::isfinite(angle)) return kInfinity;
+  return turntable_energy(angle, f.turntable, structure_inertia) +
+         axis_energy(std::abs(b.x - a.x), f.carriage) + axis_energy(std::abs(b.y - a.y), f.base);
+}
+
 }  // namespace
 
 double StabilityResult::cost() const {
@@ -78,12 +120,14 @@ struct CostEvaluator::Impl {
   std::vector<double> node_inertia;   // kg m^2, per node
   detail::TrussSolver solver;
   detail::CholmodTrussSolver reference_solver;
+  MotionCosts motion;
 
   Impl(const Structure& s, Facility f)
       : structure(s),
         facility(std::move(f)),
         solver(structure, facility),
-        reference_solver(structure, facility) {
+        reference_solver(structure, facility),
+        motion(structure, facility) {
     // Not a structured binding: clang 14 cannot capture one in a lambda.
     const auto origin = structure.turntable_origin();
     const double ox = std::get<0>(origin);
@@ -131,29 +175,19 @@ const Structure& CostEvaluator::structure() const {
 }
 
 LabPose CostEvaluator::lab_pose(Pose pose) const {
-  const int theta = turntable_degrees(pose.direction);
-  const auto [c, s] = cos_sin_of_multiple_of_30(theta);
-  const LatticeGeometry& geometry = impl_->structure.geometry();
-  const auto [ox, oy] = impl_->structure.turntable_origin();
-  const double x = geometry.x_of(pose.cell) - ox;
-  const double y = geometry.y_of(pose.cell) - oy;
-  return {static_cast<double>(theta), c * x - s * y, s * x + c * y};
+  return lab_pose_in(impl_->structure, pose);
+}
+
+const MotionCosts& CostEvaluator::motion_costs() const {
+  return impl_->motion;
 }
 
 bool CostEvaluator::reachable(Pose pose) const {
-  const auto& limit = impl_->facility.turntable_travel_limit_degrees;
-  return !limit || std::abs(turntable_degrees(pose.direction)) <= *limit;
+  return reachable_in(impl_->facility, pose.direction);
 }
 
 double CostEvaluator::rotation(Pose from, Pose to) const {
-  if (!impl_->facility.turntable_travel_limit_degrees) {
-    const int difference =
-        floor_mod(from.direction.heading_degrees() - to.direction.heading_degrees(), 360);
-    return static_cast<double>(std::min(difference, 360 - difference));
-  }
-  if (!reachable(from) || !reachable(to)) return kInfinity;
-  return static_cast<double>(
-      std::abs(turntable_degrees(to.direction) - turntable_degrees(from.direction)));
+  return rotation_in(impl_->facility, from.direction, to.direction);
 }
 
 double CostEvaluator::translation(Pose from, Pose to) const {
@@ -163,12 +197,7 @@ double CostEvaluator::translation(Pose from, Pose to) const {
 }
 
 double CostEvaluator::motion_time(Pose from, Pose to) const {
-  const LabPose a = lab_pose(from);
-  const LabPose b = lab_pose(to);
-  const Facility& f = impl_->facility;
-  return std::max({trapezoidal_move(rotation(from, to), f.turntable).time,
-                   trapezoidal_move(std::abs(b.x - a.x), f.carriage).time,
-                   trapezoidal_move(std::abs(b.y - a.y), f.base).time});
+  return motion_time_in(impl_->facility, rotation(from, to), lab_pose(from), lab_pose(to));
 }
 
 double CostEvaluator::install_time(int struts_added) const {
@@ -176,13 +205,8 @@ double CostEvaluator::install_time(int struts_added) const {
 }
 
 double CostEvaluator::motion_energy(Pose from, Pose to, double structure_inertia) const {
-  const LabPose a = lab_pose(from);
-  const LabPose b = lab_pose(to);
-  const Facility& f = impl_->facility;
-  const double angle = rotation(from, to);
-  if (!std::isfinite(angle)) return kInfinity;
-  return turntable_energy(angle, f.turntable, structure_inertia) +
-         axis_energy(std::abs(b.x - a.x), f.carriage) + axis_energy(std::abs(b.y - a.y), f.base);
+  return motion_energy_in(impl_->facility, rotation(from, to), lab_pose(from), lab_pose(to),
+                          structure_inertia);
 }
 
 double CostEvaluator::structure_inertia(std::span<const StrutId> installed) const {
@@ -241,6 +265,50 @@ CostVector CostEvaluator::task_costs(Pose from, Pose to, int struts_added, doubl
   costs[index_of(CostTerm::Energy)] = motion_energy(from, to, inertia_before);
   costs[index_of(CostTerm::Stability)] = deflection_after;
   return costs;
+}
+
+MotionCosts::MotionCosts(const Structure& structure, Facility facility)
+    : facility_(std::move(facility)),
+      poses_(structure.units().size() * 6),
+      rows_(std::make_unique<std::atomic<MotionStep*>[]>(poses_)) {
+  for (const Hour a : kAllHours) {
+    reachable_[static_cast<std::size_t>(a.index())] = reachable_in(facility_, a);
+    for (const Hour b : kAllHours) {
+      rotation_[static_cast<std::size_t>(a.index())][static_cast<std::size_t>(b.index())] =
+          rotation_in(facility_, a, b);
+    }
+  }
+  lab_.reserve(poses_);
+  for (const Unit& unit : structure.units()) {
+    for (const Hour h : kAllHours)
+      lab_.push_back(lab_pose_in(structure, {unit.cell, h}));
+  }
+}
+
+MotionCosts::~MotionCosts() {
+  for (std::size_t p = 0; p < poses_; ++p)
+    delete[] rows_[p].load(std::memory_order_relaxed);
+}
+
+const MotionStep* MotionCosts::fill(std::size_t pose) const {
+  auto row = std::make_unique<MotionStep[]>(poses_);
+  const LabPose& a = lab_[pose];
+  for (std::size_t q = 0; q < poses_; ++q) {
+    const LabPose& b = lab_[q];
+    const double angle = rotation(pose, q);
+    MotionStep& step = row[q];
+    step.translation = std::abs(b.x - a.x) + std::abs(b.y - a.y);
+    step.time = motion_time_in(facility_, angle, a, b);
+    step.energy_at_rest = motion_energy_in(facility_, angle, a, b, 0.0);
+    step.energy_per_inertia = motion_energy_in(facility_, angle, a, b, 1.0) - step.energy_at_rest;
+  }
+  MotionStep* expected = nullptr;
+  if (rows_[pose].compare_exchange_strong(expected, row.get(), std::memory_order_acq_rel,
+                                          std::memory_order_acquire)) {
+    filled_.fetch_add(poses_ * sizeof(MotionStep), std::memory_order_relaxed);
+    return row.release();
+  }
+  return expected;  // another thread filled it first
 }
 
 }  // namespace trussplan

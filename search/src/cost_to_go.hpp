@@ -88,8 +88,9 @@ class CostToGoTable {
       const double inertia = model_.inertia(graph_.state(id));
       for (std::size_t k = 0; k < entry_[id].size(); ++k) {
         double best = kInfinity;
+        const auto motions = model_.motions_from(entry_[id][k]);
         for (const Candidate& c : candidates)
-          best = std::min(best, model_.motion(entry_[id][k], c.pose, inertia) + c.rest);
+          best = std::min(best, motions.to(c.pose, inertia) + c.rest);
         value_[id][k] = best;
         ++values_;
       }

@@ -13,6 +13,7 @@
 
 #include "trussplan/core/symmetry.hpp"
 #include "trussplan/costs/cost_model.hpp"
+#include "trussplan/costs/motion_costs.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/planner.hpp"
 #include "trussplan/search/rules.hpp"
@@ -49,31 +50,21 @@ class TaskCostModel {
   using State = Bits<W>;
 
   TaskCostModel(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& weights)
-      : rules_(rules), costs_(costs), weights_(weights), structure_(rules.structure()) {
-    const std::size_t units = structure_.units().size();
-    poses_ = units * 6;
-    motion_.assign(poses_ * poses_, 0.0);
-    per_inertia_.assign(poses_ * poses_, 0.0);
-    reachable_.assign(poses_, 1);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      reachable_[p] = costs_.reachable(pose(static_cast<int>(p))) ? 1 : 0;
-      for (std::size_t q = 0; q < poses_; ++q) {
-        const Pose a = pose(static_cast<int>(p));
-        const Pose b = pose(static_cast<int>(q));
-        CostVector v{};
-        v[index_of(CostTerm::Rotation)] = costs_.rotation(a, b);
-        v[index_of(CostTerm::Translation)] = costs_.translation(a, b);
-        v[index_of(CostTerm::Time)] = costs_.motion_time(a, b);
-        v[index_of(CostTerm::Energy)] = costs_.motion_energy(a, b, 0.0);
-        motion_[p * poses_ + q] = weights_.combine(v);
-        if (weights_.uses(CostTerm::Energy)) {
-          // Energy is linear in the turntable inertia: E(I) = E(0) + I * (E(1) - E(0)).
-          per_inertia_[p * poses_ + q] =
-              weights_.weights[index_of(CostTerm::Energy)] *
-              (costs_.motion_energy(a, b, 1.0) - costs_.motion_energy(a, b, 0.0));
-        }
-      }
+      : rules_(rules),
+        costs_(costs),
+        motion_(costs.motion_costs()),
+        weights_(weights),
+        structure_(rules.structure()) {
+    poses_ = structure_.units().size() * 6;
+    uses_energy_ = weights_.uses(CostTerm::Energy);
+    rotation_only_ =
+        !weights_.uses(CostTerm::Translation) && !weights_.uses(CostTerm::Time) && !uses_energy_;
+    for (int rule = 0; rule < static_cast<int>(rules_.rules().size()); ++rule) {
+      for (int slot = 0; slot < rules_.rule(rule).direction_count; ++slot)
+        task_poses_.push_back(static_cast<std::size_t>(pose_of(rule, slot)));
     }
+    std::sort(task_poses_.begin(), task_poses_.end());
+    task_poses_.erase(std::unique(task_poses_.begin(), task_poses_.end()), task_poses_.end());
     strut_words_ = (structure_.struts().size() + 63) / 64;
     piece_struts_.assign(structure_.pieces().size() * strut_words_, 0);
     for (std::size_t k = 0; k < structure_.pieces().size(); ++k) {
@@ -97,44 +88,75 @@ class TaskCostModel {
     return static_cast<int>(r.unit) * 6 +
            r.directions[static_cast<std::size_t>(direction_slot)].index();
   }
-  bool reachable(int pose) const { return reachable_[static_cast<std::size_t>(pose)] != 0; }
+  bool reachable(int pose) const { return motion_.reachable(static_cast<std::size_t>(pose)); }
+  /// The weighted motions from one pose, for a loop over the next poses: the shared row is
+  /// looked up once (its pointer is an acquiring load, which a loop would otherwise repeat).
+  class MotionsFrom {
+   public:
+    /// Weighted motion to `to` with the given structure turning on the table: CostWeights::
+    /// combine's sum, term by term in its order.
+    double to(int to, double inertia) const {
+      const auto q = static_cast<std::size_t>(to);
+      const double rotation = model_.weighted_rotation(from_, q);
+      if (row_ == nullptr) return rotation;  // rotation alone
+      const MotionStep& step = row_[q];
+      const double at_rest = model_.motion_at_rest(rotation, step);
+      return model_.uses_energy_ ? at_rest + inertia * model_.per_inertia(step) : at_rest;
+    }
+
+   private:
+    friend class TaskCostModel;
+    MotionsFrom(const TaskCostModel& model, std::size_t from)
+        : model_(model),
+          from_(from),
+          row_(model.rotation_only_ ? nullptr : model.motion_.from(from)) {}
+    const TaskCostModel& model_;
+    std::size_t from_;
+    const MotionStep* row_;
+  };
+  MotionsFrom motions_from(int pose) const { return {*this, static_cast<std::size_t>(pose)}; }
   /// Weighted motion from one pose to the next with the given structure turning on the table.
   double motion(int from, int to, double inertia) const {
-    const std::size_t at = static_cast<std::size_t>(from) * poses_ + static_cast<std::size_t>(to);
-    return motion_[at] + inertia * per_inertia_[at];
+    return motions_from(from).to(to, inertia);
   }
   /// Whether `g` keeps every weighted motion term and the poses the facility reaches: the cost
-  /// between the images of any two poses is the cost between them (to rounding). Energy also
-  /// needs the turntable axis kept, about which the installed truss's inertia is taken. The
-  /// install and stability terms need nothing: a symmetry keeps every strut and the vertical.
+  /// between the images of any two task poses is the cost between them (to rounding); no step
+  /// starts or ends at another pose. Energy also needs the turntable axis kept, about which the
+  /// installed truss's inertia is taken. The install and stability terms need nothing: a
+  /// symmetry keeps every strut and the vertical.
   bool keeps_motion(const Symmetry& g) const {
     if (weights_.uses(CostTerm::Energy) && !g.fixes_turntable_axis) return false;
-    std::vector<std::size_t> image(poses_);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      image[p] = static_cast<std::size_t>(pose_image(g, static_cast<int>(p)));
-      if (reachable_[p] != reachable_[image[p]]) return false;
+    const std::size_t n = task_poses_.size();
+    std::vector<std::size_t> image(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      image[k] = static_cast<std::size_t>(pose_image(g, static_cast<int>(task_poses_[k])));
+      if (motion_.reachable(task_poses_[k]) != motion_.reachable(image[k])) return false;
     }
-    // Rounding is relative to the table's scale too: two poses at one lab point are a distance
+    // Rounding is relative to the costs' scale too: two poses at one lab point are a distance
     // 0 apart in one frame and 1e-16 in another (the 3-ring's rotations under translation).
-    const auto scale = [](const std::vector<double>& table) {
-      double most = 0.0;
-      for (const double v : table) {
-        if (std::isfinite(v)) most = std::max(most, std::abs(v));
+    double at_rest_scale = 0.0;
+    double per_inertia_scale = 0.0;
+    for (const std::size_t p : task_poses_) {
+      for (const std::size_t q : task_poses_) {
+        const double a = motion_at_rest(p, q);
+        const double b = weights_.uses(CostTerm::Energy) ? per_inertia(motion_.step(p, q)) : 0.0;
+        if (std::isfinite(a)) at_rest_scale = std::max(at_rest_scale, std::abs(a));
+        if (std::isfinite(b)) per_inertia_scale = std::max(per_inertia_scale, std::abs(b));
       }
-      return most;
-    };
-    const auto same = [](double a, double b, double table_scale) {
+    }
+    const auto same = [](double a, double b, double scale) {
       return a == b || (std::isnan(a) && std::isnan(b)) ||
-             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-12 * table_scale;
+             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-12 * scale;
     };
-    const double motion_scale = scale(motion_);
-    const double per_inertia_scale = scale(per_inertia_);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      for (std::size_t q = 0; q < poses_; ++q) {
-        const std::size_t at = p * poses_ + q;
-        const std::size_t mapped = image[p] * poses_ + image[q];
-        if (!same(motion_[at], motion_[mapped], motion_scale) ||
-            !same(per_inertia_[at], per_inertia_[mapped], per_inertia_scale))
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t p = task_poses_[i];
+        const std::size_t q = task_poses_[j];
+        if (!same(motion_at_rest(p, q), motion_at_rest(image[i], image[j]), at_rest_scale))
+          return false;
+        if (weights_.uses(CostTerm::Energy) &&
+            !same(per_inertia(motion_.step(p, q)), per_inertia(motion_.step(image[i], image[j])),
+                  per_inertia_scale))
           return false;
       }
     }
@@ -241,8 +263,10 @@ class TaskCostModel {
   std::uint64_t analyses() const { return analyses_; }
   /// Drops the memoised deflections with `first` fixed (a caller done with that fixture).
   void forget_stability(PieceId first) { stability_.erase(first); }
+  /// The memos and the shared motion rows filled so far (engines that share them count them
+  /// each: a bound on what they hold).
   std::size_t memo_bytes() const {
-    std::size_t bytes = inertia_.memory_bytes();
+    std::size_t bytes = inertia_.memory_bytes() + motion_.memory_bytes();
     for (const auto& [first, memo] : stability_)
       bytes += memo.memory_bytes();
     return bytes;
@@ -261,16 +285,45 @@ class TaskCostModel {
   }
 
  private:
+  /// The weighted motion of a step with no structure on the turntable: rotation, translation,
+  /// motion time and energy at rest, summed in CostWeights::combine's order.
+  double motion_at_rest(std::size_t p, std::size_t q) const {
+    const double rotation = weighted_rotation(p, q);
+    return rotation_only_ ? rotation : motion_at_rest(rotation, motion_.step(p, q));
+  }
+  /// The same from the step's weighted rotation and its row entry.
+  double motion_at_rest(double weighted_rotation, const MotionStep& step) const {
+    const CostVector& w = weights_.weights;
+    constexpr std::size_t kTranslation = index_of(CostTerm::Translation);
+    constexpr std::size_t kTime = index_of(CostTerm::Time);
+    constexpr std::size_t kEnergy = index_of(CostTerm::Energy);
+    double cost = weighted_rotation;
+    if (w[kTranslation] != 0.0) cost += w[kTranslation] * step.translation;
+    if (w[kTime] != 0.0) cost += w[kTime] * step.time;
+    if (w[kEnergy] != 0.0) cost += w[kEnergy] * step.energy_at_rest;
+    return cost;
+  }
+  /// combine's first term: 0 + w * rotation, or 0 when rotation is not weighted.
+  double weighted_rotation(std::size_t p, std::size_t q) const {
+    const double w = weights_.weights[index_of(CostTerm::Rotation)];
+    return w != 0.0 ? 0.0 + w * motion_.rotation(p, q) : 0.0;
+  }
+  /// The weighted energy a step adds per kg m^2 of structure inertia turning.
+  double per_inertia(const MotionStep& step) const {
+    return weights_.weights[index_of(CostTerm::Energy)] * step.energy_per_inertia;
+  }
+
   const RuleTables<W>& rules_;
   const CostEvaluator& costs_;
+  const MotionCosts& motion_;            // the evaluator's, shared by every engine
+  std::vector<std::size_t> task_poses_;  // every pose some task is done from, ascending
   // A copy: engines are handed temporaries (a term's weights made for one search), and a
   // reference outlived one in a test.
   const CostWeights weights_;
   const Structure& structure_;
   std::size_t poses_ = 0;
-  std::vector<double> motion_;
-  std::vector<double> per_inertia_;
-  std::vector<char> reachable_;
+  bool rotation_only_ = false;  // no weighted term needs a step's row
+  bool uses_energy_ = false;
   /// For each unit and each value of its state bits (an octahedron's six, others' one), the
   /// struts that value installs; unit_entry_[u] is the unit's first entry.
   void fill_unit_struts() {

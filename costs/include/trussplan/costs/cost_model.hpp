@@ -55,6 +55,8 @@ double axis_energy(double distance, const AxisLimits& axis);
 /// own: (m + I) omega_peak^2 + friction * angle, speed and angle in radians.
 double turntable_energy(double degrees, const AxisLimits& turntable, double structure_inertia);
 
+class MotionCosts;  // motion_costs.hpp
+
 class CostEvaluator {
  public:
   /// Copies the structure and the facility; throws std::invalid_argument for a facility whose
@@ -66,6 +68,9 @@ class CostEvaluator {
   const Structure& structure() const;
 
   LabPose lab_pose(Pose pose) const;
+  /// Every step's motion terms between the structure's poses, filled lazily and shared by the
+  /// evaluator's copies (motion_costs.hpp): what the engines read instead of tables of their own.
+  const MotionCosts& motion_costs() const;
 
   /// Turntable travel in degrees. Without a travel limit (the reference): the shortest angular
   /// distance between the headings phi(d1) and phi(d2), 0..180. With a limit L the table cannot

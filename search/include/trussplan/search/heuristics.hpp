@@ -81,6 +81,7 @@
 #include <vector>
 
 #include "trussplan/costs/cost_model.hpp"
+#include "trussplan/costs/motion_costs.hpp"
 #include "trussplan/search/rules.hpp"
 
 namespace trussplan {
@@ -90,7 +91,7 @@ class RemainingCostBound {
  public:
   RemainingCostBound(const RuleTables<W>& rules, const CostEvaluator& costs,
                      const CostWeights& weights)
-      : rules_(rules), costs_(costs), weights_(weights) {
+      : rules_(rules), costs_(costs), motion_(costs.motion_costs()), weights_(weights) {
     const Structure& s = rules.structure();
     units_ = s.units().size();
     poses_ = units_ * 6;
@@ -98,21 +99,9 @@ class RemainingCostBound {
       for (unsigned mask = 0; mask < 64; ++mask)
         rotation_table_[h0][mask] = circle_walk(h0, mask);
     }
-    translation_.assign(poses_ * poses_, 0.0);
-    time_.assign(poses_ * poses_, 0.0);
-    energy0_.assign(poses_ * poses_, 0.0);
-    energy1_.assign(poses_ * poses_, 0.0);
     reachable_.assign(poses_, 1);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      reachable_[p] = costs.reachable(pose(p)) ? 1 : 0;
-      for (std::size_t q = 0; q < poses_; ++q) {
-        const std::size_t at = p * poses_ + q;
-        translation_[at] = costs.translation(pose(p), pose(q));
-        time_[at] = costs.motion_time(pose(p), pose(q));
-        energy0_[at] = costs.motion_energy(pose(p), pose(q), 0.0);
-        energy1_[at] = costs.motion_energy(pose(p), pose(q), 1.0) - energy0_[at];
-      }
-    }
+    for (std::size_t p = 0; p < poses_; ++p)
+      reachable_[p] = motion_.reachable(p) ? 1 : 0;
     install_per_strut_ = costs.install_time(1);
     tetrahedron_blocked_.assign(poses_, Bits<W>{});
     for (const TaskRule<W>& r : rules.rules()) {
@@ -131,81 +120,10 @@ class RemainingCostBound {
         usable[static_cast<std::size_t>(r.unit) * 6 +
                static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
     }
-    // The nearest poses of two units, over every usable reachable direction of each, and the
-    // cheapest step between them in time and in energy. A step's energy grows with the inertia
-    // I of the structure carried (energy0 + I * energy1), so the cheapest step between two units
-    // is taken at each of kInertiaSteps inertias from none to the whole truss's; a bound at
-    // inertia I reads the greatest of them at most I (energy only grows with I). Taking the two
-    // parts' least separately let a turn's small energy at rest and a same-heading step's zero
-    // turn meet in one step that no pair of poses offers.
-    unit_distance_.assign(units_ * units_, kInf);
-    unit_time_.assign(units_ * units_, kInf);
-    const bool energy = weights.uses(CostTerm::Energy);
-    if (energy) {
-      std::vector<StrutId> every(s.struts().size());
-      for (std::size_t k = 0; k < every.size(); ++k)
-        every[k] = static_cast<StrutId>(k);
-      inertia_step_ = costs.structure_inertia(every) / (kInertiaSteps - 1);
-      unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
-    }
-    for (std::size_t p = 0; p < poses_; ++p) {
-      for (std::size_t q = 0; q < poses_; ++q) {
-        if (!reachable_[p] || !reachable_[q] || !usable[p] || !usable[q]) continue;
-        const std::size_t units_at = (p / 6) * units_ + q / 6;
-        const std::size_t at = p * poses_ + q;
-        unit_distance_[units_at] = std::min(unit_distance_[units_at], translation_[at]);
-        unit_time_[units_at] = std::min(unit_time_[units_at], time_[at]);
-        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-          double& least = unit_energy_[k * units_ * units_ + units_at];
-          least = std::min(least, energy0_[at] + tabulated_inertia(k) * energy1_[at]);
-        }
-      }
-    }
-    lab_.resize(poses_);
-    for (std::size_t p = 0; p < poses_; ++p)
-      lab_[p] = costs.lab_pose(pose(p));
-    group_units(usable);
-    usable_directions_.assign(units_, 0);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      if (usable[p] && reachable_[p]) usable_directions_[p / 6] |= 1u << (p % 6);
-    }
-    // The nearest pose of each unit from each pose, over every reachable direction.
-    nearest_translation_.assign(poses_ * units_, kInf);
-    nearest_time_.assign(poses_ * units_, kInf);
-    nearest_moving_energy_.assign(poses_ * units_, kInf);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      for (std::size_t q = 0; q < poses_; ++q) {
-        if (!reachable_[q]) continue;
-        const std::size_t at = p * units_ + q / 6;
-        nearest_translation_[at] = std::min(nearest_translation_[at], translation_[p * poses_ + q]);
-        nearest_time_[at] = std::min(nearest_time_[at], time_[p * poses_ + q]);
-        nearest_moving_energy_[at] =
-            std::min(nearest_moving_energy_[at], moving_cost(Metric::Energy, p, q));
-      }
-    }
-    tabulate_turns();
-    // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
-    // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
-    entry_time_.assign(poses_ + units_, kInf);
-    if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
-    for (std::size_t q = 0; q < poses_; ++q) {
-      if (!reachable_[q]) continue;
-      const std::size_t unit = poses_ + q / 6;
-      for (std::size_t p = 0; p < poses_; ++p) {
-        if (p / 6 == q / 6 || !reachable_[p]) continue;
-        const std::size_t at = p * poses_ + q;
-        entry_time_[q] = std::min(entry_time_[q], time_[at]);
-        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-          double& least = entry_energy_[k * (poses_ + units_) + q];
-          least = std::min(least, energy0_[at] + tabulated_inertia(k) * energy1_[at]);
-        }
-      }
-      entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
-      for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-        double* row = &entry_energy_[k * (poses_ + units_)];
-        row[unit] = std::min(row[unit], row[q]);
-      }
-    }
+    // Rotation alone reads none of the motion tables, nor the shared rows behind them.
+    if (weights_.uses(CostTerm::Translation) || weights_.uses(CostTerm::Time) ||
+        weights_.uses(CostTerm::Energy))
+      tabulate_motion(usable);
   }
 
   /// Which units the rest of a plan must visit: those not complete (an assembly), those with
@@ -280,6 +198,7 @@ class RemainingCostBound {
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
       if (!need_motion) continue;
       const std::size_t from = static_cast<std::size_t>(pose);
+      const MotionStep* steps = motion_.from(from);
       if (installs_only && entering_counts) {
         const std::size_t q = fixed_direction >= 0
                                   ? u * 6 + static_cast<std::size_t>(fixed_direction)
@@ -294,17 +213,17 @@ class RemainingCostBound {
       }
       if (fixed_direction >= 0) {
         const std::size_t q = u * 6 + static_cast<std::size_t>(fixed_direction);
-        const std::size_t at = from * poses_ + q;
+        const MotionStep& step = steps[q];
         const bool ok = reachable_[q] != 0;
-        translation = std::max(translation, ok ? translation_[at] : kInf);
-        time = std::max(time, ok ? time_[at] : kInf);
-        energy = std::max(energy, ok ? energy0_[at] + inertia * energy1_[at] : kInf);
+        translation = std::max(translation, ok ? step.translation : kInf);
+        time = std::max(time, ok ? step.time : kInf);
+        energy = std::max(energy, ok ? step_energy(step, inertia) : kInf);
         if (ok && remaining_count < remaining.size()) {
           remaining[remaining_count] = static_cast<std::uint16_t>(u);
           directions[remaining_count] = static_cast<std::uint8_t>(1u << fixed_direction);
-          near_time[remaining_count] = time_[at];
-          near_energy[remaining_count] = energy0_[at] + inertia * energy1_[at];
-          near[remaining_count++] = translation_[at];
+          near_time[remaining_count] = step.time;
+          near_energy[remaining_count] = step_energy(step, inertia);
+          near[remaining_count++] = step.translation;
         }
         continue;
       }
@@ -318,7 +237,7 @@ class RemainingCostBound {
         for (int d = 0; d < 6; ++d) {
           const std::size_t q = u * 6 + static_cast<std::size_t>(d);
           if (reachable_[q] && !s.intersects(tetrahedron_blocked_[q])) {
-            near_u = std::min(near_u, translation_[from * poses_ + q]);
+            near_u = std::min(near_u, steps[q].translation);
             open |= 1u << d;
           }
         }
@@ -336,9 +255,7 @@ class RemainingCostBound {
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
       for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
-        if (reachable_[q])
-          best_e =
-              std::min(best_e, energy0_[from * poses_ + q] + inertia * energy1_[from * poses_ + q]);
+        if (reachable_[q]) best_e = std::min(best_e, step_energy(steps[q], inertia));
       }
       energy = std::max(energy, best_e);
       if (listed_at < remaining.size()) near_energy[listed_at] = best_e;
@@ -421,6 +338,91 @@ class RemainingCostBound {
     bound[index_of(CostTerm::Energy)] = energy;
     bound[index_of(CostTerm::Stability)] = 0.0;
     return weights_.combine(bound);
+  }
+
+  /// The translation, time and energy tables of the bound, from the shared rows (`usable`:
+  /// some task is done from the pose).
+  void tabulate_motion(const std::vector<char>& usable) {
+    // The nearest poses of two units, over every usable reachable direction of each, and the
+    // cheapest step between them in time and in energy. A step's energy grows with the inertia
+    // I of the structure carried (energy0 + I * energy1), so the cheapest step between two units
+    // is taken at each of kInertiaSteps inertias from none to the whole truss's; a bound at
+    // inertia I reads the greatest of them at most I (energy only grows with I). Taking the two
+    // parts' least separately let a turn's small energy at rest and a same-heading step's zero
+    // turn meet in one step that no pair of poses offers.
+    unit_distance_.assign(units_ * units_, kInf);
+    unit_time_.assign(units_ * units_, kInf);
+    const bool energy = weights_.uses(CostTerm::Energy);
+    if (energy) {
+      std::vector<StrutId> every(rules_.structure().struts().size());
+      for (std::size_t k = 0; k < every.size(); ++k)
+        every[k] = static_cast<StrutId>(k);
+      inertia_step_ = costs_.structure_inertia(every) / (kInertiaSteps - 1);
+      unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
+    }
+    for (std::size_t p = 0; p < poses_; ++p) {
+      if (!reachable_[p] || !usable[p]) continue;
+      const MotionStep* from_p = motion_.from(p);
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!reachable_[q] || !usable[q]) continue;
+        const std::size_t units_at = (p / 6) * units_ + q / 6;
+        const MotionStep& step = from_p[q];
+        unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
+        unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
+        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+          double& least = unit_energy_[k * units_ * units_ + units_at];
+          least = std::min(least, step_energy(step, tabulated_inertia(k)));
+        }
+      }
+    }
+    lab_.resize(poses_);
+    for (std::size_t p = 0; p < poses_; ++p)
+      lab_[p] = costs_.lab_pose(pose(p));
+    group_units(usable);
+    usable_directions_.assign(units_, 0);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      if (usable[p] && reachable_[p]) usable_directions_[p / 6] |= 1u << (p % 6);
+    }
+    // The nearest pose of each unit from each pose, over every reachable direction.
+    nearest_translation_.assign(poses_ * units_, kInf);
+    nearest_time_.assign(poses_ * units_, kInf);
+    nearest_moving_energy_.assign(poses_ * units_, kInf);
+    for (std::size_t p = 0; p < poses_; ++p) {
+      const MotionStep* from_p = motion_.from(p);
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!reachable_[q]) continue;
+        const std::size_t at = p * units_ + q / 6;
+        nearest_translation_[at] = std::min(nearest_translation_[at], from_p[q].translation);
+        nearest_time_[at] = std::min(nearest_time_[at], from_p[q].time);
+        nearest_moving_energy_[at] =
+            std::min(nearest_moving_energy_[at], moving_cost(Metric::Energy, p, q));
+      }
+    }
+    tabulate_turns();
+    // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
+    // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
+    // A step costs what the step back does (motion_costs.hpp): the steps into q are q's row.
+    entry_time_.assign(poses_ + units_, kInf);
+    if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
+    for (std::size_t q = 0; q < poses_; ++q) {
+      if (!reachable_[q]) continue;
+      const std::size_t unit = poses_ + q / 6;
+      const MotionStep* from_q = motion_.from(q);
+      for (std::size_t p = 0; p < poses_; ++p) {
+        if (p / 6 == q / 6 || !reachable_[p]) continue;
+        const MotionStep& step = from_q[p];
+        entry_time_[q] = std::min(entry_time_[q], step.time);
+        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+          double& least = entry_energy_[k * (poses_ + units_) + q];
+          least = std::min(least, step_energy(step, tabulated_inertia(k)));
+        }
+      }
+      entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
+      for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+        double* row = &entry_energy_[k * (poses_ + units_)];
+        row[unit] = std::min(row[unit], row[q]);
+      }
+    }
   }
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -551,7 +553,7 @@ class RemainingCostBound {
   /// What the linear axes alone cost between poses p and q under `m`: a lower bound on a
   /// step's translation, motion time and energy alike.
   double moving_cost(Metric m, std::size_t p, std::size_t q) const {
-    if (m == Metric::Translation) return translation_[p * poses_ + q];
+    if (m == Metric::Translation) return motion_.step(p, q).translation;
     const double dx = std::abs(lab_[q].x - lab_[p].x);
     const double dy = std::abs(lab_[q].y - lab_[p].y);
     const Facility& f = costs_.facility();
@@ -637,7 +639,7 @@ class RemainingCostBound {
       if (!reachable_[p] || !usable[p]) continue;
       std::vector<std::size_t>& pts = group_points_[group_of_[p / 6]];
       std::size_t at = 0;
-      while (at < pts.size() && translation_[pts[at] * poses_ + p] > 1e-12)
+      while (at < pts.size() && motion_.step(pts[at], p).translation > 1e-12)
         ++at;
       if (at == pts.size()) pts.push_back(p);
       point_bit_[p] = at < 64 ? std::uint64_t{1} << at : 0;
@@ -704,16 +706,21 @@ class RemainingCostBound {
     return best;
   }
 
+  /// A step's energy with a structure of inertia `inertia` turning.
+  static double step_energy(const MotionStep& step, double inertia) {
+    return step.energy_at_rest + inertia * step.energy_per_inertia;
+  }
+
   const RuleTables<W>& rules_;
   const CostEvaluator& costs_;
+  const MotionCosts& motion_;  // the evaluator's, shared by every engine
   const CostWeights weights_;  // a copy, as TaskCostModel's: the caller's may be a temporary
   std::size_t units_ = 0;
   std::size_t poses_ = 0;
   std::array<std::array<double, 64>, 6> rotation_table_{};
-  std::vector<double> translation_, time_, energy0_, energy1_;  // [from pose][to pose]
-  std::vector<double> nearest_translation_, nearest_time_;      // [from pose][unit]
-  std::vector<double> unit_distance_;                           // [unit][unit]
-  std::vector<double> unit_time_;                               // [unit][unit]
+  std::vector<double> nearest_translation_, nearest_time_;  // [from pose][unit]
+  std::vector<double> unit_distance_;                       // [unit][unit]
+  std::vector<double> unit_time_;                           // [unit][unit]
   // A step's energy grows with the inertia of the structure carried; the cheapest steps are
   // tabulated at kInertiaSteps inertias, evenly from none to the whole truss's.
   static constexpr std::size_t kInertiaSteps = 32;

@@ -1,0 +1,75 @@
+// The motion terms of a step between any two poses of a structure, filled lazily and shared by
+// every engine: each CostEvaluator holds one (its copies share it), so an engine handed the
+// evaluator reads the same rows rather than building dense tables of its own. Before this every
+// cost model and every bound built (6 x units)^2 tables of its own, 48 bytes a pair: 163 MB and
+// about a second per engine on the 6-ring's 307 units (docs/performance.md).
+//
+// Poses are numbered unit * 6 + direction index, as the engines number them. A row (every step
+// from one pose) is computed the first time a step from that pose is asked for, from the poses'
+// lab positions; a pose no step starts from costs no row. Safe to use from many threads at once:
+// a row is published with an atomic pointer, and two threads that fill one keep the first.
+//
+// Each value is computed by the same CostEvaluator function, so an engine's costs equal the
+// evaluator's bit for bit. Steps are symmetric: the step from p to q costs what the step from q
+// to p does.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "trussplan/costs/cost_model.hpp"
+
+namespace trussplan {
+
+/// One step's motion terms. Rotation depends on the two directions alone (MotionCosts::rotation).
+struct MotionStep {
+  double translation = 0.0;         // metres, |dx| + |dy|
+  double time = 0.0;                // seconds, the motion alone (no installation)
+  double energy_at_rest = 0.0;      // joules with no structure on the turntable
+  double energy_per_inertia = 0.0;  // E(1) - E(0): the energy at inertia I is E(0) + I * this
+};
+
+class MotionCosts {
+ public:
+  /// Numbers the poses of `structure` and finds their lab positions; fills no row yet. The
+  /// structure must outlive it (CostEvaluator holds both).
+  MotionCosts(const Structure& structure, Facility facility);
+  ~MotionCosts();
+  MotionCosts(const MotionCosts&) = delete;
+  MotionCosts& operator=(const MotionCosts&) = delete;
+
+  std::size_t pose_count() const { return poses_; }
+  /// The steps from `pose` to every pose, by target pose (the row is filled on first use).
+  const MotionStep* from(std::size_t pose) const {
+    const MotionStep* row = rows_[pose].load(std::memory_order_acquire);
+    return row != nullptr ? row : fill(pose);
+  }
+  const MotionStep& step(std::size_t from_pose, std::size_t to_pose) const {
+    return from(from_pose)[to_pose];
+  }
+  /// Turntable travel in degrees (CostEvaluator::rotation): +infinity to or from a pose beyond a
+  /// travel limit.
+  double rotation(std::size_t from_pose, std::size_t to_pose) const {
+    return rotation_[from_pose % 6][to_pose % 6];
+  }
+  /// Whether a travel limit leaves the pose's turntable angle in reach (CostEvaluator::reachable).
+  bool reachable(std::size_t pose) const { return reachable_[pose % 6]; }
+  /// The rows filled so far.
+  std::size_t memory_bytes() const { return filled_.load(std::memory_order_relaxed); }
+
+ private:
+  const MotionStep* fill(std::size_t pose) const;
+
+  Facility facility_;
+  std::size_t poses_ = 0;
+  std::vector<LabPose> lab_;  // by pose
+  std::array<std::array<double, 6>, 6> rotation_{};
+  std::array<bool, 6> reachable_{};
+  std::unique_ptr<std::atomic<MotionStep*>[]> rows_;
+  mutable std::atomic<std::size_t> filled_{0};
+};
+
+}  // namespace trussplan
