@@ -1,9 +1,12 @@
-// The flat state memo the cost model keeps its per-state inertias and deflections in: a value
-// per state, the first one recorded kept, the empty state a state like any other, and its memory
-// counted as it grows (the engines' budgets read memory_bytes).
+// Packed states' bit counts against std::popcount, and the flat state memo the cost model keeps
+// its per-state inertias and deflections in: a value per state, the first one recorded kept, the
+// empty state a state like any other, and its memory counted as it grows (the engines' budgets
+// read memory_bytes).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstdint>
+#include <random>
 
 #include "trussplan/search/state_set.hpp"
 
@@ -15,6 +18,44 @@ Bits<2> two_word_state(std::uint64_t k) {
   s.w[0] = k * 0x9E3779B97F4A7C15ull;
   s.w[1] = k;
   return s;
+}
+
+TEST(Bits, CountsAsStdPopcountDoes) {
+  std::mt19937_64 random(13);
+  for (int round = 0; round < 2000; ++round) {
+    Bits<4> a{};
+    Bits<4> b{};
+    int common = 0;
+    for (int k = 0; k < 4; ++k) {
+      // Sparse words as often as dense ones: the support tests see one or two common bits.
+      a.w[k] = round % 2 ? random() : random() & random() & random() & random();
+      b.w[k] = round % 3 ? random() : random() & random() & random();
+      common += std::popcount(a.w[k] & b.w[k]);
+    }
+    ASSERT_EQ(a.count_common(b), common);
+    ASSERT_EQ(a.shares_two(b), common >= 2) << round;
+    ASSERT_EQ(bit_count(a.w[0]), std::popcount(a.w[0]));
+  }
+  EXPECT_EQ(bit_count(~std::uint64_t{0}), 64);
+  EXPECT_EQ(bit_count(0), 0);
+}
+
+TEST(Bits, SharesTwoAcrossWordsAndWithinOne) {
+  Bits<2> a{};
+  Bits<2> b{};
+  a.set(3);
+  b.set(3);
+  EXPECT_FALSE(a.shares_two(b));  // one common bit
+  a.set(70);
+  b.set(70);
+  EXPECT_TRUE(a.shares_two(b));  // one in each word
+  a.reset(70);
+  a.set(5);
+  b.set(5);
+  EXPECT_TRUE(a.shares_two(b));  // two in the first word
+  b.reset(3);
+  b.reset(5);
+  EXPECT_FALSE(a.shares_two(b));  // b's only bit left is 70, which a no longer has
 }
 
 TEST(FlatStateMemo, FindsWhatWasRecordedAndNothingElse) {

@@ -132,14 +132,24 @@ class TaskCostModel {
       image[k] = static_cast<std::size_t>(pose_image(g, static_cast<int>(task_poses_[k])));
       if (motion_.reachable(task_poses_[k]) != motion_.reachable(image[k])) return false;
     }
+    // Each pose's row looked up once: on the 6-ring the check compares 1.4 M pairs per symmetry.
+    const auto row = [&](std::size_t p) { return rotation_only_ ? nullptr : motion_.from(p); };
+    const auto at_rest = [&](const MotionStep* from_p, std::size_t p, std::size_t q) {
+      const double rotation = weighted_rotation(p, q);
+      return from_p == nullptr ? rotation : motion_at_rest(rotation, from_p[q]);
+    };
+    const auto energy_rate = [&](const MotionStep* from_p, std::size_t q) {
+      return uses_energy_ ? per_inertia(from_p[q]) : 0.0;
+    };
     // Rounding is relative to the costs' scale too: two poses at one lab point are a distance
     // 0 apart in one frame and 1e-16 in another (the 3-ring's rotations under translation).
     double at_rest_scale = 0.0;
     double per_inertia_scale = 0.0;
     for (const std::size_t p : task_poses_) {
+      const MotionStep* from_p = row(p);
       for (const std::size_t q : task_poses_) {
-        const double a = motion_at_rest(p, q);
-        const double b = weights_.uses(CostTerm::Energy) ? per_inertia(motion_.step(p, q)) : 0.0;
+        const double a = at_rest(from_p, p, q);
+        const double b = energy_rate(from_p, q);
         if (std::isfinite(a)) at_rest_scale = std::max(at_rest_scale, std::abs(a));
         if (std::isfinite(b)) per_inertia_scale = std::max(per_inertia_scale, std::abs(b));
       }
@@ -149,14 +159,13 @@ class TaskCostModel {
              std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-12 * scale;
     };
     for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t p = task_poses_[i];
+      const MotionStep* from_p = row(p);
+      const MotionStep* from_image = row(image[i]);
       for (std::size_t j = 0; j < n; ++j) {
-        const std::size_t p = task_poses_[i];
         const std::size_t q = task_poses_[j];
-        if (!same(motion_at_rest(p, q), motion_at_rest(image[i], image[j]), at_rest_scale))
-          return false;
-        if (weights_.uses(CostTerm::Energy) &&
-            !same(per_inertia(motion_.step(p, q)), per_inertia(motion_.step(image[i], image[j])),
-                  per_inertia_scale))
+        if (!same(at_rest(from_p, p, q), at_rest(from_image, image[i], image[j]), at_rest_scale) ||
+            !same(energy_rate(from_p, q), energy_rate(from_image, image[j]), per_inertia_scale))
           return false;
       }
     }
@@ -285,13 +294,9 @@ class TaskCostModel {
   }
 
  private:
-  /// The weighted motion of a step with no structure on the turntable: rotation, translation,
-  /// motion time and energy at rest, summed in CostWeights::combine's order.
-  double motion_at_rest(std::size_t p, std::size_t q) const {
-    const double rotation = weighted_rotation(p, q);
-    return rotation_only_ ? rotation : motion_at_rest(rotation, motion_.step(p, q));
-  }
-  /// The same from the step's weighted rotation and its row entry.
+  /// The weighted motion of a step with no structure on the turntable, from its weighted
+  /// rotation and its row entry: translation, motion time and energy at rest added in
+  /// CostWeights::combine's order.
   double motion_at_rest(double weighted_rotation, const MotionStep& step) const {
     const CostVector& w = weights_.weights;
     constexpr std::size_t kTranslation = index_of(CostTerm::Translation);

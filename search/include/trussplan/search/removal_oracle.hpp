@@ -131,14 +131,14 @@ class RemovalOracle {
 
   static bool attaches(const UnitWays& w, const State& s, const State& closed) {
     if (w.attach_any.any()) return closed.intersects(w.attach_any);
-    if (!w.octahedron) return closed.count_common(w.support[0]) >= 2;
+    if (!w.octahedron) return closed.shares_two(w.support[0]);
     const unsigned code = s.field6(w.offset);
     if (code != 63u) {
       const int slot = kApexSlotOfHalfCode[code];
-      return slot >= 0 && closed.count_common(w.support[static_cast<std::size_t>(slot)]) >= 2;
+      return slot >= 0 && closed.shares_two(w.support[static_cast<std::size_t>(slot)]);
     }
     for (const State& support : w.support) {  // either half may have come first
-      if (closed.count_common(support) >= 2) return true;
+      if (closed.shares_two(support)) return true;
     }
     return false;
   }

@@ -269,7 +269,7 @@ unsigned RuleTables<W>::attached_feasible_directions(const State& s, const TaskR
       break;
     case TaskRole::PeripheralPentahedron:
     case TaskRole::FirstHalf:
-      if (s.count_common(r.support) < 2) return 0;
+      if (!s.shares_two(r.support)) return 0;
       break;
     case TaskRole::SecondHalf:
       break;
