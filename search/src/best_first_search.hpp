@@ -21,6 +21,7 @@
 #include <queue>
 #include <vector>
 
+#include "budget_poll.hpp"
 #include "cost_to_go.hpp"
 #include "node_symmetry.hpp"
 #include "node_table.hpp"
@@ -36,6 +37,32 @@ struct Completion {
   std::vector<PlannedTask> tasks;
   double cost = std::numeric_limits<double>::infinity();
 };
+
+// After a stop. A stopped search still turns what it has into plans, dives from its best open
+// nodes, for kCompletionSeconds; it stops that much before the caller's deadline, so that those
+// dives end by it and `--time-limit S` returns within S.
+inline constexpr double kCompletionSeconds = 0.25;
+// The most open nodes a stopped search dives from.
+inline constexpr std::size_t kCompletionNodes = 32;
+
+/// The caller's budget with its deadline kCompletionSeconds earlier, but not before `started`.
+inline Budget searching_budget(const Budget& caller,
+                               std::chrono::steady_clock::time_point started) {
+  Budget searching = caller;
+  if (searching.deadline)
+    searching.deadline = std::max(started, *searching.deadline - seconds(kCompletionSeconds));
+  return searching;
+}
+
+/// The budget of a stopped search's last completions: kCompletionSeconds from now, whatever
+/// stopped it (an interrupt included), so that the oracles answer them exactly again; within the
+/// resident-memory cap of the stopped run.
+inline Budget completion_budget(const Budget& stopped) {
+  Budget completing;
+  completing.deadline = std::chrono::steady_clock::now() + seconds(kCompletionSeconds);
+  completing.max_resident_bytes = stopped.max_resident_bytes;  // the process's cap still holds
+  return completing;
+}
 
 template <int W>
 class BestFirstSearch {
@@ -195,6 +222,21 @@ class BestFirstSearch {
       return id;
     }
     return -1;
+  }
+
+  /// A stopped search's last plans: dives (`dive(id)`, a Completion) from up to
+  /// kCompletionNodes of its best open nodes, each offered as a plan, until `until`. Without a
+  /// plan in hand the first dive runs whatever the time, so that a stop never says "no plan"
+  /// where one dive would find one.
+  template <typename Dive>
+  void complete_best_open(std::chrono::steady_clock::time_point until, Dive&& dive) {
+    for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
+      const bool planned = tried > 0 || incumbent_.cost < kInfinity;
+      if (planned && std::chrono::steady_clock::now() > until) break;
+      const Id id = take_best_open();
+      if (id < 0) break;
+      offer_plan(dive(id));
+    }
   }
 
   const Node& node(Id id) const { return nodes_[id]; }

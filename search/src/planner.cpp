@@ -137,11 +137,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // ---------------------------------------------------------------------------------------------
 // Budgets: every engine polls them every kPollInterval units of work (budget_poll.hpp). After a
 // stop the engines still complete a plan greedily (below) for the upper bound; that extra work is
-// capped by kCompletionSeconds so that a stopped run reports within a fraction of a second.
+// capped by kCompletionSeconds (best_first_search.hpp) so that a stopped run reports by its
+// deadline.
 
-constexpr double kCompletionSeconds = 0.25;
-// A* completes a plan from at most this many of its best open nodes.
-constexpr std::size_t kCompletionNodes = 32;
 /// Dives after this many expansions also run a beam of kBeamWidth plans (planner dives); from an
 /// eighth of them a narrower one, kBeamWidth / 8 plans, doubling with the expansions.
 constexpr std::uint64_t kBeamAfter = std::uint64_t{1} << 16;
@@ -333,12 +331,9 @@ double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& c
 template <int W>
 std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& oracle,
                                                         const Budget& stopped) {
-  const auto until = std::chrono::steady_clock::now() + seconds(kCompletionSeconds);
-  Budget budget;
-  budget.deadline = until;
-  budget.max_resident_bytes = stopped.max_resident_bytes;  // the process's cap still holds
-  oracle.set_budget(budget);
-  return until;
+  const Budget completing = completion_budget(stopped);
+  oracle.set_budget(completing);
+  return *completing.deadline;
 }
 
 /// Fills in an Incomplete result from the best plan found (`plan`, possibly none) and the proven
@@ -708,13 +703,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     // The best plan so far: the incumbent, or a dive from one of the best open nodes.
     result.run_status = outcome.run_status;
     const auto until = start_completions(oracle, options.budget);
-    for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
-      const bool planned = tried > 0 || search.incumbent().cost < kInfinity;
-      if (planned && std::chrono::steady_clock::now() > until) break;
-      const auto id = search.take_best_open();
-      if (id < 0) break;
-      search.offer_plan(assembly.dive(id, until));
-    }
+    search.complete_best_open(until, [&](auto id) { return assembly.dive(id, until); });
     result.stats.stability_analyses = model.analyses();
     finish_incomplete(result, std::move(search.incumbent()), outcome.lower_bound);
     return result;
@@ -828,10 +817,7 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
   // The engines stop kCompletionSeconds before the caller's deadline, so that the completions
   // after a stop end by it, not after it.
   PlanOptions options = caller_options;
-  if (options.budget.deadline) {
-    options.budget.deadline =
-        std::max(start, *options.budget.deadline - seconds(kCompletionSeconds));
-  }
+  options.budget = searching_budget(caller_options.budget, start);
   oracle.set_budget(options.budget);
   PlanResult result;
   switch (options.method) {

@@ -26,10 +26,6 @@ using detail::kInfinity;
 
 namespace {
 
-// A stopped search completes plans from its best open nodes for at most this long (the search
-// stops this much before the deadline), and from at most this many of them: planner.cpp's figures.
-constexpr double kCompletionSeconds = 0.25;
-constexpr std::size_t kCompletionNodes = 32;
 // The assembly planned to seed a disassembly or teardown (reversed) spends at most this long and
 // this share of the time left.
 constexpr double kSeedSeconds = 5.0;
@@ -313,6 +309,7 @@ struct RestructurePlanner<W>::Impl {
     const detail::NodeSymmetry<W>& symmetry;              // what the nodes are folded by
     typename CompletionOracle<W>::Context successors_of;  // the state install_from expands
     typename detail::NodeSymmetry<W>::Images images;      // the expanded state's
+    std::chrono::steady_clock::time_point search_ends;    // the search's own deadline
 
     bool is_goal(const Node& n) const {
       return n.tag == kInstalling ? n.state == impl.rules.complete_state()
@@ -426,9 +423,11 @@ struct RestructurePlanner<W>::Impl {
 
     /// Appends to `tasks` a greedy completion of the job from (s, pose) in `phase`: removals
     /// that keep the job possible until it may switch (it switches at once), then installs into
-    /// states that can be completed. Its cost; +infinity when it found no way on.
+    /// states that can be completed. Its cost; +infinity when it found no way on or was still
+    /// short of the goal at `give_up`.
     double complete_greedily(State s, int pose, std::int32_t phase, bool ahead,
-                             std::vector<PlannedTask>& tasks) {
+                             std::vector<PlannedTask>& tasks,
+                             std::chrono::steady_clock::time_point give_up) {
       double total = 0.0;
       const auto completable = [this](const State& next) { return impl.oracle.can_complete(next); };
       const auto removable = [this](const State& before) {
@@ -437,6 +436,7 @@ struct RestructurePlanner<W>::Impl {
         return down == nullptr || down->can_take_down(before);
       };
       while (true) {
+        if (std::chrono::steady_clock::now() > give_up) return kInfinity;
         if (phase == kInstalling) {
           if (s == impl.rules.complete_state()) return total;
         } else {
@@ -503,18 +503,22 @@ struct RestructurePlanner<W>::Impl {
     }
 
     /// The node's path completed greedily twice, the better kept (planner.cpp's dives): each
-    /// step the least cost plus the bound on the rest, and the plain cheapest next task.
-    detail::Completion dive(Id id) {
+    /// step the least cost plus the bound on the rest, and the plain cheapest next task. With a
+    /// plan in hand neither runs past `until` or the search's deadline, whichever is later.
+    detail::Completion dive(Id id, std::chrono::steady_clock::time_point until = {}) {
       const Node& node = search.node(id);
       const State s = node.state;
       const int pose = node.pose;
       const std::int32_t phase = node.tag;
       const double g = node.g;
+      const auto give_up = search.incumbent().cost < kInfinity
+                               ? std::max(until, search_ends)
+                               : std::chrono::steady_clock::time_point::max();
       // Found in the node's frame, then mapped to the real one.
       std::vector<PlannedTask> ahead_rest;
       std::vector<PlannedTask> plain_rest;
-      const double ahead = complete_greedily(s, pose, phase, true, ahead_rest);
-      const double plain = complete_greedily(s, pose, phase, false, plain_rest);
+      const double ahead = complete_greedily(s, pose, phase, true, ahead_rest, give_up);
+      const double plain = complete_greedily(s, pose, phase, false, plain_rest, give_up);
       return detail::completed(symmetry, real_path(id), g + std::min(ahead, plain),
                                plain < ahead ? plain_rest : ahead_rest);
     }
@@ -679,10 +683,7 @@ struct RestructurePlanner<W>::Impl {
     result.scenario.replaced_strut = job.strut;
     // The search stops kCompletionSeconds before the deadline, so that the plans completed
     // after a stop end by it.
-    Budget searching = budget;
-    if (searching.deadline)
-      searching.deadline =
-          std::max(started, *searching.deadline - detail::seconds(kCompletionSeconds));
+    const Budget searching = detail::searching_budget(budget, started);
     oracle.set_budget(searching);
     // The alive states only prune; the lazy oracle's engines do without them on trusses past one
     // state word, whose alive graphs do not fit (about 10^8 states on the 3-ring), and so does
@@ -697,7 +698,10 @@ struct RestructurePlanner<W>::Impl {
 
     Search search(1 << 16, detail::successor_bound(rules), searching);
     const detail::NodeSymmetry<W>& fold = fold_for(job);
-    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), fold, {}, {}};
+    const auto search_ends =
+        searching.deadline.value_or(std::chrono::steady_clock::time_point::max());
+    Planner planner{*this, job, search, alive,      down, fixture_bits(job.fixture),
+                    fold,  {},  {},     search_ends};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
@@ -714,18 +718,11 @@ struct RestructurePlanner<W>::Impl {
     if (outcome.run_status != RunStatus::Complete) {
       // The best plan so far: the incumbent, or a dive from one of the best open nodes, with the
       // oracles answering exactly again until kCompletionSeconds from now.
-      Budget completing;
-      const auto until = std::chrono::steady_clock::now() + detail::seconds(kCompletionSeconds);
-      completing.deadline = until;
-      completing.max_resident_bytes = budget.max_resident_bytes;
+      const Budget completing = detail::completion_budget(budget);
       oracle.set_budget(completing);
       if (down != nullptr) down->set_budget(completing);
-      for (std::size_t tried = 0; tried < kCompletionNodes; ++tried) {
-        if (tried > 0 && std::chrono::steady_clock::now() > until) break;
-        const Id id = search.take_best_open();
-        if (id < 0) break;
-        search.offer_plan(planner.dive(id));
-      }
+      const auto until = *completing.deadline;
+      search.complete_best_open(until, [&](Id id) { return planner.dive(id, until); });
     }
     result.stats.states_expanded = search.expansions();
     result.stats.states_generated = search.generated();
