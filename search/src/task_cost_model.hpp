@@ -93,10 +93,10 @@ class TaskCostModel {
   /// looked up once (its pointer is an acquiring load, which a loop would otherwise repeat).
   class MotionsFrom {
    public:
-    /// Weighted motion to `to` with the given structure turning on the table: CostWeights::
-    /// combine's sum, term by term in its order.
-    double to(int to, double inertia) const {
-      const auto q = static_cast<std::size_t>(to);
+    /// Weighted motion to pose `next` with the given structure turning on the table:
+    /// CostWeights::combine's sum, term by term in its order.
+    double to(int next, double inertia) const {
+      const auto q = static_cast<std::size_t>(next);
       const double rotation = model_.weighted_rotation(from_, q);
       if (row_ == nullptr) return rotation;  // rotation alone
       const MotionStep& step = row_[q];

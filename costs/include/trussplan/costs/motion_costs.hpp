@@ -1,17 +1,16 @@
 // The motion terms of a step between any two poses of a structure, filled lazily and shared by
 // every engine: each CostEvaluator holds one (its copies share it), so an engine handed the
-// evaluator reads the same rows rather than building dense tables of its own. Before this every
-// cost model and every bound built (6 x units)^2 tables of its own, 48 bytes a pair: 163 MB and
-// about a second per engine on the 6-ring's 307 units (docs/performance.md).
+// evaluator reads the same rows rather than building tables over every pair of poses of its own
+// (on the 6-ring's 1,842 poses such tables took 163 MB per engine; docs/performance.md).
 //
 // Poses are numbered unit * 6 + direction index, as the engines number them. A row (every step
 // from one pose) is computed the first time a step from that pose is asked for, from the poses'
 // lab positions; a pose no step starts from costs no row. Safe to use from many threads at once:
 // a row is published with an atomic pointer, and two threads that fill one keep the first.
 //
-// Each value is computed by the same CostEvaluator function, so an engine's costs equal the
-// evaluator's bit for bit. Steps are symmetric: the step from p to q costs what the step from q
-// to p does.
+// Each value comes from the closed forms the evaluator's own functions use, so an engine's
+// costs equal the evaluator's bit for bit. Steps are symmetric: the step from p to q costs what the
+// step from q to p does.
 #pragma once
 
 #include <array>
