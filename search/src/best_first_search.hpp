@@ -106,7 +106,8 @@ class BestFirstSearch {
   /// limit caps the node ids.
   BestFirstSearch(std::size_t expected, std::size_t max_successors, const Budget& budget)
       : nodes_(expected, budget.id_limit(NodeTable<Node>::kMaxNodes)),
-        max_successors_(max_successors) {}
+        max_successors_(max_successors),
+        deadline_(budget.deadline.value_or(std::chrono::steady_clock::time_point::max())) {}
 
   /// Offers the node (state, pose, tag) reached at cost g as `via` says, with the given
   /// progress; bound() gives its h, asked only when the node is new.
@@ -224,6 +225,21 @@ class BestFirstSearch {
     return -1;
   }
 
+  /// When a dive's beam stops with no plan: at `until` (the last completions') or the search's
+  /// own deadline, whichever is later. On the 6-ring one beam took 8 s, and a beam begun just
+  /// before the deadline made `--time-limit 20` return after 28 s.
+  std::chrono::steady_clock::time_point dive_ends(
+      std::chrono::steady_clock::time_point until) const {
+    return std::max(until, deadline_);
+  }
+  /// When a greedy dive gives up: with a plan in hand at dive_ends(until) (on the 5-ring one
+  /// dive takes 0.3 s); without one never, so that a stop still finds a plan where a dive can.
+  std::chrono::steady_clock::time_point dive_gives_up(
+      std::chrono::steady_clock::time_point until) const {
+    return incumbent_.cost < kInfinity ? dive_ends(until)
+                                       : std::chrono::steady_clock::time_point::max();
+  }
+
   /// A stopped search's last plans: dives (`dive(id)`, a Completion) from up to
   /// kCompletionNodes of its best open nodes, each offered as a plan, until `until`. Without a
   /// plan in hand the first dive runs whatever the time, so that a stop never says "no plan"
@@ -283,6 +299,7 @@ class BestFirstSearch {
   double popped_f_ = 0.0;  // the greatest f popped so far
   std::uint64_t expansions_ = 0;
   std::uint64_t generated_ = 0;
+  std::chrono::steady_clock::time_point deadline_;  // the budget's, or none
 };
 
 /// The most nodes one expansion over `rules` can offer: a node per rule and direction (each rule

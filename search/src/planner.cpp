@@ -483,10 +483,8 @@ class AssemblySearch {
   using Node = typename Search::Node;
   using Id = typename Search::Id;
 
-  /// `search_ends`: the search's own deadline, by which its dives' beams end too.
   AssemblySearch(const RuleTables<W>& rules, CompletionOracle<W>& oracle, TaskCostModel<W>& model,
-                 const RemainingCostBound<W>& heuristic, const PlanOptions& options, Search& search,
-                 std::chrono::steady_clock::time_point search_ends)
+                 const RemainingCostBound<W>& heuristic, const PlanOptions& options, Search& search)
       : rules_(rules),
         oracle_(oracle),
         model_(model),
@@ -496,8 +494,7 @@ class AssemblySearch {
         symmetry_(rules, folded_symmetries(rules, model, options)),
         fixture_matters_(options.weights.uses(CostTerm::Stability)),
         firsts_(planned_first_pieces(rules, model, options)),
-        first_allowed_(rules.structure().pieces().size(), 0),
-        search_ends_(search_ends) {
+        first_allowed_(rules.structure().pieces().size(), 0) {
     for (const PieceId p : firsts_)
       first_allowed_[static_cast<std::size_t>(p)] = 1;
   }
@@ -554,10 +551,7 @@ class AssemblySearch {
     const PieceId fixture =
         node.tag >= 0 ? node.tag
                       : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
-    // With a plan in hand, no dive runs past the deadline: on the 5-ring one takes 0.3 s.
-    const auto ends = std::max(until, search_ends_);
-    const auto give_up =
-        search_.incumbent().cost < kInfinity ? ends : std::chrono::steady_clock::time_point::max();
+    const auto give_up = search_.dive_gives_up(until);
     std::vector<PlannedTask> ahead_rest;
     std::vector<PlannedTask> plain_rest;
     const double ahead = complete_greedily(rules_, model_, completable, node.state, node.pose,
@@ -570,7 +564,7 @@ class AssemblySearch {
     // after 20 s: greedy dives 30-35 m, beams of 16 plans 28.9 m and of 64, 25.8 m); its dives
     // are rare enough to afford a beam.
     if (const std::size_t width = beam_width(search_.expansions()); width > 0) {
-      Completion beam = beam_dive(id, path, fixture, width, ends);
+      Completion beam = beam_dive(id, path, fixture, width, search_.dive_ends(until));
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
@@ -579,8 +573,7 @@ class AssemblySearch {
   /// The node's path completed by a beam of `width` partial plans, task by task (every plan
   /// in a beam has done as many tasks), each ranked by its cost plus the bound on the rest and
   /// kept only if its state can still be completed; `path` is the real path to the node. None if
-  /// it is still short of the goal at `until`: on the 6-ring one beam took 8 s, and a beam
-  /// begun just before the deadline made `--time-limit 20` return after 28 s.
+  /// it is still short of the goal at `until` (BestFirstSearch::dive_ends).
   Completion beam_dive(Id id, const RealPath& path, PieceId fixture, std::size_t width,
                        std::chrono::steady_clock::time_point until) {
     struct Entry {
@@ -672,7 +665,6 @@ class AssemblySearch {
   std::vector<PieceId> firsts_;
   std::vector<char> first_allowed_;                      // by piece
   typename CompletionOracle<W>::Context successors_of_;  // the expanded state's, for the oracle
-  std::chrono::steady_clock::time_point search_ends_;
 };
 
 template <int W>
@@ -691,9 +683,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   // first-touch page faults) was a third of the search time on the NASA truss.
   BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
                             successor_bound(rules), options.budget);
-  AssemblySearch<W> assembly(
-      rules, oracle, model, heuristic, options, search,
-      options.budget.deadline.value_or(std::chrono::steady_clock::time_point::max()));
+  AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
   search.offer(Bits<W>{}, -1, -1, 0.0, {}, 0, [] { return 0.0; });
   const auto outcome = search.run(assembly, options.budget);
   result.stats.states_expanded = search.expansions();

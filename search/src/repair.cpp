@@ -309,7 +309,6 @@ struct RestructurePlanner<W>::Impl {
     const detail::NodeSymmetry<W>& symmetry;              // what the nodes are folded by
     typename CompletionOracle<W>::Context successors_of;  // the state install_from expands
     typename detail::NodeSymmetry<W>::Images images;      // the expanded state's
-    std::chrono::steady_clock::time_point search_ends;    // the search's own deadline
 
     bool is_goal(const Node& n) const {
       return n.tag == kInstalling ? n.state == impl.rules.complete_state()
@@ -511,9 +510,7 @@ struct RestructurePlanner<W>::Impl {
       const int pose = node.pose;
       const std::int32_t phase = node.tag;
       const double g = node.g;
-      const auto give_up = search.incumbent().cost < kInfinity
-                               ? std::max(until, search_ends)
-                               : std::chrono::steady_clock::time_point::max();
+      const auto give_up = search.dive_gives_up(until);
       // Found in the node's frame, then mapped to the real one.
       std::vector<PlannedTask> ahead_rest;
       std::vector<PlannedTask> plain_rest;
@@ -698,10 +695,7 @@ struct RestructurePlanner<W>::Impl {
 
     Search search(1 << 16, detail::successor_bound(rules), searching);
     const detail::NodeSymmetry<W>& fold = fold_for(job);
-    const auto search_ends =
-        searching.deadline.value_or(std::chrono::steady_clock::time_point::max());
-    Planner planner{*this, job, search, alive,      down, fixture_bits(job.fixture),
-                    fold,  {},  {},     search_ends};
+    Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), fold, {}, {}};
     const int start_pose = job.previous
                                ? static_cast<int>(structure().piece(job.previous->piece).unit) * 6 +
                                      job.previous->direction.index()
