@@ -74,6 +74,10 @@ double rotation_in(const Facility& facility, Hour from, Hour to) {
   return static_cast<double>(std::abs(turntable_degrees(to) - turntable_degrees(from)));
 }
 
+double translation_in(const LabPose& a, const LabPose& b) {
+  return std::abs(b.x - a.x) + std::abs(b.y - a.y);
+}
+
 /// The motion time of a step turning `angle` degrees between lab positions a and b.
 double motion_time_in(const Facility& f, double angle, const LabPose& a, const LabPose& b) {
   return std::max({trapezoidal_move(angle, f.turntable).time,
@@ -191,9 +195,7 @@ double CostEvaluator::rotation(Pose from, Pose to) const {
 }
 
 double CostEvaluator::translation(Pose from, Pose to) const {
-  const LabPose a = lab_pose(from);
-  const LabPose b = lab_pose(to);
-  return std::abs(b.x - a.x) + std::abs(b.y - a.y);
+  return translation_in(lab_pose(from), lab_pose(to));
 }
 
 double CostEvaluator::motion_time(Pose from, Pose to) const {
@@ -297,7 +299,7 @@ const MotionStep* MotionCosts::fill(std::size_t pose) const {
     const LabPose& b = lab_[q];
     const double angle = rotation(pose, q);
     MotionStep& step = row[q];
-    step.translation = std::abs(b.x - a.x) + std::abs(b.y - a.y);
+    step.translation = translation_in(a, b);
     step.time = motion_time_in(facility_, angle, a, b);
     step.energy_at_rest = motion_energy_in(facility_, angle, a, b, 0.0);
     step.energy_per_inertia = motion_energy_in(facility_, angle, a, b, 1.0) - step.energy_at_rest;

@@ -57,8 +57,7 @@ class TaskCostModel {
         structure_(rules.structure()) {
     poses_ = structure_.units().size() * 6;
     uses_energy_ = weights_.uses(CostTerm::Energy);
-    rotation_only_ =
-        !weights_.uses(CostTerm::Translation) && !weights_.uses(CostTerm::Time) && !uses_energy_;
+    rotation_only_ = !reads_step_rows(weights_);
     for (int rule = 0; rule < static_cast<int>(rules_.rules().size()); ++rule) {
       for (int slot = 0; slot < rules_.rule(rule).direction_count; ++slot)
         task_poses_.push_back(static_cast<std::size_t>(pose_of(rule, slot)));

@@ -31,6 +31,13 @@ struct MotionStep {
   double energy_per_inertia = 0.0;  // E(1) - E(0): the energy at inertia I is E(0) + I * this
 };
 
+/// Whether a weighted sum reads the rows: it weighs translation, time or energy. Rotation alone
+/// (or with stability) needs only MotionCosts::rotation.
+inline bool reads_step_rows(const CostWeights& weights) {
+  return weights.uses(CostTerm::Translation) || weights.uses(CostTerm::Time) ||
+         weights.uses(CostTerm::Energy);
+}
+
 class MotionCosts {
  public:
   /// Numbers the poses of `structure` and finds their lab positions; fills no row yet. The
@@ -56,6 +63,8 @@ class MotionCosts {
   }
   /// Whether a travel limit leaves the pose's turntable angle in reach (CostEvaluator::reachable).
   bool reachable(std::size_t pose) const { return reachable_[pose % 6]; }
+  /// Where the axes stand for the pose (CostEvaluator::lab_pose).
+  const LabPose& lab_pose(std::size_t pose) const { return lab_[pose]; }
   /// The rows filled so far.
   std::size_t memory_bytes() const { return filled_.load(std::memory_order_relaxed); }
 

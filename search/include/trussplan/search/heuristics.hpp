@@ -99,9 +99,6 @@ class RemainingCostBound {
       for (unsigned mask = 0; mask < 64; ++mask)
         rotation_table_[h0][mask] = circle_walk(h0, mask);
     }
-    reachable_.assign(poses_, 1);
-    for (std::size_t p = 0; p < poses_; ++p)
-      reachable_[p] = motion_.reachable(p) ? 1 : 0;
     install_per_strut_ = costs.install_time(1);
     tetrahedron_blocked_.assign(poses_, Bits<W>{});
     for (const TaskRule<W>& r : rules.rules()) {
@@ -121,9 +118,7 @@ class RemainingCostBound {
                static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
     }
     // Rotation alone reads none of the motion tables, nor the shared rows behind them.
-    if (weights_.uses(CostTerm::Translation) || weights_.uses(CostTerm::Time) ||
-        weights_.uses(CostTerm::Energy))
-      tabulate_motion(usable);
+    if (reads_step_rows(weights_)) tabulate_motion(usable);
   }
 
   /// Which units the rest of a plan must visit: those not complete (an assembly), those with
@@ -156,8 +151,7 @@ class RemainingCostBound {
     double translation = 0.0;
     double time = 0.0;
     double energy = 0.0;
-    const bool need_motion = weights_.uses(CostTerm::Translation) ||
-                             weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
+    const bool need_motion = reads_step_rows(weights_);
     // Of each remaining unit (the first remaining_count entries, left unset beyond: zeroing
     // them was a tenth of a bound's time): its id, translation from here, the directions it may
     // still use, the least motion time and the least energy from here.
@@ -214,7 +208,7 @@ class RemainingCostBound {
       if (fixed_direction >= 0) {
         const std::size_t q = u * 6 + static_cast<std::size_t>(fixed_direction);
         const MotionStep& step = steps[q];
-        const bool ok = reachable_[q] != 0;
+        const bool ok = motion_.reachable(q);
         translation = std::max(translation, ok ? step.translation : kInf);
         time = std::max(time, ok ? step.time : kInf);
         energy = std::max(energy, ok ? step_energy(step, inertia) : kInf);
@@ -236,7 +230,7 @@ class RemainingCostBound {
         open = 0;
         for (int d = 0; d < 6; ++d) {
           const std::size_t q = u * 6 + static_cast<std::size_t>(d);
-          if (reachable_[q] && !s.intersects(tetrahedron_blocked_[q])) {
+          if (motion_.reachable(q) && !s.intersects(tetrahedron_blocked_[q])) {
             near_u = std::min(near_u, steps[q].translation);
             open |= 1u << d;
           }
@@ -255,7 +249,7 @@ class RemainingCostBound {
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
       for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
-        if (reachable_[q]) best_e = std::min(best_e, step_energy(steps[q], inertia));
+        if (motion_.reachable(q)) best_e = std::min(best_e, step_energy(steps[q], inertia));
       }
       energy = std::max(energy, best_e);
       if (listed_at < remaining.size()) near_energy[listed_at] = best_e;
@@ -361,10 +355,10 @@ class RemainingCostBound {
       unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
     }
     for (std::size_t p = 0; p < poses_; ++p) {
-      if (!reachable_[p] || !usable[p]) continue;
+      if (!motion_.reachable(p) || !usable[p]) continue;
       const MotionStep* from_p = motion_.from(p);
       for (std::size_t q = 0; q < poses_; ++q) {
-        if (!reachable_[q] || !usable[q]) continue;
+        if (!motion_.reachable(q) || !usable[q]) continue;
         const std::size_t units_at = (p / 6) * units_ + q / 6;
         const MotionStep& step = from_p[q];
         unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
@@ -375,13 +369,10 @@ class RemainingCostBound {
         }
       }
     }
-    lab_.resize(poses_);
-    for (std::size_t p = 0; p < poses_; ++p)
-      lab_[p] = costs_.lab_pose(pose(p));
     group_units(usable);
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
-      if (usable[p] && reachable_[p]) usable_directions_[p / 6] |= 1u << (p % 6);
+      if (usable[p] && motion_.reachable(p)) usable_directions_[p / 6] |= 1u << (p % 6);
     }
     // The nearest pose of each unit from each pose, over every reachable direction.
     nearest_translation_.assign(poses_ * units_, kInf);
@@ -390,7 +381,7 @@ class RemainingCostBound {
     for (std::size_t p = 0; p < poses_; ++p) {
       const MotionStep* from_p = motion_.from(p);
       for (std::size_t q = 0; q < poses_; ++q) {
-        if (!reachable_[q]) continue;
+        if (!motion_.reachable(q)) continue;
         const std::size_t at = p * units_ + q / 6;
         nearest_translation_[at] = std::min(nearest_translation_[at], from_p[q].translation);
         nearest_time_[at] = std::min(nearest_time_[at], from_p[q].time);
@@ -405,11 +396,11 @@ class RemainingCostBound {
     entry_time_.assign(poses_ + units_, kInf);
     if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
     for (std::size_t q = 0; q < poses_; ++q) {
-      if (!reachable_[q]) continue;
+      if (!motion_.reachable(q)) continue;
       const std::size_t unit = poses_ + q / 6;
       const MotionStep* from_q = motion_.from(q);
       for (std::size_t p = 0; p < poses_; ++p) {
-        if (p / 6 == q / 6 || !reachable_[p]) continue;
+        if (p / 6 == q / 6 || !motion_.reachable(p)) continue;
         const MotionStep& step = from_q[p];
         entry_time_[q] = std::min(entry_time_[q], step.time);
         for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
@@ -554,8 +545,10 @@ class RemainingCostBound {
   /// step's translation, motion time and energy alike.
   double moving_cost(Metric m, std::size_t p, std::size_t q) const {
     if (m == Metric::Translation) return motion_.step(p, q).translation;
-    const double dx = std::abs(lab_[q].x - lab_[p].x);
-    const double dy = std::abs(lab_[q].y - lab_[p].y);
+    const LabPose& a = motion_.lab_pose(p);
+    const LabPose& b = motion_.lab_pose(q);
+    const double dx = std::abs(b.x - a.x);
+    const double dy = std::abs(b.y - a.y);
     const Facility& f = costs_.facility();
     if (m == Metric::Time)
       return std::max(trapezoidal_move(dx, f.carriage).time, trapezoidal_move(dy, f.base).time);
@@ -572,7 +565,7 @@ class RemainingCostBound {
     for (std::size_t a = 0; a < 6; ++a) {
       for (std::size_t b = 0; b < 6; ++b) {
         // A turn depends only on the two directions: unit 0's poses serve for every unit.
-        const double angle = costs_.rotation(pose(a), pose(b));
+        const double angle = motion_.rotation(a, b);
         if (!(angle > 0.0) || !std::isfinite(angle)) continue;
         const auto sixths = std::min<std::size_t>(
             static_cast<std::size_t>(std::ceil(angle / 60.0 - 1e-9)), kSixths - 1);
@@ -636,7 +629,7 @@ class RemainingCostBound {
     group_points_.assign(group_count_, {});
     point_bit_.assign(poses_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
-      if (!reachable_[p] || !usable[p]) continue;
+      if (!motion_.reachable(p) || !usable[p]) continue;
       std::vector<std::size_t>& pts = group_points_[group_of_[p / 6]];
       std::size_t at = 0;
       while (at < pts.size() && motion_.step(pts[at], p).translation > 1e-12)
@@ -649,9 +642,9 @@ class RemainingCostBound {
       std::vector<double>& least = group_least_[m];
       least.assign(group_count_ * group_count_, kInf);
       for (std::size_t p = 0; p < poses_; ++p) {
-        if (!reachable_[p] || !usable[p]) continue;
+        if (!motion_.reachable(p) || !usable[p]) continue;
         for (std::size_t q = 0; q < poses_; ++q) {
-          if (!reachable_[q] || !usable[q]) continue;
+          if (!motion_.reachable(q) || !usable[q]) continue;
           const std::size_t a = group_of_[p / 6];
           const std::size_t b = group_of_[q / 6];
           double& d = least[a * group_count_ + b];
@@ -683,11 +676,6 @@ class RemainingCostBound {
 
   static bool listed(std::span<const UnitId> units, std::size_t u) {
     return std::find(units.begin(), units.end(), static_cast<UnitId>(u)) != units.end();
-  }
-
-  Pose pose(std::size_t index) const {
-    const Unit& u = rules_.structure().unit(static_cast<UnitId>(index / 6));
-    return {u.cell, Hour::from_index(static_cast<int>(index % 6))};
   }
 
   /// Shortest walk on six headings (60 degrees apart) from h0 visiting every heading in mask.
@@ -750,7 +738,6 @@ class RemainingCostBound {
   std::array<std::vector<PointPair>, kMetrics> point_pairs_;
   std::vector<std::size_t> point_pairs_at_;  // [group a][group b]: where their pairs start
   std::array<std::vector<double>, kMetrics> group_least_;  // [metric][group][group]
-  std::vector<LabPose> lab_;                               // [pose]
   std::vector<double> entry_time_;                         // [pose, then unit]
   std::vector<double> nearest_moving_energy_;              // [from pose][unit]: linear axes
   struct Turn {
@@ -759,7 +746,6 @@ class RemainingCostBound {
   std::vector<Turn> turns_;                   // [sixths of the circle it counts for]: cheapest
   std::array<double, kSixths> turning_time_;  // [sixths]: least time of turns counting for them
   std::size_t group_count_ = 0;
-  std::vector<char> reachable_;
   std::vector<Bits<W>> tetrahedron_blocked_;  // [pose of a tetrahedron]: its clearance mask
   double install_per_strut_ = 0.0;
 };
