@@ -135,13 +135,13 @@ struct Bits {
   }
 };
 
-/// Largest number of words supported: 2048 bits, enough for any structure of 256 units even if
-/// every unit were an octahedron (6 bits each).
-inline constexpr int kMaxStateWords = 32;
+/// Largest number of words supported: 8192 bits. The 18-ring hexagon (8,694 struts) fits, the
+/// 19-ring needs 8,768; the 10-ring (2,670 struts), 2,368.
+inline constexpr int kMaxStateWords = 128;
 
 /// Applies X(W) to every supported word count: the one list for the explicit instantiations of
 /// the engines. dispatch_word_count below picks among exactly these.
-#define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32)
+#define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32) X(64) X(128)
 
 /// A structure whose packed state is wider than kMaxStateWords words: an input limit, not a bug.
 class StateTooWide : public std::length_error {
@@ -161,6 +161,8 @@ decltype(auto) dispatch_word_count(int words, F&& f) {
   if (words <= 4) return f(std::integral_constant<int, 4>{});
   if (words <= 8) return f(std::integral_constant<int, 8>{});
   if (words <= 16) return f(std::integral_constant<int, 16>{});
+  if (words <= 32) return f(std::integral_constant<int, 32>{});
+  if (words <= 64) return f(std::integral_constant<int, 64>{});
   if (words <= kMaxStateWords) return f(std::integral_constant<int, kMaxStateWords>{});
   throw StateTooWide(words);
 }
