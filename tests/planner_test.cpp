@@ -297,6 +297,87 @@ TEST(SymmetricAStar, EveryHexagonSymmetryKeepsEveryMotionTerm) {
   EXPECT_EQ(detail::cost_keeping_symmetries(rules, {&model}).size(), 1u);
 }
 
+/// Whether `g` keeps every weighted motion term between task poses, by comparing every pair of
+/// steps through the evaluator's own functions: what TaskCostModel::keeps_motion decides from
+/// the turns and the lab points alone.
+template <int W>
+bool keeps_every_step(const RuleTables<W>& rules, const CostEvaluator& costs, const CostWeights& w,
+                      const Symmetry& g) {
+  if (w.uses(CostTerm::Energy) && !g.fixes_turntable_axis) return false;
+  const Structure& s = rules.structure();
+  std::vector<Pose> poses;
+  std::vector<Pose> images;
+  for (const TaskRule<W>& r : rules.rules()) {
+    const Unit& unit = s.unit(r.unit);
+    for (int d = 0; d < r.direction_count; ++d) {
+      const Hour h = r.directions[static_cast<std::size_t>(d)];
+      poses.push_back({unit.cell, h});
+      images.push_back(
+          {s.unit(static_cast<UnitId>(g.unit_image[static_cast<std::size_t>(r.unit)])).cell,
+           g.image(h)});
+    }
+  }
+  const auto step = [&](const Pose& a, const Pose& b) {
+    CostVector v{};
+    v[index_of(CostTerm::Rotation)] = costs.rotation(a, b);
+    v[index_of(CostTerm::Translation)] = costs.translation(a, b);
+    v[index_of(CostTerm::Time)] = costs.motion_time(a, b);
+    v[index_of(CostTerm::Energy)] = costs.motion_energy(a, b, 0.0) + costs.motion_energy(a, b, 1.0);
+    return v;
+  };
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (costs.reachable(poses[i]) != costs.reachable(images[i])) return false;
+    for (std::size_t j = 0; j < poses.size(); ++j) {
+      const CostVector a = step(poses[i], poses[j]);
+      const CostVector b = step(images[i], images[j]);
+      for (const CostTerm t :
+           {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time, CostTerm::Energy}) {
+        const double x = a[index_of(t)];
+        const double y = b[index_of(t)];
+        if (w.uses(t) && x != y && !(std::abs(x - y) <= 1e-9 * (std::abs(x) + 1.0))) return false;
+      }
+    }
+  }
+  return true;
+}
+
+TEST(SymmetricAStar, TheLabPointCheckKeepsExactlyTheSymmetriesThatKeepEveryStep) {
+  // A limit of 100 degrees leaves some headings out of reach; one of 170 reaches all six, but a
+  // turn between two of them no longer takes the short way round, which a reflection may change.
+  Facility limited = default_facility();
+  limited.turntable_travel_limit_degrees = 100.0;
+  Facility wide = default_facility();
+  wide.turntable_travel_limit_degrees = 170.0;
+  int kept = 0;
+  int lost = 0;
+  for (const Structure& s : {generate::hexagon(1), generate::hexagon(2), generate::hexagon(3),
+                             generate::parallelogram(3, 3), generate::parallelogram(2, 6),
+                             hexagon_turning_off_centre()}) {
+    for (const Facility& f : {default_facility(), limited, wide}) {
+      const CostEvaluator costs(s, f);
+      dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
+        constexpr int W = decltype(words)::value;
+        const RuleTables<W> rules(s);
+        for (const char* expression :
+             {"rotation", "translation", "time", "energy", "translation+0.01*rotation"}) {
+          const CostWeights w = parse_cost_expression(expression);
+          const detail::TaskCostModel<W> model(rules, costs, w);
+          for (const Symmetry& g : vertical_symmetries(s)) {
+            const bool expected = keeps_every_step(rules, costs, w, g);
+            EXPECT_EQ(model.keeps_motion(g), expected)
+                << s.name() << ", " << expression
+                << (f.turntable_travel_limit_degrees ? ", travel limit" : "");
+            ++(expected ? kept : lost);
+          }
+        }
+      });
+    }
+  }
+  // Both answers occur: the off-centre axis and the travel limit break symmetries.
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(lost, 0);
+}
+
 TEST(SymmetricAStar, FoldedAndUnfoldedSearchesProveTheSameOptimum) {
   std::uint64_t folded_expansions = 0;
   std::uint64_t unfolded_expansions = 0;

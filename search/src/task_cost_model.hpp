@@ -119,56 +119,66 @@ class TaskCostModel {
     return motions_from(from).to(to, inertia);
   }
   /// Whether `g` keeps every weighted motion term and the poses the facility reaches: the cost
-  /// between the images of any two task poses is the cost between them (to rounding); no step
-  /// starts or ends at another pose. Energy also needs the turntable axis kept, about which the
-  /// installed truss's inertia is taken. The install and stability terms need nothing: a
-  /// symmetry keeps every strut and the vertical.
+  /// between the images of any two task poses is the cost between them (to rounding). Energy
+  /// also needs the turntable axis kept, about which the installed truss's inertia is taken. The
+  /// install and stability terms need nothing: a symmetry keeps every strut and the vertical.
+  ///
+  /// A step's costs are closed forms of its turn, which its two directions give, and of the lab
+  /// distances along x and along y between its two lab points (motion_costs.hpp). So `g` keeps
+  /// every step between task poses when it keeps every turn between their directions (where a
+  /// weighted term reads turns) and moves all their lab points by one map that keeps those
+  /// distances: a shift, with a mirror in either axis or both (a reflection of the grid mirrors
+  /// the lab x). That check is linear in the task poses; comparing every pair of steps took
+  /// 2.6 s of a 10-ring plan, and filled every task pose's row.
   bool keeps_motion(const Symmetry& g) const {
     if (weights_.uses(CostTerm::Energy) && !g.fixes_turntable_axis) return false;
-    const std::size_t n = task_poses_.size();
-    std::vector<std::size_t> image(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      image[k] = static_cast<std::size_t>(pose_image(g, static_cast<int>(task_poses_[k])));
-      if (motion_.reachable(task_poses_[k]) != motion_.reachable(image[k])) return false;
+    std::vector<std::size_t> image(task_poses_.size());
+    unsigned directions = 0;
+    for (std::size_t k = 0; k < task_poses_.size(); ++k) {
+      const std::size_t p = task_poses_[k];
+      image[k] = static_cast<std::size_t>(pose_image(g, static_cast<int>(p)));
+      if (motion_.reachable(p) != motion_.reachable(image[k])) return false;
+      directions |= 1u << (p % 6);
     }
-    // Each pose's row looked up once: on the 6-ring the check compares 1.4 M pairs per symmetry.
-    const auto row = [&](std::size_t p) { return rotation_only_ ? nullptr : motion_.from(p); };
-    const auto at_rest = [&](const MotionStep* from_p, std::size_t p, std::size_t q) {
-      const double rotation = weighted_rotation(p, q);
-      return from_p == nullptr ? rotation : motion_at_rest(rotation, from_p[q]);
-    };
-    const auto energy_rate = [&](const MotionStep* from_p, std::size_t q) {
-      return uses_energy_ ? per_inertia(from_p[q]) : 0.0;
-    };
-    // Rounding is relative to the costs' scale too: two poses at one lab point are a distance
-    // 0 apart in one frame and 1e-16 in another (the 3-ring's rotations under translation).
-    double at_rest_scale = 0.0;
-    double per_inertia_scale = 0.0;
+    const bool reads_turns = weights_.uses(CostTerm::Rotation) || weights_.uses(CostTerm::Time) ||
+                             weights_.uses(CostTerm::Energy);
+    for (unsigned a = directions; reads_turns && a != 0; a &= a - 1) {
+      const auto from = static_cast<std::size_t>(std::countr_zero(a));
+      const auto from_image =
+          static_cast<std::size_t>(g.image(Hour::from_index(static_cast<int>(from))).index());
+      for (unsigned b = directions; b != 0; b &= b - 1) {
+        const auto to = static_cast<std::size_t>(std::countr_zero(b));
+        const auto to_image =
+            static_cast<std::size_t>(g.image(Hour::from_index(static_cast<int>(to))).index());
+        // Turn angles are whole degrees, or +infinity beyond a travel limit: exact.
+        if (motion_.rotation(from, to) != motion_.rotation(from_image, to_image)) return false;
+      }
+    }
+    if (rotation_only_ || task_poses_.empty()) return true;
+    // Rounding is relative to the lab's extent: two poses at one lab point are 0 apart in one
+    // frame and 1e-16 in another (the 3-ring's rotations).
+    const LabPose& origin = motion_.lab_pose(task_poses_.front());
+    const LabPose& origin_image = motion_.lab_pose(image.front());
+    double extent = 0.0;
     for (const std::size_t p : task_poses_) {
-      const MotionStep* from_p = row(p);
-      for (const std::size_t q : task_poses_) {
-        const double a = at_rest(from_p, p, q);
-        const double b = energy_rate(from_p, q);
-        if (std::isfinite(a)) at_rest_scale = std::max(at_rest_scale, std::abs(a));
-        if (std::isfinite(b)) per_inertia_scale = std::max(per_inertia_scale, std::abs(b));
+      const LabPose& at = motion_.lab_pose(p);
+      extent = std::max({extent, std::abs(at.x - origin.x), std::abs(at.y - origin.y)});
+    }
+    const double tolerance = 1e-9 * (extent + 1.0);
+    for (const double x_sign : {1.0, -1.0}) {
+      for (const double y_sign : {1.0, -1.0}) {
+        bool kept = true;
+        for (std::size_t k = 0; kept && k < task_poses_.size(); ++k) {
+          const LabPose& at = motion_.lab_pose(task_poses_[k]);
+          const LabPose& at_image = motion_.lab_pose(image[k]);
+          kept =
+              std::abs((at_image.x - origin_image.x) - x_sign * (at.x - origin.x)) <= tolerance &&
+              std::abs((at_image.y - origin_image.y) - y_sign * (at.y - origin.y)) <= tolerance;
+        }
+        if (kept) return true;
       }
     }
-    const auto same = [](double a, double b, double scale) {
-      return a == b || (std::isnan(a) && std::isnan(b)) ||
-             std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)) + 1e-12 * scale;
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t p = task_poses_[i];
-      const MotionStep* from_p = row(p);
-      const MotionStep* from_image = row(image[i]);
-      for (std::size_t j = 0; j < n; ++j) {
-        const std::size_t q = task_poses_[j];
-        if (!same(at_rest(from_p, p, q), at_rest(from_image, image[i], image[j]), at_rest_scale) ||
-            !same(energy_rate(from_p, q), energy_rate(from_image, image[j]), per_inertia_scale))
-          return false;
-      }
-    }
-    return true;
+    return false;
   }
   /// The pose of the image task: the image unit, from the image direction.
   static int pose_image(const Symmetry& g, int pose) {
