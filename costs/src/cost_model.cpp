@@ -292,18 +292,26 @@ MotionCosts::~MotionCosts() {
     delete[] rows_[p].load(std::memory_order_relaxed);
 }
 
+MotionStep MotionCosts::compute(std::size_t from_pose, std::size_t to_pose) const {
+  const LabPose& a = lab_[from_pose];
+  const LabPose& b = lab_[to_pose];
+  const double angle = rotation(from_pose, to_pose);
+  MotionStep step;
+  step.translation = translation_in(a, b);
+  step.time = motion_time_in(facility_, angle, a, b);
+  step.energy_at_rest = motion_energy_in(facility_, angle, a, b, 0.0);
+  step.energy_per_inertia = motion_energy_in(facility_, angle, a, b, 1.0) - step.energy_at_rest;
+  return step;
+}
+
+double MotionCosts::translation(std::size_t from_pose, std::size_t to_pose) const {
+  return translation_in(lab_[from_pose], lab_[to_pose]);
+}
+
 const MotionStep* MotionCosts::fill(std::size_t pose) const {
   auto row = std::make_unique<MotionStep[]>(poses_);
-  const LabPose& a = lab_[pose];
-  for (std::size_t q = 0; q < poses_; ++q) {
-    const LabPose& b = lab_[q];
-    const double angle = rotation(pose, q);
-    MotionStep& step = row[q];
-    step.translation = translation_in(a, b);
-    step.time = motion_time_in(facility_, angle, a, b);
-    step.energy_at_rest = motion_energy_in(facility_, angle, a, b, 0.0);
-    step.energy_per_inertia = motion_energy_in(facility_, angle, a, b, 1.0) - step.energy_at_rest;
-  }
+  for (std::size_t q = 0; q < poses_; ++q)
+    row[q] = compute(pose, q);
   MotionStep* expected = nullptr;
   if (rows_[pose].compare_exchange_strong(expected, row.get(), std::memory_order_acq_rel,
                                           std::memory_order_acquire)) {

@@ -56,6 +56,11 @@ class MotionCosts {
   const MotionStep& step(std::size_t from_pose, std::size_t to_pose) const {
     return from(from_pose)[to_pose];
   }
+  /// The step computed afresh and kept nowhere, for a table that reads each of many pairs once
+  /// (the rows of all of them would hold 32 bytes a pair: 870 MB on the 10-ring).
+  MotionStep compute(std::size_t from_pose, std::size_t to_pose) const;
+  /// Its translation alone, the cheapest of its terms.
+  double translation(std::size_t from_pose, std::size_t to_pose) const;
   /// Turntable travel in degrees (CostEvaluator::rotation): +infinity to or from a pose beyond a
   /// travel limit.
   double rotation(std::size_t from_pose, std::size_t to_pose) const {

@@ -334,8 +334,11 @@ class RemainingCostBound {
     return weights_.combine(bound);
   }
 
-  /// The translation, time and energy tables of the bound, from the shared rows (`usable`:
-  /// some task is done from the pose).
+  /// The translation, time and energy tables of the bound (`usable`: some task is done from the
+  /// pose), in one pass over the pairs of poses. Each pose's steps are computed into one scratch
+  /// row rather than read from the shared rows: filling those for every pose would keep 32 bytes
+  /// a pair (870 MB on the 10-ring), where a search reads the rows of the poses it visits. Where
+  /// no weighted term reads a step's time or energy, its translation alone is computed.
   void tabulate_motion(const std::vector<char>& usable) {
     // The nearest poses of two units, over every usable reachable direction of each, and the
     // cheapest step between them in time and in energy. A step's energy grows with the inertia
@@ -347,6 +350,7 @@ class RemainingCostBound {
     unit_distance_.assign(units_ * units_, kInf);
     unit_time_.assign(units_ * units_, kInf);
     const bool energy = weights_.uses(CostTerm::Energy);
+    const bool full_steps = weights_.uses(CostTerm::Time) || energy;
     if (energy) {
       std::vector<StrutId> every(rules_.structure().struts().size());
       for (std::size_t k = 0; k < every.size(); ++k)
@@ -354,13 +358,43 @@ class RemainingCostBound {
       inertia_step_ = costs_.structure_inertia(every) / (kInertiaSteps - 1);
       unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
     }
+    // The nearest pose of each unit from each pose, over every reachable direction.
+    nearest_translation_.assign(poses_ * units_, kInf);
+    nearest_time_.assign(poses_ * units_, kInf);
+    nearest_moving_energy_.assign(poses_ * units_, kInf);
+    // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
+    // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
+    // A step costs what the step back does (motion_costs.hpp): the steps into q are q's row.
+    entry_time_.assign(poses_ + units_, kInf);
+    if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
+    std::vector<MotionStep> row(poses_);
     for (std::size_t p = 0; p < poses_; ++p) {
-      if (!motion_.reachable(p) || !usable[p]) continue;
-      const MotionStep* from_p = motion_.from(p);
       for (std::size_t q = 0; q < poses_; ++q) {
-        if (!motion_.reachable(q) || !usable[q]) continue;
+        row[q] = full_steps ? motion_.compute(p, q)
+                            : MotionStep{motion_.translation(p, q), 0.0, 0.0, 0.0};
+      }
+      const bool from_usable = motion_.reachable(p) && usable[p];
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!motion_.reachable(q)) continue;
+        const MotionStep& step = row[q];
+        const std::size_t nearest_at = p * units_ + q / 6;
+        nearest_translation_[nearest_at] =
+            std::min(nearest_translation_[nearest_at], step.translation);
+        nearest_time_[nearest_at] = std::min(nearest_time_[nearest_at], step.time);
+        if (energy) {
+          nearest_moving_energy_[nearest_at] =
+              std::min(nearest_moving_energy_[nearest_at], moving_cost(Metric::Energy, p, q));
+        }
+        if (motion_.reachable(p) && p / 6 != q / 6) {
+          // The step from p into q, which costs what the step from q into p does.
+          entry_time_[q] = std::min(entry_time_[q], step.time);
+          for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+            double& least = entry_energy_[k * (poses_ + units_) + q];
+            least = std::min(least, step_energy(step, tabulated_inertia(k)));
+          }
+        }
+        if (!from_usable || !usable[q]) continue;
         const std::size_t units_at = (p / 6) * units_ + q / 6;
-        const MotionStep& step = from_p[q];
         unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
         unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
         for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
@@ -369,51 +403,20 @@ class RemainingCostBound {
         }
       }
     }
+    for (std::size_t q = 0; q < poses_; ++q) {
+      const std::size_t unit = poses_ + q / 6;
+      entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
+      for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+        double* entries = &entry_energy_[k * (poses_ + units_)];
+        entries[unit] = std::min(entries[unit], entries[q]);
+      }
+    }
     group_units(usable);
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
       if (usable[p] && motion_.reachable(p)) usable_directions_[p / 6] |= 1u << (p % 6);
     }
-    // The nearest pose of each unit from each pose, over every reachable direction.
-    nearest_translation_.assign(poses_ * units_, kInf);
-    nearest_time_.assign(poses_ * units_, kInf);
-    nearest_moving_energy_.assign(poses_ * units_, kInf);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      const MotionStep* from_p = motion_.from(p);
-      for (std::size_t q = 0; q < poses_; ++q) {
-        if (!motion_.reachable(q)) continue;
-        const std::size_t at = p * units_ + q / 6;
-        nearest_translation_[at] = std::min(nearest_translation_[at], from_p[q].translation);
-        nearest_time_[at] = std::min(nearest_time_[at], from_p[q].time);
-        nearest_moving_energy_[at] =
-            std::min(nearest_moving_energy_[at], moving_cost(Metric::Energy, p, q));
-      }
-    }
     tabulate_turns();
-    // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
-    // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
-    // A step costs what the step back does (motion_costs.hpp): the steps into q are q's row.
-    entry_time_.assign(poses_ + units_, kInf);
-    if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
-    for (std::size_t q = 0; q < poses_; ++q) {
-      if (!motion_.reachable(q)) continue;
-      const std::size_t unit = poses_ + q / 6;
-      const MotionStep* from_q = motion_.from(q);
-      for (std::size_t p = 0; p < poses_; ++p) {
-        if (p / 6 == q / 6 || !motion_.reachable(p)) continue;
-        const MotionStep& step = from_q[p];
-        entry_time_[q] = std::min(entry_time_[q], step.time);
-        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-          double& least = entry_energy_[k * (poses_ + units_) + q];
-          least = std::min(least, step_energy(step, tabulated_inertia(k)));
-        }
-      }
-      entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
-      for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-        double* row = &entry_energy_[k * (poses_ + units_)];
-        row[unit] = std::min(row[unit], row[q]);
-      }
-    }
   }
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -544,7 +547,7 @@ class RemainingCostBound {
   /// What the linear axes alone cost between poses p and q under `m`: a lower bound on a
   /// step's translation, motion time and energy alike.
   double moving_cost(Metric m, std::size_t p, std::size_t q) const {
-    if (m == Metric::Translation) return motion_.step(p, q).translation;
+    if (m == Metric::Translation) return motion_.translation(p, q);
     const LabPose& a = motion_.lab_pose(p);
     const LabPose& b = motion_.lab_pose(q);
     const double dx = std::abs(b.x - a.x);
@@ -632,7 +635,7 @@ class RemainingCostBound {
       if (!motion_.reachable(p) || !usable[p]) continue;
       std::vector<std::size_t>& pts = group_points_[group_of_[p / 6]];
       std::size_t at = 0;
-      while (at < pts.size() && motion_.step(pts[at], p).translation > 1e-12)
+      while (at < pts.size() && motion_.translation(pts[at], p) > 1e-12)
         ++at;
       if (at == pts.size()) pts.push_back(p);
       point_bit_[p] = at < 64 ? std::uint64_t{1} << at : 0;
