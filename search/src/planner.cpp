@@ -258,12 +258,14 @@ double complete_greedily(
 
 /// The best greedy completion from the empty state over the first pieces `firsts` and each of
 /// their reachable first directions (the first task pays nothing). Gives up trying further first
-/// tasks once `until` has passed (the first one is always completed).
+/// tasks once `until` has passed (the first one is always tried), and a completion still short
+/// of the goal at `give_up`.
 template <int W, typename Completable, typename Lookahead = NoLookahead>
-Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& model,
-                               const Completable& completable, const std::vector<PieceId>& firsts,
-                               std::chrono::steady_clock::time_point until,
-                               const Lookahead& lookahead = {}) {
+Completion complete_from_empty(
+    const RuleTables<W>& rules, TaskCostModel<W>& model, const Completable& completable,
+    const std::vector<PieceId>& firsts, std::chrono::steady_clock::time_point until,
+    const Lookahead& lookahead = {},
+    std::chrono::steady_clock::time_point give_up = std::chrono::steady_clock::time_point::max()) {
   Completion best;
   bool tried = false;
   for (PieceId first : firsts) {
@@ -279,8 +281,8 @@ Completion complete_from_empty(const RuleTables<W>& rules, TaskCostModel<W>& mod
         if (tried && std::chrono::steady_clock::now() > until) return best;
         tried = true;
         std::vector<PlannedTask> tasks = {planned_task(rule, d)};
-        const double cost =
-            complete_greedily(rules, model, completable, rule.adds, q, first, tasks, lookahead);
+        const double cost = complete_greedily(rules, model, completable, rule.adds, q, first, tasks,
+                                              lookahead, give_up);
         if (cost < best.cost) best = {std::move(tasks), cost};
       }
     }
@@ -540,24 +542,35 @@ class AssemblySearch {
     const Node& node = search_.node(id);
     const auto completable = [this](const State& s) { return oracle_.can_complete(s); };
     const BoundLookahead<W> lookahead{heuristic_, model_};
-    if (node.pose < 0) {
-      return complete_from_empty(rules_, model_, completable, firsts_, until, lookahead);
-    }
     // Both rankings, the better kept: with the bound's look-ahead the dives found the rotation
     // optima; adding the plain cheapest next task cut the 3-ring's translation plan after 20 s
     // from 46.2 to 38.2 m, where the bound is weak. Dives are few (after 1, 2, 4, ... expansions).
+    // The plain one goes first: without a plan in hand a dive runs to its end whatever the time,
+    // and the look-ahead asks the bound of every candidate step, seconds a dive on a large truss
+    // (the 10-ring under translation: 8 s, against a time limit of 2). With the plain plan in
+    // hand the look-ahead gives up at the deadline.
+    const auto give_up_with = [&](double plain) {
+      return plain < kInfinity ? search_.dive_ends(until) : search_.dive_gives_up(until);
+    };
+    if (node.pose < 0) {
+      Completion plain = complete_from_empty(rules_, model_, completable, firsts_, until,
+                                             NoLookahead{}, search_.dive_gives_up(until));
+      Completion ahead = complete_from_empty(rules_, model_, completable, firsts_, until, lookahead,
+                                             give_up_with(plain.cost));
+      return ahead.cost <= plain.cost ? ahead : plain;
+    }
     // The completions are found in the node's frame and mapped to the real one.
     const RealPath path = real_path(id);
     const PieceId fixture =
         node.tag >= 0 ? node.tag
                       : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
-    const auto give_up = search_.dive_gives_up(until);
     std::vector<PlannedTask> ahead_rest;
     std::vector<PlannedTask> plain_rest;
+    const double plain =
+        complete_greedily(rules_, model_, completable, node.state, node.pose, fixture, plain_rest,
+                          NoLookahead{}, search_.dive_gives_up(until));
     const double ahead = complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                           fixture, ahead_rest, lookahead, give_up);
-    const double plain = complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                           fixture, plain_rest, NoLookahead{}, give_up);
+                                           fixture, ahead_rest, lookahead, give_up_with(plain));
     Completion best = plain < ahead ? completed(symmetry_, path, node.g + plain, plain_rest)
                                     : completed(symmetry_, path, node.g + ahead, ahead_rest);
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
