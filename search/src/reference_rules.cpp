@@ -1,7 +1,6 @@
 #include "trussplan/search/reference_rules.hpp"
 
 #include <algorithm>
-#include <set>
 
 namespace trussplan {
 
@@ -160,19 +159,25 @@ bool AssemblyReplay::installed(PieceId piece) const {
 }
 
 std::vector<StrutId> AssemblyReplay::present_struts() const {
-  std::set<StrutId> present;
+  // Marks, not a std::set: a plan's report asks this of every step, so a set's nodes made the
+  // report quadratic in a tree's allocations (a second and a half of a 10-ring plan).
+  std::vector<char> present(s_->struts().size(), 0);
   for (std::size_t u = 0; u < status_.size(); ++u) {
     const char st = status_[u];
     if (st == 0) continue;
     const Unit& unit = s_->units()[u];
-    if (unit.kind == UnitKind::Octahedron && st != kFull) {
-      const Piece& half = s_->piece(s_->piece_of(static_cast<UnitId>(u), Hour::from_index(st - 1)));
-      present.insert(half.struts.begin(), half.struts.end());
-    } else {
-      present.insert(unit.struts.begin(), unit.struts.end());
-    }
+    const std::vector<StrutId>& struts =
+        unit.kind == UnitKind::Octahedron && st != kFull
+            ? s_->piece(s_->piece_of(static_cast<UnitId>(u), Hour::from_index(st - 1))).struts
+            : unit.struts;
+    for (const StrutId id : struts)
+      present[static_cast<std::size_t>(id)] = 1;
   }
-  return {present.begin(), present.end()};
+  std::vector<StrutId> out;
+  for (std::size_t id = 0; id < present.size(); ++id) {
+    if (present[id] != 0) out.push_back(static_cast<StrutId>(id));
+  }
+  return out;
 }
 
 std::vector<StrutId> AssemblyReplay::struts_added_by(PieceId piece) const {
