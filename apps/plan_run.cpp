@@ -1,5 +1,9 @@
 #include "plan_run.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
 #include "trussplan/io/plan_file.hpp"
 #include "trussplan/search/completion_oracle.hpp"
 #include "usage_error.hpp"
@@ -38,6 +42,25 @@ AssemblyPlanRun plan_with_greedy_comparison(const Structure& s, const CostEvalua
     }
     return run;
   });
+}
+
+Budget reserve_for_reports(const Structure& s, const CostEvaluator& costs, const Budget& budget,
+                           int reports) {
+  if (!budget.deadline || s.struts().empty() || s.pieces().empty()) return budget;
+  // Each step's analysis is of part of the truss, so at most the whole truss's, timed here.
+  std::vector<StrutId> every(s.struts().size());
+  for (std::size_t k = 0; k < every.size(); ++k)
+    every[k] = static_cast<StrutId>(k);
+  const auto started = std::chrono::steady_clock::now();
+  (void)costs.stability(every, s.pieces().front().nodes);
+  const auto now = std::chrono::steady_clock::now();
+  const auto one = now - started;
+  const auto wanted = one * s.task_count() * reports;
+  const auto left = *budget.deadline - now;
+  Budget reserved = budget;
+  if (left > std::chrono::steady_clock::duration::zero())
+    *reserved.deadline -= std::min(wanted, left / 2);
+  return reserved;
 }
 
 std::string plan_file_text(const Structure& s, const CostEvaluator& costs,

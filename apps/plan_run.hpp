@@ -33,6 +33,12 @@ AssemblyPlanRun plan_with_greedy_comparison(const Structure& structure, const Co
                                             const PlanOptions& options);
 
 /// The plan file (docs/plan-format.md) as written: io::plan_json indented by 2, a final newline.
+/// `budget` with its deadline moved earlier by what `reports` reports of the plan will take
+/// after the search (each analyses the stability of every step: 0.75 s on the 10-ring), at most
+/// by half the time left, so that `--time-limit S` returns within S.
+Budget reserve_for_reports(const Structure& structure, const CostEvaluator& costs,
+                           const Budget& budget, int reports);
+
 std::string plan_file_text(const Structure& structure, const CostEvaluator& costs,
                            const CostWeights& weights, const PlanResult& result,
                            const PlanResult* greedy = nullptr);
