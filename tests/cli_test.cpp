@@ -472,6 +472,21 @@ TEST_F(CliTest, PlansTheThreeAndFourRingHexagonsUnderRotationToProvenOptima) {
   }
 }
 
+TEST_F(CliTest, TheTenRingPastTwoThousandBitsGetsAnAnytimePlanThatPassesCheck) {
+  // 2,670 struts, a 2,368-bit state: held in the 64-word width.
+  const fs::path file = scratch_ / "plan.json";
+  const Result r =
+      run("plan --hexagon 10 --cost rotation --time-limit 3 -q -o " + quoted(file.string()));
+  ASSERT_EQ(r.exit_code, 21) << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(read_text(file));
+  EXPECT_EQ(plan["status"], "incomplete");
+  EXPECT_EQ(plan["tasks"].size(), 1141u);
+  EXPECT_GT(plan["lower_bound"].get<double>(), 0.0);
+  EXPECT_LE(plan["lower_bound"].get<double>(), plan["upper_bound"].get<double>());
+  const Result checked = run("check " + quoted(file.string()));
+  EXPECT_EQ(checked.exit_code, 0) << checked.err;
+}
+
 TEST_F(CliTest, AnytimePlanOnTheFourRingReturnsWithinItsTimeLimitWithAPlanAndABound) {
   const fs::path file = scratch_ / "plan.json";
   const auto start = std::chrono::steady_clock::now();
