@@ -34,4 +34,9 @@ inline std::chrono::steady_clock::duration seconds(double s) {
       std::chrono::duration<double>(s));
 }
 
+/// Seconds of the steady clock since `start`: what a run reports as its duration.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace trussplan::detail

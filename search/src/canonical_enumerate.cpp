@@ -11,6 +11,7 @@
 namespace trussplan {
 
 using boost::multiprecision::cpp_int;
+using detail::seconds_since;
 
 boost::multiprecision::cpp_int CanonicalEnumeration::sequences() const {
   return alive_counted() && !alive_paths.empty() ? alive_paths.back().value_or(0) : cpp_int(0);
@@ -42,10 +43,6 @@ std::vector<Symmetry> enumeration_symmetries(const RuleTables<W>& rules,
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 template <int W>
 using Expander = detail::LayerExpander<W>;

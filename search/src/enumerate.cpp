@@ -33,11 +33,8 @@ Bits<W> first_piece_state(const RuleTables<W>& rules, PieceId piece) {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 using detail::direction_count;
+using detail::seconds_since;
 
 /// Successors of `s`; from the empty state only `first` when one is given.
 template <int W>

@@ -179,8 +179,7 @@ class LayerExpander {
     const auto phase2_start = std::chrono::steady_clock::now();
     phase_seconds_[0] += std::chrono::duration<double>(phase2_start - phase1_start).count();
     const RunStatus deduplicated = deduplicate(held_bytes);
-    phase_seconds_[1] +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - phase2_start).count();
+    phase_seconds_[1] += seconds_since(phase2_start);
     if (deduplicated != RunStatus::Complete) return deduplicated;
     // The buckets become the next layer; the next layer's old buffers are reused next time.
     next.segments.resize(kBuckets);

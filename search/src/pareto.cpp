@@ -265,10 +265,6 @@ PassOutcome<W> pareto_on_graph(const RuleTables<W>& rules, const AliveGraph<W>& 
   return out;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 std::vector<std::size_t> non_dominated(const std::vector<std::pair<double, double>>& points) {

@@ -130,10 +130,6 @@ namespace {
 
 using namespace detail;
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 // ---------------------------------------------------------------------------------------------
 // Budgets: every engine polls them every kPollInterval units of work (budget_poll.hpp). After a
 // stop the engines still complete a plan greedily (below) for the upper bound; that extra work is

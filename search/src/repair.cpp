@@ -23,6 +23,7 @@
 namespace trussplan {
 
 using detail::kInfinity;
+using detail::seconds_since;
 
 namespace {
 
@@ -647,8 +648,7 @@ struct RestructurePlanner<W>::Impl {
     result.stats.stability_analyses += up.stats.stability_analyses;
     result.stats.memory_bytes =
         std::max({result.stats.memory_bytes, down.stats.memory_bytes, up.stats.memory_bytes});
-    result.stats.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.stats.seconds = seconds_since(started);
     return result;
   }
 
@@ -722,8 +722,7 @@ struct RestructurePlanner<W>::Impl {
     result.stats.states_generated = search.generated();
     result.stats.stability_analyses = model.analyses() - analyses_before;
     result.stats.memory_bytes = search.memory_bytes() + planner.memory_bytes();
-    result.stats.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    result.stats.seconds = seconds_since(started);
     detail::Completion& incumbent = search.incumbent();
     if (result.run_status != RunStatus::Complete) {
       result.status = PlanStatus::Incomplete;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "budget_poll.hpp"
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/planner.hpp"
@@ -10,6 +11,8 @@
 
 namespace trussplan {
 namespace {
+
+using detail::seconds_since;
 
 /// The probability that a walk from the source, choosing each task uniformly among the feasible
 /// ones (a task is a piece: its approach direction does not change the state), ends in the
@@ -190,7 +193,7 @@ CandidateScore score_candidate(const CostEvaluator& costs, const ScoreOptions& o
   dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
     score_with<decltype(words)::value>(s, costs, options, out);
   });
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = seconds_since(start);
   return out;
 }
 
