@@ -33,9 +33,8 @@ ExitCode run_plan(const PlanCommandOptions& options) {
   plan_options.weights = weights;
   if (!options.first.empty())
     plan_options.first_piece = parse_piece_spec(s, "--first", options.first);
-  // The table (or the plan file on stdout), and the plan file when written too.
-  const int reports = options.output.empty() ? 1 : 2;
-  plan_options.budget = reserve_for_reports(s, costs, options.control.budget(), reports);
+  // The table and the plan file share one replay (emit_plan).
+  plan_options.budget = reserve_for_report(s, costs, options.control.budget());
   plan_options.threads = options.control.threads();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
   plan_options.progress = progress.get();

@@ -44,14 +44,17 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
   const bool has_plan = result.status != PlanStatus::Incomplete || !result.tasks.empty();
   const bool to_file = !output.empty() && !is_stdout(output) && has_plan;
   json = json || is_stdout(output);
+  // One replay for the file and the table: it analyses the stability of every step.
+  const io::PlanReplay replay = io::replay_plan(s, costs, result);
   if (to_file || json) {
-    const std::string text = plan_file_text(s, costs, weights, result, compare);
+    const std::string text =
+        io::plan_json(s, costs, weights, result, compare, replay).dump(2) + "\n";
     // Atomic: an interruption or a full disk never leaves a half-written plan file.
     if (to_file) io::write_file_atomically(output, text);
     if (json) std::cout << text;
   }
   if (!json) {
-    std::cout << io::plan_table(s, costs, weights, result, compare);
+    std::cout << io::plan_table(s, costs, weights, result, compare, replay);
     if (!has_plan && !output.empty()) std::cout << "no plan yet: " << output << " not written\n";
   }
 }

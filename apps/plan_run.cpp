@@ -44,8 +44,7 @@ AssemblyPlanRun plan_with_greedy_comparison(const Structure& s, const CostEvalua
   });
 }
 
-Budget reserve_for_reports(const Structure& s, const CostEvaluator& costs, const Budget& budget,
-                           int reports) {
+Budget reserve_for_report(const Structure& s, const CostEvaluator& costs, const Budget& budget) {
   if (!budget.deadline || s.struts().empty() || s.pieces().empty()) return budget;
   // Each step's analysis is of part of the truss, timed here whole. A sparse factorisation of
   // these flat trusses grows about as the 1.5th power of their size, so a plan's growing
@@ -58,7 +57,7 @@ Budget reserve_for_reports(const Structure& s, const CostEvaluator& costs, const
   (void)costs.stability(every, s.pieces().front().nodes);
   const auto now = std::chrono::steady_clock::now();
   const auto one = now - started;
-  const auto wanted = one * s.task_count() * reports * 2 / 5;
+  const auto wanted = one * s.task_count() * 2 / 5;
   const auto left = *budget.deadline - now;
   Budget reserved = budget;
   if (left > std::chrono::steady_clock::duration::zero())

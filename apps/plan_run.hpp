@@ -33,11 +33,11 @@ AssemblyPlanRun plan_with_greedy_comparison(const Structure& structure, const Co
                                             const PlanOptions& options);
 
 /// The plan file (docs/plan-format.md) as written: io::plan_json indented by 2, a final newline.
-/// `budget` with its deadline moved earlier by what `reports` reports of the plan will take
-/// after the search (each analyses the stability of every step: 0.75 s on the 10-ring), at most
-/// by half the time left, so that `--time-limit S` returns within S.
-Budget reserve_for_reports(const Structure& structure, const CostEvaluator& costs,
-                           const Budget& budget, int reports);
+/// `budget` with its deadline moved earlier by what the plan's report will take after the
+/// search (it analyses the stability of every step: 0.9 s on the 10-ring), at most by half the
+/// time left, so that `--time-limit S` returns within S.
+Budget reserve_for_report(const Structure& structure, const CostEvaluator& costs,
+                          const Budget& budget);
 
 std::string plan_file_text(const Structure& structure, const CostEvaluator& costs,
                            const CostWeights& weights, const PlanResult& result,

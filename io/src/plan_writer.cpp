@@ -55,18 +55,8 @@ double clean(double x) {
   return std::abs(x) < 1e-12 ? 0.0 : x;
 }
 
-/// Per task: struts added (before installing it) and the cost breakdown.
-struct Replayed {
-  std::vector<std::vector<StrutId>> added;
-  std::vector<CostVector> costs;
-  CostVector replacement{};
-  CostVector totals{};
-  /// A repair's strut replacement comes before this task (the first installation); -1 for none.
-  int replaced_before = -1;
-};
-
-Replayed replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
-  Replayed out;
+PlanReplay replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
+  PlanReplay out;
   AssemblyReplay replay(s);
   for (PieceId p : r.scenario.start)
     replay.install(p);
@@ -141,9 +131,17 @@ std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& ta
   return out;
 }
 
+PlanReplay replay_plan(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
+  return replay(s, costs, r);
+}
+
 ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
-  const Replayed rep = replay(s, costs, r);
+  return plan_json(s, costs, weights, r, greedy, replay(s, costs, r));
+}
+
+ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                       const PlanResult& r, const PlanResult* greedy, const PlanReplay& rep) {
   ordered_json j;
   j["format"] = kPlanFormatName;
   j["version"] = kPlanFormatVersion;
@@ -294,7 +292,7 @@ std::string replacement_line(const Structure& s, const PlanScenario& scenario,
 
 /// What to do, step by step: the piece, the approach hour, the pose and the strut motions.
 std::string task_table(const Structure& s, const CostEvaluator& costs, const PlanResult& r,
-                       const Replayed& rep) {
+                       const PlanReplay& rep) {
   std::string out =
       fmt::format("{:>4}  {:<7} {:<10} {:<11} {:>3} {:>7} {:>9} {:>8}  {}\n", "step", "action",
                   "piece", "role", "dir", "table", "carriage", "base", "struts");
@@ -314,7 +312,7 @@ std::string task_table(const Structure& s, const CostEvaluator& costs, const Pla
 
 /// What each step costs, every term whatever was optimised, and what the numbers mean where a
 /// reader could misread them.
-std::string cost_table(const PlanResult& r, const Replayed& rep) {
+std::string cost_table(const PlanResult& r, const PlanReplay& rep) {
   std::string out = fmt::format("{:>7}  {:>8} {:>12} {:>11} {:>11} {:>12}\n", "step", "rotation",
                                 "translation", "time", "energy", "stability");
   std::vector<std::size_t> mechanisms;
@@ -337,7 +335,11 @@ std::string cost_table(const PlanResult& r, const Replayed& rep) {
 
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
-  const Replayed rep = replay(s, costs, r);
+  return plan_table(s, costs, weights, r, greedy, replay(s, costs, r));
+}
+
+std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
+                       const PlanResult& r, const PlanResult* greedy, const PlanReplay& rep) {
   const PlanScenario& scenario = r.scenario;
   std::string status = to_string(r.status);
   if (r.status == PlanStatus::Incomplete) status += fmt::format(": {}", to_string(r.run_status));

@@ -86,17 +86,38 @@ std::vector<StrutMotion> strut_motions(const Structure& structure, const Planned
 /// bound, a mechanism's stability).
 nlohmann::ordered_json number_or_null(double x);
 
+/// What a plan's file and table show of each task beyond the plan itself: the struts it adds
+/// (before it is installed) and its cost under every term, one stability analysis a step.
+/// replay_plan computes it; a caller that writes both hands it to each rather than have each
+/// replay the plan (a second on the 10-ring).
+struct PlanReplay {
+  std::vector<std::vector<StrutId>> added;
+  std::vector<CostVector> costs;
+  CostVector replacement{};
+  CostVector totals{};
+  /// A repair's strut replacement comes before this task (the first installation); -1 for none.
+  int replaced_before = -1;
+};
+PlanReplay replay_plan(const Structure& structure, const CostEvaluator& costs,
+                       const PlanResult& result);
+
 /// Everything a plan file says: the truss, the facility, the objective, the engine's result,
 /// each task in full and the totals of every term. `greedy` (optional) is summarised beside an
 /// optimal plan with the saving against it.
 nlohmann::ordered_json plan_json(const Structure& structure, const CostEvaluator& costs,
                                  const CostWeights& weights, const PlanResult& result,
                                  const PlanResult* greedy = nullptr);
+nlohmann::ordered_json plan_json(const Structure& structure, const CostEvaluator& costs,
+                                 const CostWeights& weights, const PlanResult& result,
+                                 const PlanResult* greedy, const PlanReplay& replay);
 
 /// A readable table of the same plan.
 std::string plan_table(const Structure& structure, const CostEvaluator& costs,
                        const CostWeights& weights, const PlanResult& result,
                        const PlanResult* greedy = nullptr);
+std::string plan_table(const Structure& structure, const CostEvaluator& costs,
+                       const CostWeights& weights, const PlanResult& result,
+                       const PlanResult* greedy, const PlanReplay& replay);
 
 /// Reads a plan file; throws InputError naming the file, the item ("tasks[3].direction",
 /// "truss.nodes[2].layer") and the problem. It does not judge the plan (that is the checker's
