@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <vector>
 
 #include "trussplan/io/plan_file.hpp"
@@ -57,7 +58,9 @@ Budget reserve_for_report(const Structure& s, const CostEvaluator& costs, const 
   (void)costs.stability(every, s.pieces().front().nodes);
   const auto now = std::chrono::steady_clock::now();
   const auto one = now - started;
-  const auto wanted = one * s.task_count() * 2 / 5;
+  const auto tasks = static_cast<std::size_t>(s.task_count());
+  const auto threads = static_cast<std::int64_t>(report_threads(tasks));
+  const auto wanted = one * static_cast<std::int64_t>(tasks) * 2 / 5 / threads;
   const auto left = *budget.deadline - now;
   Budget reserved = budget;
   if (left > std::chrono::steady_clock::duration::zero())

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <thread>
 
 #include "node_symmetry.hpp"  // search/src: the symmetries A* folds by
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/cost_model.hpp"
+#include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/planner.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_symmetry.hpp"
@@ -630,6 +632,35 @@ TEST(PlanChecker, RejectsCorruptedPlans) {
     }
   }
   EXPECT_TRUE(clearance_caught);
+}
+
+// A plan's report analyses its steps' stability on several threads (task_cost_breakdown, from
+// 128 tasks): each step's value must be the one-by-one analysis of what stands after it.
+TEST(PlanCosts, TheReportsParallelStabilityAnalysesEqualTheOneByOneAnalyses) {
+  const Structure s = generate::hexagon(4);
+  const CostEvaluator costs(s, default_facility());
+  const PlanResult optimal = dispatch_word_count(StateLayout(s).word_count(), [&](auto w) {
+    constexpr int W = decltype(w)::value;
+    const RuleTables<W> rules(s);
+    CompletionOracle<W> oracle(rules);
+    PlanOptions options;
+    options.weights = single_term_weights(CostTerm::Rotation);
+    return plan_assembly(rules, oracle, costs, options);
+  });
+  ASSERT_EQ(optimal.status, PlanStatus::Optimal);
+  const std::vector<PlannedTask>& tasks = optimal.tasks;
+  ASSERT_GE(tasks.size(), 128u);
+  if (std::thread::hardware_concurrency() >= 2) EXPECT_GE(report_threads(tasks.size()), 2u);
+  std::uint64_t analyses = 0;
+  const std::vector<CostVector> breakdown = task_cost_breakdown(s, costs, tasks, {}, &analyses);
+  EXPECT_EQ(analyses, tasks.size() - 1);  // every step but the first pays
+  AssemblyReplay replay(s);
+  const std::vector<NodeId>& fixed = s.piece(tasks.front().piece).nodes;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    replay.install(tasks[k].piece);
+    const double expected = k == 0 ? 0.0 : costs.stability(replay.present_struts(), fixed).cost();
+    EXPECT_EQ(breakdown[k][index_of(CostTerm::Stability)], expected) << "step " << k + 1;
+  }
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 #include "trussplan/search/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "best_first_search.hpp"
 #include "budget_poll.hpp"
 #include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
+#include "layered_closure.hpp"  // run_on_threads
 #include "node_symmetry.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
@@ -80,6 +83,47 @@ int PlanScenario::removals_before_install(const std::vector<PlannedTask>& tasks)
   return k;
 }
 
+namespace {
+
+/// The stability of what stands after each of `tasks` (0 where the task pays nothing, being
+/// first, or nothing stands), analysed in parallel: each thread replays the whole plan (a table
+/// update a task) and analyses every threads-th step, so that the large late structures are
+/// shared out. The analyses were 26 s of an 18-ring plan's report.
+std::vector<double> step_deflections(const Structure& structure, const CostEvaluator& costs,
+                                     const std::vector<PlannedTask>& tasks,
+                                     const PlanScenario& scenario, const std::vector<NodeId>& fixed,
+                                     std::uint64_t* stability_analyses) {
+  std::vector<double> deflection(tasks.size(), 0.0);
+  const std::size_t threads = report_threads(tasks.size());
+  std::atomic<std::uint64_t> analysed{0};
+  detail::run_on_threads(static_cast<int>(threads), [&](int thread) {
+    AssemblyReplay replay(structure);
+    for (PieceId p : scenario.start)
+      replay.install(p);
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      const PlannedTask& t = tasks[k];
+      if (t.action == TaskAction::Install) {
+        replay.install(t.piece);
+      } else {
+        replay.remove(t.piece);
+      }
+      const bool pays = k > 0 || scenario.previous.has_value();
+      if (k % threads != static_cast<std::size_t>(thread) || !pays || replay.empty()) continue;
+      deflection[k] = costs.stability(replay.present_struts(), fixed).cost();
+      analysed.fetch_add(1, std::memory_order_relaxed);
+    }
+  });
+  if (stability_analyses != nullptr) *stability_analyses += analysed.load();
+  return deflection;
+}
+
+}  // namespace
+
+std::size_t report_threads(std::size_t tasks) {
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp<std::size_t>(tasks / 64, 1, cores);
+}
+
 std::vector<CostVector> task_cost_breakdown(const Structure& structure, const CostEvaluator& costs,
                                             const std::vector<PlannedTask>& tasks,
                                             const PlanScenario& scenario,
@@ -92,6 +136,8 @@ std::vector<CostVector> task_cost_breakdown(const Structure& structure, const Co
   const PieceId fixture = scenario.fixture_of(tasks);
   static const std::vector<NodeId> kNoNodes;
   const std::vector<NodeId>& fixed = fixture == kNone ? kNoNodes : structure.piece(fixture).nodes;
+  const std::vector<double> deflection =
+      step_deflections(structure, costs, tasks, scenario, fixed, stability_analyses);
   std::optional<PlannedTask> before = scenario.previous;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const PlannedTask& t = tasks[k];
@@ -105,15 +151,10 @@ std::vector<CostVector> task_cost_breakdown(const Structure& structure, const Co
       moved = static_cast<int>(replay.struts_added_by(t.piece).size());
     }
     if (before) {
-      // Nothing left standing cannot deflect.
-      double deflection = 0.0;
-      if (!replay.empty()) {
-        deflection = costs.stability(replay.present_struts(), fixed).cost();
-        if (stability_analyses != nullptr) ++*stability_analyses;
-      }
+      // Nothing left standing cannot deflect (step_deflections leaves it 0).
       out[k] = costs.task_costs({structure.piece(before->piece).cell, before->direction},
                                 {structure.piece(t.piece).cell, t.direction}, moved, inertia,
-                                deflection);
+                                deflection[k]);
     }
     before = t;
   }

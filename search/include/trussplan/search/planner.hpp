@@ -133,6 +133,10 @@ template <int W>
 PlanResult plan_assembly(const RuleTables<W>& rules, const LayeredStates<W>& backward,
                          const CostEvaluator& costs, const PlanOptions& options);
 
+/// The threads task_cost_breakdown analyses a plan of `tasks` tasks on: the cores, or fewer for
+/// a short plan (one below 128 tasks).
+std::size_t report_threads(std::size_t tasks);
+
 /// The per-term costs of every task of `tasks` (a task with none before it pays nothing),
 /// recomputed from the plan alone with AssemblyReplay: what plan output and the checker report.
 /// A removal pays like an installation: the motion to it with the structure present before it
