@@ -47,8 +47,7 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
   // One replay for the file and the table: it analyses the stability of every step.
   const io::PlanReplay replay = io::replay_plan(s, costs, result);
   if (to_file || json) {
-    const std::string text =
-        io::plan_json(s, costs, weights, result, compare, replay).dump(2) + "\n";
+    const std::string text = plan_file_text(s, costs, weights, result, compare, replay);
     // Atomic: an interruption or a full disk never leaves a half-written plan file.
     if (to_file) io::write_file_atomically(output, text);
     if (json) std::cout << text;

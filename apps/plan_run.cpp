@@ -71,7 +71,13 @@ Budget reserve_for_report(const Structure& s, const CostEvaluator& costs, const 
 std::string plan_file_text(const Structure& s, const CostEvaluator& costs,
                            const CostWeights& weights, const PlanResult& result,
                            const PlanResult* greedy) {
-  return io::plan_json(s, costs, weights, result, greedy).dump(2) + "\n";
+  return plan_file_text(s, costs, weights, result, greedy, io::replay_plan(s, costs, result));
+}
+
+std::string plan_file_text(const Structure& s, const CostEvaluator& costs,
+                           const CostWeights& weights, const PlanResult& result,
+                           const PlanResult* greedy, const io::PlanReplay& replay) {
+  return io::plan_json(s, costs, weights, result, greedy, replay).dump(2) + "\n";
 }
 
 }  // namespace trussplan::apps

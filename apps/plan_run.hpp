@@ -9,6 +9,7 @@
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/cost_expression.hpp"
 #include "trussplan/costs/cost_model.hpp"
+#include "trussplan/io/plan_file.hpp"
 #include "trussplan/search/planner.hpp"
 
 namespace trussplan::apps {
@@ -32,15 +33,19 @@ struct AssemblyPlanRun {
 AssemblyPlanRun plan_with_greedy_comparison(const Structure& structure, const CostEvaluator& costs,
                                             const PlanOptions& options);
 
-/// The plan file (docs/plan-format.md) as written: io::plan_json indented by 2, a final newline.
 /// `budget` with its deadline moved earlier by what the plan's report will take after the
 /// search (it analyses the stability of every step: 0.9 s on the 10-ring), at most by half the
 /// time left, so that `--time-limit S` returns within S.
 Budget reserve_for_report(const Structure& structure, const CostEvaluator& costs,
                           const Budget& budget);
 
+/// The plan file (docs/plan-format.md) as written: io::plan_json indented by 2, a final newline;
+/// from `replay` where the caller has the plan replayed already.
 std::string plan_file_text(const Structure& structure, const CostEvaluator& costs,
                            const CostWeights& weights, const PlanResult& result,
                            const PlanResult* greedy = nullptr);
+std::string plan_file_text(const Structure& structure, const CostEvaluator& costs,
+                           const CostWeights& weights, const PlanResult& result,
+                           const PlanResult* greedy, const io::PlanReplay& replay);
 
 }  // namespace trussplan::apps

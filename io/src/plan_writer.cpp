@@ -55,45 +55,6 @@ double clean(double x) {
   return std::abs(x) < 1e-12 ? 0.0 : x;
 }
 
-PlanReplay replay(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
-  PlanReplay out;
-  AssemblyReplay replay(s);
-  for (PieceId p : r.scenario.start)
-    replay.install(p);
-  // Engines only emit feasible tasks; a plan from elsewhere is replayed up to its first
-  // infeasible task, and what follows gets no struts and no costs.
-  std::vector<PlannedTask> feasible;
-  for (const PlannedTask& t : r.tasks) {
-    if (feasible.size() != out.added.size()) continue;
-    if (t.action == TaskAction::Install) {
-      if (!replay.check(t.piece).feasible()) continue;
-      out.added.push_back(replay.struts_added_by(t.piece));
-      replay.install(t.piece);
-    } else {
-      if (!replay.installed(t.piece)) continue;
-      replay.remove(t.piece);
-      if (!replay.check(t.piece).feasible()) {
-        replay.install(t.piece);
-        continue;
-      }
-      out.added.push_back(replay.struts_added_by(t.piece));
-    }
-    feasible.push_back(t);
-  }
-  out.added.resize(r.tasks.size());
-  out.costs = task_cost_breakdown(s, costs, feasible, r.scenario);
-  out.costs.resize(r.tasks.size(), CostVector{});
-  out.replacement = replacement_costs(costs, r.scenario);
-  if (r.scenario.kind == PlanKind::Repair && r.scenario.replaced_strut != kNone)
-    out.replaced_before = PlanScenario::removals_before_install(r.tasks);
-  out.totals = out.replacement;
-  for (const CostVector& v : out.costs) {
-    for (std::size_t k = 0; k < v.size(); ++k)
-      out.totals[k] += v[k];
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string_view plan_kind_word(PieceKind kind) {
@@ -132,12 +93,47 @@ std::vector<StrutMotion> strut_motions(const Structure& s, const PlannedTask& ta
 }
 
 PlanReplay replay_plan(const Structure& s, const CostEvaluator& costs, const PlanResult& r) {
-  return replay(s, costs, r);
+  PlanReplay out;
+  AssemblyReplay replay(s);
+  for (PieceId p : r.scenario.start)
+    replay.install(p);
+  // Engines only emit feasible tasks; a plan from elsewhere is replayed up to its first
+  // infeasible task, and what follows gets no struts and no costs.
+  std::vector<PlannedTask> feasible;
+  for (const PlannedTask& t : r.tasks) {
+    if (feasible.size() != out.added.size()) continue;
+    if (t.action == TaskAction::Install) {
+      if (!replay.check(t.piece).feasible()) continue;
+      out.added.push_back(replay.struts_added_by(t.piece));
+      replay.install(t.piece);
+    } else {
+      if (!replay.installed(t.piece)) continue;
+      replay.remove(t.piece);
+      if (!replay.check(t.piece).feasible()) {
+        replay.install(t.piece);
+        continue;
+      }
+      out.added.push_back(replay.struts_added_by(t.piece));
+    }
+    feasible.push_back(t);
+  }
+  out.added.resize(r.tasks.size());
+  out.costs = task_cost_breakdown(s, costs, feasible, r.scenario);
+  out.costs.resize(r.tasks.size(), CostVector{});
+  out.replacement = replacement_costs(costs, r.scenario);
+  if (r.scenario.kind == PlanKind::Repair && r.scenario.replaced_strut != kNone)
+    out.replaced_before = PlanScenario::removals_before_install(r.tasks);
+  out.totals = out.replacement;
+  for (const CostVector& v : out.costs) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      out.totals[k] += v[k];
+  }
+  return out;
 }
 
 ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
-  return plan_json(s, costs, weights, r, greedy, replay(s, costs, r));
+  return plan_json(s, costs, weights, r, greedy, replay_plan(s, costs, r));
 }
 
 ordered_json plan_json(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
@@ -335,7 +331,7 @@ std::string cost_table(const PlanResult& r, const PlanReplay& rep) {
 
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
                        const PlanResult& r, const PlanResult* greedy) {
-  return plan_table(s, costs, weights, r, greedy, replay(s, costs, r));
+  return plan_table(s, costs, weights, r, greedy, replay_plan(s, costs, r));
 }
 
 std::string plan_table(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
