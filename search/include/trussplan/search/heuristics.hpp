@@ -335,10 +335,11 @@ class RemainingCostBound {
   }
 
   /// The translation, time and energy tables of the bound (`usable`: some task is done from the
-  /// pose), in one pass over the pairs of poses. Each pose's steps are computed into one scratch
-  /// row rather than read from the shared rows: filling those for every pose would keep 32 bytes
-  /// a pair (870 MB on the 10-ring), where a search reads the rows of the poses it visits. Where
-  /// no weighted term reads a step's time or energy, its translation alone is computed.
+  /// pose), in one pass over the pairs of poses. Each step is computed where it is read
+  /// (MotionCosts::compute) rather than read from the shared rows: filling those for every pose
+  /// would keep 32 bytes a pair (870 MB on the 10-ring), where a search reads the rows of the
+  /// poses it visits. Where no weighted term reads a step's time or energy, its translation
+  /// alone is computed.
   void tabulate_motion(const std::vector<char>& usable) {
     // The nearest poses of two units, over every usable reachable direction of each, and the
     // cheapest step between them in time and in energy. A step's energy grows with the inertia
@@ -364,19 +365,14 @@ class RemainingCostBound {
     nearest_moving_energy_.assign(poses_ * units_, kInf);
     // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
     // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
-    // A step costs what the step back does (motion_costs.hpp): the steps into q are q's row.
     entry_time_.assign(poses_ + units_, kInf);
     if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
-    std::vector<MotionStep> row(poses_);
     for (std::size_t p = 0; p < poses_; ++p) {
-      for (std::size_t q = 0; q < poses_; ++q) {
-        row[q] = full_steps ? motion_.compute(p, q)
-                            : MotionStep{motion_.translation(p, q), 0.0, 0.0, 0.0};
-      }
       const bool from_usable = motion_.reachable(p) && usable[p];
       for (std::size_t q = 0; q < poses_; ++q) {
         if (!motion_.reachable(q)) continue;
-        const MotionStep& step = row[q];
+        const MotionStep step = full_steps ? motion_.compute(p, q)
+                                           : MotionStep{motion_.translation(p, q), 0.0, 0.0, 0.0};
         const std::size_t nearest_at = p * units_ + q / 6;
         nearest_translation_[nearest_at] =
             std::min(nearest_translation_[nearest_at], step.translation);
@@ -386,7 +382,8 @@ class RemainingCostBound {
               std::min(nearest_moving_energy_[nearest_at], moving_cost(Metric::Energy, p, q));
         }
         if (motion_.reachable(p) && p / 6 != q / 6) {
-          // The step from p into q, which costs what the step from q into p does.
+          // The step from p into q, which costs what the step from q into p does
+          // (motion_costs.hpp).
           entry_time_[q] = std::min(entry_time_[q], step.time);
           for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
             double& least = entry_energy_[k * (poses_ + units_) + q];
