@@ -60,20 +60,26 @@ const std::vector<CostWeights>& objectives() {
 }
 
 /// The reference facility, and with the turntable limited to 30 degrees either way (two hours
-/// of six reachable) and to 90 (four). The facility model has no carriage or base range.
+/// of six reachable) and to 90 (four); and with struts and nodes 20 times as heavy, so that on
+/// these small trusses a turn carrying the truss costs more than a step along the carriage, as
+/// it does on the larger ones. The facility model has no carriage or base range.
 struct FacilityCase {
   const char* name;
   std::optional<double> travel_limit_degrees;
+  double mass_factor = 1.0;
   Facility facility() const {
     Facility f = default_facility();
     f.turntable_travel_limit_degrees = travel_limit_degrees;
+    f.strut_mass *= mass_factor;
+    f.node_mass *= mass_factor;
     return f;
   }
 };
 void PrintTo(const FacilityCase& f, std::ostream* out) {
   *out << f.name;
 }
-const FacilityCase kFacilities[] = {{"free", std::nullopt}, {"30deg", 30.0}, {"90deg", 90.0}};
+const FacilityCase kFacilities[] = {
+    {"free", std::nullopt}, {"30deg", 30.0}, {"90deg", 90.0}, {"heavy", std::nullopt, 20.0}};
 
 /// How the bound compared with V over a set of pairs.
 struct Tally {
@@ -324,6 +330,15 @@ TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
     expect_admissible(t, std::string("nasa-102 free ") + objective);
     EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), least_mean) << objective;
   }
+}
+
+TEST(MotionBounds, ChargeTheTurnsAtTheInertiaTheyMustCarry) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const TrussTables tables(s);
+  EngineModel engine(tables, kFacilities[3].facility(), parse_cost_expression("energy"));
+  const Tally t = check_alive_pairs(engine, nullptr);
+  expect_admissible(t, "nasa-102 heavy energy");
+  EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), 0.6);
 }
 
 TEST(EngineTables, KeepTheWeightsTheyWereGiven) {

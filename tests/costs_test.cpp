@@ -365,6 +365,15 @@ TEST(Inertia, SingleStrutsByHand) {
   std::reverse(all.begin(), all.end());
   EXPECT_NEAR(costs.structure_inertia(all), total, 1e-9);
   EXPECT_GT(total, 20.0 / 3.0 + 4.0);
+  // Its parts: the rod alone and each node alone, summing to the whole.
+  EXPECT_NEAR(costs.strut_inertia(radial), 8.0 / 3.0, kTolerance);
+  EXPECT_NEAR(costs.node_inertia(node(s, 0, 2)), 2.0, kTolerance);
+  double parts = 0.0;
+  for (const StrutId e : all)
+    parts += costs.strut_inertia(e);
+  for (NodeId n = 0; n < static_cast<NodeId>(s.nodes().size()); ++n)
+    parts += costs.node_inertia(n);
+  EXPECT_NEAR(parts, total, 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -211,6 +211,14 @@ double CostEvaluator::motion_energy(Pose from, Pose to, double structure_inertia
                           structure_inertia);
 }
 
+double CostEvaluator::strut_inertia(StrutId id) const {
+  return impl_->strut_inertia.at(static_cast<std::size_t>(id));
+}
+
+double CostEvaluator::node_inertia(NodeId id) const {
+  return impl_->node_inertia.at(static_cast<std::size_t>(id));
+}
+
 double CostEvaluator::structure_inertia(std::span<const StrutId> installed) const {
   const Structure& s = impl_->structure;
   // Per-thread marks, cleared before returning: a strut or node listed twice (pieces share

@@ -95,6 +95,9 @@ class CostEvaluator {
   /// axis, plus a node mass on every node those struts touch (each node once). Struts may repeat;
   /// an id outside the structure throws std::out_of_range.
   double structure_inertia(std::span<const StrutId> installed) const;
+  /// One strut's own share of that (without its nodes), and one node's.
+  double strut_inertia(StrutId id) const;
+  double node_inertia(NodeId id) const;
   /// Self-weight analysis of the installed struts with the given nodes fixed (see stability.hpp).
   /// Struts may repeat; fixed nodes that no installed strut touches are ignored. No struts, or
   /// every touched node fixed: deflection 0. An id outside the structure throws

@@ -60,7 +60,15 @@
 //   sum of the cheapest steps into each remaining unit. A step's energy is linear in the
 //   inertia carried (energy0 + I * energy1, both parts non-negative), so the cheapest step is
 //   tabulated at a few inertias and read at the greatest one at most the current inertia, which
-//   every later step carries at least.
+//   every later step carries at least. Two more forms of that sum, each entry at least the
+//   cheaper of its cheapest step with no turn and its cheapest turn:
+//   - with the turns it must take: every heading still to visit is arrived at by a turn of its
+//     own, so that many steps turn, each at least at the current inertia
+//     (turning_entering_energy);
+//   - with an inertia schedule: a plan's later steps carry more than the current inertia, at
+//     least the whole truss's less what the tasks after them can still add, which is at most
+//     their units' shares of the inertia (scheduled_entering_energy).
+//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,910 J.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -76,6 +84,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -170,6 +179,8 @@ class RemainingCostBound {
     const double* entries = weights_.uses(CostTerm::Energy)
                                 ? &entry_energy_[inertia_step(inertia) * (poses_ + units_)]
                                 : nullptr;
+    // What the entries' bounds with turns and with an inertia schedule read (installing only).
+    Entries entries_left;
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const int offset = rules_.layout().offset(static_cast<UnitId>(u));
@@ -202,7 +213,14 @@ class RemainingCostBound {
         // nothing.
         if (from / 6 != u) {
           entering_time += entry_time_[q];
-          if (entries != nullptr) entering_energy += entries[q];
+          if (entries != nullptr) {
+            entering_energy += entries[q];
+            entries_left.add_entry(q);
+          }
+        }
+        if (entries != nullptr) {
+          entries_left.add_unit(unit_inertia_[u],
+                                unit.kind == UnitKind::Octahedron && s.field6(offset) == 0 ? 2 : 1);
         }
       }
       if (fixed_direction >= 0) {
@@ -282,6 +300,14 @@ class RemainingCostBound {
         });
         const double first = first_leg(
             [&](std::size_t k) { return nearest_moving_energy_[from * units_ + remaining[k]]; });
+        if (installs_only) {
+          // Each heading still to visit other than this one is arrived at by a turn of its own.
+          const auto turns =
+              static_cast<std::size_t>(std::popcount(headings & ~(1u << (pose % 6))));
+          entering_energy =
+              std::max({entering_energy, turning_entering_energy(entries_left, turns, inertia),
+                        scheduled_entering_energy(entries_left, inertia)});
+        }
         energy =
             std::max({energy, entering_energy, tree,
                       turning_energy(sixths, inertia) + path_bound(Metric::Energy, first, groups)});
@@ -356,8 +382,12 @@ class RemainingCostBound {
       std::vector<StrutId> every(rules_.structure().struts().size());
       for (std::size_t k = 0; k < every.size(); ++k)
         every[k] = static_cast<StrutId>(k);
-      inertia_step_ = costs_.structure_inertia(every) / (kInertiaSteps - 1);
+      whole_inertia_ = costs_.structure_inertia(every);
+      inertia_step_ = whole_inertia_ / (kInertiaSteps - 1);
       unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
+      share_inertia_by_unit();
+      entry_level_.assign(poses_ + units_, kInf);
+      entry_turning_.assign(poses_ + units_, kInf);
     }
     // The nearest pose of each unit from each pose, over every reachable direction.
     nearest_translation_.assign(poses_ * units_, kInf);
@@ -389,6 +419,12 @@ class RemainingCostBound {
             double& least = entry_energy_[k * (poses_ + units_) + q];
             least = std::min(least, step_energy(step, tabulated_inertia(k)));
           }
+          if (energy && step.energy_per_inertia > 0.0) {
+            entry_turning_[q] = std::min(entry_turning_[q], step.energy_at_rest);
+            entry_turn_slope_ = std::min(entry_turn_slope_, step.energy_per_inertia);
+          } else if (energy) {
+            entry_level_[q] = std::min(entry_level_[q], step.energy_at_rest);
+          }
         }
         if (!from_usable || !usable[q]) continue;
         const std::size_t units_at = (p / 6) * units_ + q / 6;
@@ -407,7 +443,12 @@ class RemainingCostBound {
         double* entries = &entry_energy_[k * (poses_ + units_)];
         entries[unit] = std::min(entries[unit], entries[q]);
       }
+      if (energy) {
+        entry_level_[unit] = std::min(entry_level_[unit], entry_level_[q]);
+        entry_turning_[unit] = std::min(entry_turning_[unit], entry_turning_[q]);
+      }
     }
+    if (!std::isfinite(entry_turn_slope_)) entry_turn_slope_ = 0.0;  // no step turns
     group_units(usable);
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
@@ -417,6 +458,139 @@ class RemainingCostBound {
   }
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  /// What the entries' bounds with turns and with an inertia schedule read of a node: the
+  /// targets still to be entered (the entry tables' indices), each remaining unit's share of
+  /// the inertia, and the tasks still to do. Past 256 remaining units it is not kept
+  /// (`complete` false).
+  struct Entries {
+    std::array<std::uint32_t, 256> targets;
+    std::array<double, 256> unit_inertias;
+    std::size_t entered = 0, units = 0, tasks = 0;
+    bool complete = true;
+    void add_entry(std::size_t target) {
+      if (entered == targets.size()) {
+        complete = false;
+        return;
+      }
+      targets[entered++] = static_cast<std::uint32_t>(target);
+    }
+    void add_unit(double unit_inertia, std::size_t unit_tasks) {
+      tasks += unit_tasks;
+      if (units == unit_inertias.size()) {
+        complete = false;
+        return;
+      }
+      unit_inertias[units++] = unit_inertia;
+    }
+  };
+
+  /// The entries' sum with the turns it must take: each heading still to visit other than the
+  /// current one is arrived at by a turn of its own, `turns` turning steps at least. An entry
+  /// into t costs at least A'_t = min(A_t, B_t + c * I) at the current inertia I (A_t, B_t, c
+  /// as below), and at least B_t + c * I = A'_t + max(0, B_t + c * I - A_t) if it turns; a
+  /// turning step that enters no unit costs at least the cheapest turn at I. So the rest costs
+  /// at least the sum of the A'_t plus, for the `turns` cheapest, the least of the two extras.
+  double turning_entering_energy(const Entries& schedule, std::size_t turns, double inertia) const {
+    if (!schedule.complete) return 0.0;
+    double cheapest_turn = kInf;
+    for (const Turn& t : turns_) {
+      if (std::isfinite(t.energy0))
+        cheapest_turn = std::min(cheapest_turn, t.energy0 + inertia * t.energy1);
+    }
+    std::array<double, 256> extras;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < schedule.entered; ++k) {
+      const std::size_t t = schedule.targets[k];
+      const double turning = entry_turning_[t] + entry_turn_slope_ * inertia;
+      sum += std::min(entry_level_[t], turning);
+      extras[k] = std::min(cheapest_turn, std::max(0.0, turning - entry_level_[t]));
+    }
+    if (!std::isfinite(sum)) return sum;
+    const std::size_t from_entries = std::min(turns, schedule.entered);
+    std::partial_sort(extras.begin(), extras.begin() + static_cast<std::ptrdiff_t>(from_entries),
+                      extras.begin() + static_cast<std::ptrdiff_t>(schedule.entered));
+    for (std::size_t k = 0; k < from_entries; ++k)
+      sum += extras[k];
+    return sum + static_cast<double>(turns - from_entries) * cheapest_turn;
+  }
+
+  /// The entries' sum again, each at an inertia it must carry at least, rather than all at the
+  /// current one. The j-th of the n tasks still to do carries the whole truss's inertia less
+  /// what tasks j..n add, and those n - j + 1 tasks touch as many units at most: so at least the
+  /// whole inertia less the n - j + 1 largest remaining unit inertias, and at least the current
+  /// inertia. The k-th entry is at least the k-th task. An entry into target t costs at least
+  /// min(A_t, B_t + c * I) at inertia I (A_t its cheapest step with no turn, B_t the cheapest
+  /// turning step's energy at rest, c the least energy per inertia of any turn), that is
+  /// A_t - max(0, D_t - c * I) with D_t = A_t - B_t. The entries take distinct slots; over the
+  /// slots' least inertias L_1 <= L_2 <= ..., the assignment that saves most pairs the largest
+  /// D with the smallest L (max(0, x) is convex, so sum max(0, D - c * L) is largest paired in
+  /// order), and that assignment's cost is below every real one.
+  double scheduled_entering_energy(Entries& schedule, double inertia) const {
+    if (!schedule.complete || schedule.entered == 0) return 0.0;
+    std::array<double, 256> savings;  // D_t of each entry
+    double level_sum = 0.0;
+    for (std::size_t k = 0; k < schedule.entered; ++k) {
+      const std::size_t t = schedule.targets[k];
+      const double turning = entry_turning_[t];
+      // With no step at one level, every entry turns: A_t stands at the dearest turn.
+      const double level = std::min(entry_level_[t], turning + entry_turn_slope_ * whole_inertia_);
+      if (!std::isfinite(level)) return kInf;
+      level_sum += level;
+      savings[k] = level - turning;  // -inf: no turning step, nothing saved
+    }
+    std::sort(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(schedule.entered),
+              std::greater<>());
+    std::sort(schedule.unit_inertias.begin(),
+              schedule.unit_inertias.begin() + static_cast<std::ptrdiff_t>(schedule.units),
+              std::greater<>());
+    // The last m tasks add at most the m largest unit inertias (largest[m - 1], summed).
+    std::array<double, 257> largest;
+    largest[0] = 0.0;
+    for (std::size_t k = 0; k < schedule.units; ++k)
+      largest[k + 1] = largest[k] + schedule.unit_inertias[k];
+    double saved = 0.0;
+    for (std::size_t k = 0; k < schedule.entered; ++k) {
+      const std::size_t later_tasks = std::min(schedule.tasks - k, schedule.units);
+      // A margin for the rounding of the sums: the least inertia must not come out above.
+      const double least =
+          std::max(inertia, (whole_inertia_ - largest[later_tasks]) * (1.0 - 1e-9));
+      saved += std::max(0.0, savings[k] - entry_turn_slope_ * least);
+    }
+    return level_sum - saved;
+  }
+
+  /// Each unit's share of the truss's inertia: each strut's divided evenly among the units that
+  /// hold it, each node's among the units with a strut at it. The tasks at the end of a plan
+  /// add a strut (or node) only if every task that could add it comes among them, so only if
+  /// every unit holding it is theirs: what they add is at most their units' shares.
+  void share_inertia_by_unit() {
+    const Structure& st = rules_.structure();
+    std::vector<int> strut_holders(st.struts().size(), 0);
+    std::vector<int> node_holders(st.nodes().size(), 0);
+    std::vector<std::vector<NodeId>> unit_nodes;
+    for (const Unit& unit : st.units()) {
+      std::vector<NodeId> nodes;
+      for (const StrutId e : unit.struts) {
+        ++strut_holders[static_cast<std::size_t>(e)];
+        nodes.push_back(st.strut(e).a);
+        nodes.push_back(st.strut(e).b);
+      }
+      std::sort(nodes.begin(), nodes.end());
+      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      for (const NodeId n : nodes)
+        ++node_holders[static_cast<std::size_t>(n)];
+      unit_nodes.push_back(std::move(nodes));
+    }
+    unit_inertia_.assign(units_, 0.0);
+    for (std::size_t u = 0; u < units_; ++u) {
+      for (const StrutId e : st.units()[u].struts)
+        unit_inertia_[u] += costs_.strut_inertia(e) / strut_holders[static_cast<std::size_t>(e)];
+      for (const NodeId n : unit_nodes[u])
+        unit_inertia_[u] += costs_.node_inertia(n) / node_holders[static_cast<std::size_t>(n)];
+    }
+  }
+
   static constexpr std::size_t kPairUnits = 8;
   static constexpr std::size_t kSixths = 16;  // more than any circle walk's sixths (7)
 
@@ -712,7 +886,14 @@ class RemainingCostBound {
   // A step's energy grows with the inertia of the structure carried; the cheapest steps are
   // tabulated at kInertiaSteps inertias, evenly from none to the whole truss's.
   static constexpr std::size_t kInertiaSteps = 32;
-  double inertia_step_ = 0.0;         // the whole truss's inertia / (kInertiaSteps - 1)
+  double inertia_step_ = 0.0;  // the whole truss's inertia / (kInertiaSteps - 1)
+  double whole_inertia_ = 0.0;
+  std::vector<double> unit_inertia_;  // [unit]: its struts' and their nodes', with energy costed
+  // [pose, then unit], with energy costed: the cheapest step into it from another unit's pose
+  // with no turn (entry_level_), and the least energy at rest of one that turns (entry_turning_);
+  // a turn costs at least entry_turn_slope_ more per unit of inertia carried.
+  std::vector<double> entry_level_, entry_turning_;
+  double entry_turn_slope_ = kInf;
   std::vector<double> unit_energy_;   // [inertia step][unit][unit], with energy costed
   std::vector<double> entry_energy_;  // [inertia step][pose, then unit], with energy costed
   double tabulated_inertia(std::size_t k) const { return inertia_step_ * static_cast<double>(k); }
