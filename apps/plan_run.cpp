@@ -51,11 +51,8 @@ Budget reserve_for_report(const Structure& s, const CostEvaluator& costs, const 
   // these flat trusses grows about as the 1.5th power of their size, so a plan's growing
   // structures average 0.4 of the whole's (the 10-ring: 2.7 ms whole, 0.8 ms on average over
   // its plan's 1,141 steps).
-  std::vector<StrutId> every(s.struts().size());
-  for (std::size_t k = 0; k < every.size(); ++k)
-    every[k] = static_cast<StrutId>(k);
   const auto started = std::chrono::steady_clock::now();
-  (void)costs.stability(every, s.pieces().front().nodes);
+  (void)costs.stability(s.strut_ids(), s.pieces().front().nodes);
   const auto now = std::chrono::steady_clock::now();
   const auto one = now - started;
   const auto tasks = static_cast<std::size_t>(s.task_count());

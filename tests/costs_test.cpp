@@ -54,14 +54,6 @@ UnitId unit_of_kind(const Structure& s, UnitKind kind, Cell cell) {
   return kNone;
 }
 
-std::vector<StrutId> all_struts(const Structure& s) {
-  std::vector<StrutId> out(s.struts().size());
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    out[k] = static_cast<StrutId>(k);
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Cost terms and lab poses
 
@@ -360,7 +352,7 @@ TEST(Inertia, SingleStrutsByHand) {
               8.0 / 3.0 + 20.0 / 3.0 + 0.5 * (0.0 + 4.0 + 4.0), kTolerance);
   EXPECT_EQ(costs.structure_inertia({}), 0.0);
   // The whole truss is more than any part and does not depend on the order.
-  std::vector<StrutId> all = all_struts(s);
+  std::vector<StrutId> all = s.strut_ids();
   const double total = costs.structure_inertia(all);
   std::reverse(all.begin(), all.end());
   EXPECT_NEAR(costs.structure_inertia(all), total, 1e-9);
@@ -529,7 +521,7 @@ TEST(Stability, TrivialStatesDeflectNothing) {
   for (std::size_t n = 0; n < every_node.size(); ++n) {
     every_node[n] = static_cast<NodeId>(n);
   }
-  r = costs.stability(all_struts(s), every_node);
+  r = costs.stability(s.strut_ids(), every_node);
   EXPECT_FALSE(r.mechanism);
   EXPECT_EQ(r.max_deflection, 0.0);
   EXPECT_EQ(r.free_dofs, 0);
@@ -541,11 +533,11 @@ TEST(Stability, IdsOutsideTheStructureThrowAndLeaveTheEvaluatorUsable) {
   const std::vector<StrutId> bad_strut = {0, 999};
   const std::vector<NodeId> bad_node = {-1};
   EXPECT_THROW(costs.stability(bad_strut, {}), std::out_of_range);
-  EXPECT_THROW(costs.stability(all_struts(s), bad_node), std::out_of_range);
+  EXPECT_THROW(costs.stability(s.strut_ids(), bad_node), std::out_of_range);
   EXPECT_THROW(costs.structure_inertia(bad_strut), std::out_of_range);
   const StrutId radial = strut(s, node(s, 0, 0), node(s, 0, 2));
   EXPECT_NEAR(costs.structure_inertia(std::vector<StrutId>{radial}), 8.0 / 3.0 + 2.0, kTolerance);
-  const StabilityResult floating = costs.stability(all_struts(s), std::vector<NodeId>{});
+  const StabilityResult floating = costs.stability(s.strut_ids(), std::vector<NodeId>{});
   EXPECT_EQ(floating.free_dofs, 30);  // nothing fixed: the whole truss floats
   EXPECT_TRUE(floating.mechanism);
 }
@@ -558,7 +550,7 @@ TEST(Stability, RepeatedStrutsAndUntouchedFixedNodesChangeNothing) {
   for (const Piece& p : s.pieces()) {
     twice.insert(twice.end(), p.struts.begin(), p.struts.end());
   }
-  const StabilityResult once = costs.stability(all_struts(s), first.nodes);
+  const StabilityResult once = costs.stability(s.strut_ids(), first.nodes);
   const StabilityResult repeated = costs.stability(twice, first.nodes);
   ASSERT_FALSE(once.mechanism);
   EXPECT_NEAR(repeated.max_deflection, once.max_deflection, 1e-15);
@@ -625,11 +617,11 @@ TEST(Stability, MatchesADenseSolveOnHexagonStates) {
       if (!s.piece(p).is_tetrahedron()) continue;
       ++tetrahedra;
       expect_matches_dense(
-          s, costs, all_struts(s), s.piece(p).nodes,
+          s, costs, s.strut_ids(), s.piece(p).nodes,
           "whole " + std::to_string(rings) + "-ring, fixed " + piece_label(s.piece(p)));
       // The complete 1-ring truss keeps one internal mechanism (see OneRingHexagonFlexes); the
       // 2-ring truss is stiff whichever tetrahedron holds it.
-      const StabilityResult whole = costs.stability(all_struts(s), s.piece(p).nodes);
+      const StabilityResult whole = costs.stability(s.strut_ids(), s.piece(p).nodes);
       EXPECT_EQ(whole.mechanism, rings == 1) << piece_label(s.piece(p));
     }
     EXPECT_GT(tetrahedra, 0);
@@ -659,7 +651,7 @@ TEST(Stability, MatchesADenseSolveOnRandomStrutSets) {
   for (int trial = 0; trial < 200; ++trial) {
     const double keep = 0.5 + 0.5 * uniform(random);
     std::vector<StrutId> installed;
-    for (const StrutId id : all_struts(s)) {
+    for (const StrutId id : s.strut_ids()) {
       if (uniform(random) < keep) installed.push_back(id);
     }
     const std::vector<NodeId>& fixed =

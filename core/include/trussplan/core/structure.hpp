@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numeric>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -136,6 +137,12 @@ class Structure {
   const Strut& strut(StrutId id) const { return struts_[static_cast<std::size_t>(id)]; }
   const Unit& unit(UnitId id) const { return units_[static_cast<std::size_t>(id)]; }
   const Piece& piece(PieceId id) const { return pieces_[static_cast<std::size_t>(id)]; }
+  /// Every strut's id, 0 to struts().size() - 1: the whole truss as a list of installed struts.
+  std::vector<StrutId> strut_ids() const {
+    std::vector<StrutId> ids(struts_.size());
+    std::iota(ids.begin(), ids.end(), StrutId{0});
+    return ids;
+  }
 
   /// True when the struts are exactly the lattice struts between the nodes (no explicit subset).
   bool has_all_lattice_struts() const { return all_lattice_struts_; }

@@ -379,10 +379,7 @@ class RemainingCostBound {
     const bool energy = weights_.uses(CostTerm::Energy);
     const bool full_steps = weights_.uses(CostTerm::Time) || energy;
     if (energy) {
-      std::vector<StrutId> every(rules_.structure().struts().size());
-      for (std::size_t k = 0; k < every.size(); ++k)
-        every[k] = static_cast<StrutId>(k);
-      whole_inertia_ = costs_.structure_inertia(every);
+      whole_inertia_ = costs_.structure_inertia(rules_.structure().strut_ids());
       inertia_step_ = whole_inertia_ / (kInertiaSteps - 1);
       unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
       share_inertia_by_unit();
