@@ -577,7 +577,6 @@ class AssemblySearch {
   /// that stops, with no plan, at `until` or the search's deadline, whichever is later.
   Completion dive(Id id, std::chrono::steady_clock::time_point until = {}) {
     const Node& node = search_.node(id);
-    const auto completable = [this](const State& s) { return oracle_.can_complete(s); };
     const BoundLookahead<W> lookahead{heuristic_, model_};
     // Both rankings, the better kept: with the bound's look-ahead the dives found the rotation
     // optima; adding the plain cheapest next task cut the 3-ring's translation plan after 20 s
@@ -590,10 +589,18 @@ class AssemblySearch {
       return plain < kInfinity ? search_.dive_ends(until) : search_.dive_gives_up(until);
     };
     if (node.pose < 0) {
-      Completion plain = complete_from_empty(rules_, model_, completable, firsts_, until,
-                                             NoLookahead{}, search_.dive_gives_up(until));
-      Completion ahead = complete_from_empty(rules_, model_, completable, firsts_, until, lookahead,
-                                             give_up_with(plain.cost));
+      const auto from_empty = [&](const auto& ranking, auto give_up) {
+        Completion c;
+        test_then_prove(
+            [&](const auto& accept) {
+              c = complete_from_empty(rules_, model_, accept, firsts_, until, ranking, give_up);
+              return c.cost;
+            },
+            give_up);
+        return c;
+      };
+      Completion plain = from_empty(NoLookahead{}, search_.dive_gives_up(until));
+      Completion ahead = from_empty(lookahead, give_up_with(plain.cost));
       return ahead.cost <= plain.cost ? ahead : plain;
     }
     // The completions are found in the node's frame and mapped to the real one.
@@ -601,13 +608,19 @@ class AssemblySearch {
     const PieceId fixture =
         node.tag >= 0 ? node.tag
                       : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
+    const auto from_node = [&](std::vector<PlannedTask>& rest, const auto& ranking, auto give_up) {
+      return test_then_prove(
+          [&](const auto& accept) {
+            rest.clear();
+            return complete_greedily(rules_, model_, accept, node.state, node.pose, fixture, rest,
+                                     ranking, give_up);
+          },
+          give_up);
+    };
     std::vector<PlannedTask> ahead_rest;
     std::vector<PlannedTask> plain_rest;
-    const double plain =
-        complete_greedily(rules_, model_, completable, node.state, node.pose, fixture, plain_rest,
-                          NoLookahead{}, search_.dive_gives_up(until));
-    const double ahead = complete_greedily(rules_, model_, completable, node.state, node.pose,
-                                           fixture, ahead_rest, lookahead, give_up_with(plain));
+    const double plain = from_node(plain_rest, NoLookahead{}, search_.dive_gives_up(until));
+    const double ahead = from_node(ahead_rest, lookahead, give_up_with(plain));
     Completion best = plain < ahead ? completed(symmetry_, path, node.g + plain, plain_rest)
                                     : completed(symmetry_, path, node.g + ahead, ahead_rest);
     // A long search's greedy dives stray where the bound is weak (the 3-ring under translation
@@ -618,6 +631,19 @@ class AssemblySearch {
       if (beam.cost < best.cost) best = std::move(beam);
     }
     return best;
+  }
+
+  /// `dive_with(accept)`'s cost, a dive that takes a step only where `accept` says its state
+  /// may be completed: first with the dead-end test (and the dead ends proven so far), then,
+  /// only if that dive found no way on before `give_up`, with the exact answer. Proving every
+  /// step completable walks the rest of a plan each time: most of the time before the 18-ring's
+  /// first plan. The test alone lets few dead ends through (19 on the NASA truss of its 21.9
+  /// million), and a dive that strays into one stops there, short of the goal.
+  template <typename DiveWith>
+  double test_then_prove(DiveWith&& dive_with, std::chrono::steady_clock::time_point give_up) {
+    const double tested = dive_with([this](const State& s) { return oracle_.may_complete(s); });
+    if (tested < kInfinity || std::chrono::steady_clock::now() >= give_up) return tested;
+    return dive_with([this](const State& s) { return oracle_.can_complete(s); });
   }
 
   /// The node's path completed by a beam of `width` partial plans, task by task (every plan
