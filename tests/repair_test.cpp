@@ -90,6 +90,32 @@ TEST(Restructure, DisassemblyEqualsBruteForceForEveryFixture) {
   }
 }
 
+TEST(Restructure, TheDefaultFixtureIsTheNearestPieceThatCanStartAnAssembly) {
+  // default_fixture asks the pieces nearest first and stops at the nearest that can start; here
+  // every piece is asked, in id order, and the first of the nearest kept.
+  for (const Structure& s : small_structures()) {
+    SCOPED_TRACE(s.name());
+    const CostEvaluator costs(s, default_facility());
+    SmallEngine e(s, costs, single_term_weights(CostTerm::Rotation));
+    const auto [ox, oy] = s.turntable_origin();
+    PieceId nearest = kNone;
+    double nearest_distance = std::numeric_limits<double>::infinity();
+    int startable = 0;
+    for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+      if (!e.planner.can_start_assembly(p)) continue;
+      ++startable;
+      const Cell c = s.piece(p).cell;
+      const double d = std::hypot(s.geometry().x_of(c) - ox, s.geometry().y_of(c) - oy);
+      if (d < nearest_distance - 1e-9) {
+        nearest_distance = d;
+        nearest = p;
+      }
+    }
+    EXPECT_LT(startable, static_cast<int>(s.pieces().size()));  // some piece cannot start
+    EXPECT_EQ(e.planner.default_fixture(), nearest);
+  }
+}
+
 TEST(Restructure, RepairOfEveryStrutEqualsBruteForce) {
   for (const Structure& s : small_structures()) {
     const CostEvaluator costs(s, default_facility());

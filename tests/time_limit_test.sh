@@ -19,6 +19,7 @@ commands=(
   "plan --hexagon 4 --cost time -o $work/p.json"
   "plan $data/nasa-102.json --cost stability -o $work/p.json"
   "disassemble --hexagon 3 --cost translation -o $work/p.json"
+  "disassemble --hexagon 7 --cost translation -o $work/p.json"
   "repair --hexagon 3 --strut 17 --cost translation -o $work/p.json"
   "score hexagon:3 --csv $work/s.csv"
   "compare --hexagon 3"

@@ -38,6 +38,23 @@ struct Completion {
   double cost = std::numeric_limits<double>::infinity();
 };
 
+/// `dive_with(tested)`'s cost, a dive that takes a step only into a state it is told can still
+/// be completed: first (`tested` true) by the one-sided dead-end tests and the dead ends proven
+/// so far, then, only if that dive found no way on before `give_up`, by the exact answer.
+/// Proving every step walks the rest of a plan each time where the backward set does not fit:
+/// most of the time before the 18-ring's first plan. The tests let few dead ends through (19 of
+/// the NASA truss's 21.9 million), and a dive that strays into one stops there, short of the
+/// goal.
+template <typename DiveWith>
+double test_then_prove(DiveWith&& dive_with, std::chrono::steady_clock::time_point give_up) {
+  const double tested = dive_with(true);
+  if (tested < std::numeric_limits<double>::infinity() ||
+      std::chrono::steady_clock::now() >= give_up) {
+    return tested;
+  }
+  return dive_with(false);
+}
+
 // After a stop. A stopped search still turns what it has into plans, dives from its best open
 // nodes, for kCompletionSeconds; it stops that much before the caller's deadline, so that those
 // dives end by it and `--time-limit S` returns within S.

@@ -592,9 +592,11 @@ class AssemblySearch {
       const auto from_empty = [&](const auto& ranking, auto give_up) {
         Completion c;
         test_then_prove(
-            [&](const auto& accept) {
-              c = complete_from_empty(rules_, model_, accept, firsts_, until, ranking, give_up);
-              return c.cost;
+            [&](bool tested) {
+              return accepting(tested, [&](const auto& accept) {
+                c = complete_from_empty(rules_, model_, accept, firsts_, until, ranking, give_up);
+                return c.cost;
+              });
             },
             give_up);
         return c;
@@ -610,10 +612,12 @@ class AssemblySearch {
                       : symmetry_.image(symmetry_.inverse(path.frame), path.tasks.front()).piece;
     const auto from_node = [&](std::vector<PlannedTask>& rest, const auto& ranking, auto give_up) {
       return test_then_prove(
-          [&](const auto& accept) {
-            rest.clear();
-            return complete_greedily(rules_, model_, accept, node.state, node.pose, fixture, rest,
-                                     ranking, give_up);
+          [&](bool tested) {
+            return accepting(tested, [&](const auto& accept) {
+              rest.clear();
+              return complete_greedily(rules_, model_, accept, node.state, node.pose, fixture, rest,
+                                       ranking, give_up);
+            });
           },
           give_up);
     };
@@ -633,17 +637,11 @@ class AssemblySearch {
     return best;
   }
 
-  /// `dive_with(accept)`'s cost, a dive that takes a step only where `accept` says its state
-  /// may be completed: first with the dead-end test (and the dead ends proven so far), then,
-  /// only if that dive found no way on before `give_up`, with the exact answer. Proving every
-  /// step completable walks the rest of a plan each time: most of the time before the 18-ring's
-  /// first plan. The test alone lets few dead ends through (19 on the NASA truss of its 21.9
-  /// million), and a dive that strays into one stops there, short of the goal.
-  template <typename DiveWith>
-  double test_then_prove(DiveWith&& dive_with, std::chrono::steady_clock::time_point give_up) {
-    const double tested = dive_with([this](const State& s) { return oracle_.may_complete(s); });
-    if (tested < kInfinity || std::chrono::steady_clock::now() >= give_up) return tested;
-    return dive_with([this](const State& s) { return oracle_.can_complete(s); });
+  /// `dive(accept)` with `accept` the completion oracle's answer, tested or proven.
+  template <typename Dive>
+  double accepting(bool tested, Dive&& dive) {
+    if (tested) return dive([this](const State& s) { return oracle_.may_complete(s); });
+    return dive([this](const State& s) { return oracle_.can_complete(s); });
   }
 
   /// The node's path completed by a beam of `width` partial plans, task by task (every plan

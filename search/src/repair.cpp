@@ -423,17 +423,21 @@ struct RestructurePlanner<W>::Impl {
 
     /// Appends to `tasks` a greedy completion of the job from (s, pose) in `phase`: removals
     /// that keep the job possible until it may switch (it switches at once), then installs into
-    /// states that can be completed. Its cost; +infinity when it found no way on or was still
-    /// short of the goal at `give_up`.
-    double complete_greedily(State s, int pose, std::int32_t phase, bool ahead,
+    /// states that can be completed (`tested`: as far as the dead-end tests tell,
+    /// test_then_prove). Its cost; +infinity when it found no way on or was still short of the
+    /// goal at `give_up`.
+    double complete_greedily(State s, int pose, std::int32_t phase, bool ahead, bool tested,
                              std::vector<PlannedTask>& tasks,
                              std::chrono::steady_clock::time_point give_up) {
       double total = 0.0;
-      const auto completable = [this](const State& next) { return impl.oracle.can_complete(next); };
-      const auto removable = [this](const State& before) {
+      const auto completable = [this, tested](const State& next) {
+        return tested ? impl.oracle.may_complete(next) : impl.oracle.can_complete(next);
+      };
+      const auto removable = [this, tested](const State& before) {
         if (before.none()) return true;
         if (alive != nullptr) return alive->contains(before);
-        return down == nullptr || down->can_take_down(before);
+        if (down == nullptr) return true;
+        return tested ? down->may_take_down(before) : down->can_take_down(before);
       };
       while (true) {
         if (std::chrono::steady_clock::now() > give_up) return kInfinity;
@@ -515,8 +519,16 @@ struct RestructurePlanner<W>::Impl {
       // Found in the node's frame, then mapped to the real one.
       std::vector<PlannedTask> ahead_rest;
       std::vector<PlannedTask> plain_rest;
-      const double ahead = complete_greedily(s, pose, phase, true, ahead_rest, give_up);
-      const double plain = complete_greedily(s, pose, phase, false, plain_rest, give_up);
+      const auto from_node = [&](bool ahead, std::vector<PlannedTask>& rest) {
+        return detail::test_then_prove(
+            [&](bool tested) {
+              rest.clear();
+              return complete_greedily(s, pose, phase, ahead, tested, rest, give_up);
+            },
+            give_up);
+      };
+      const double ahead = from_node(true, ahead_rest);
+      const double plain = from_node(false, plain_rest);
       return detail::completed(symmetry, real_path(id), g + std::min(ahead, plain),
                                plain < ahead ? plain_rest : ahead_rest);
     }
@@ -777,18 +789,27 @@ template <int W>
 PieceId RestructurePlanner<W>::default_fixture() const {
   const Structure& s = impl_->structure();
   const auto [ox, oy] = s.turntable_origin();
-  PieceId best = kNone;
-  double best_distance = kInfinity;
+  // Nearest first, so that only the nearest pieces are asked whether an assembly can start with
+  // them: without the backward set each answer is a search through a whole assembly, and asking
+  // every piece of the 10-ring took two minutes.
+  std::vector<std::pair<double, PieceId>> by_distance;
   for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
-    if (!can_start_assembly(p)) continue;
     const Cell c = s.piece(p).cell;
-    const double d = std::hypot(s.geometry().x_of(c) - ox, s.geometry().y_of(c) - oy);
-    if (d < best_distance - 1e-9) {
-      best_distance = d;
-      best = p;
-    }
+    by_distance.emplace_back(std::hypot(s.geometry().x_of(c) - ox, s.geometry().y_of(c) - oy), p);
   }
-  return best;
+  std::sort(by_distance.begin(), by_distance.end());
+  for (std::size_t k = 0; k < by_distance.size(); ++k) {
+    if (!can_start_assembly(by_distance[k].second)) continue;
+    // Of the pieces as near (to rounding), the first by id.
+    PieceId best = by_distance[k].second;
+    for (std::size_t j = k + 1;
+         j < by_distance.size() && by_distance[j].first <= by_distance[k].first + 1e-9; ++j) {
+      if (by_distance[j].second < best && can_start_assembly(by_distance[j].second))
+        best = by_distance[j].second;
+    }
+    return best;
+  }
+  return kNone;
 }
 
 template <int W>
