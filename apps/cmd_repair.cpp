@@ -39,7 +39,7 @@ ExitCode repair_one(const RepairOptions& options, RestructureSession<W>& session
     if (!is_stdout(options.output)) std::cout << text;
     return exit_code_of(result);
   }
-  std::cout << io::plan_table(s, session.costs, session.weights, result);
+  std::cout << io::plan_table(s, session.costs, session.weights, result, nullptr, run.replay);
   std::cout << io::wrap_long_lines(fmt::format(
       "repair of strut {} ({}): {} of {} pieces come off; removal {} (the first removal pays "
       "nothing), replacement {}, reinstallation {} ({})\n",
@@ -89,7 +89,8 @@ ExitCode survey(const RepairOptions& options, RestructureSession<W>& session) {
       throw CommandFailure(ExitCode::kInfeasible,
                            fmt::format("strut {} ({}) cannot be repaired", k, strut_ends(s, k)));
     }
-    rows.push_back({k, phases_of(s, session.costs, session.weights, r), r.objective});
+    rows.push_back(
+        {k, phases_of(session.weights, r, io::replay_plan(s, session.costs, r)), r.objective});
     if (progress) progress->advance(static_cast<std::uint64_t>(k) + 1);
   }
   if (progress) progress->end();

@@ -9,6 +9,7 @@
 
 #include "piece_spec.hpp"
 #include "plan_common.hpp"
+#include "plan_run.hpp"
 #include "restructuring.hpp"
 #include "run_control.hpp"
 #include "structure_source.hpp"
@@ -36,12 +37,13 @@ struct RestructureOptions {
 };
 
 /// The restructuring session of `options` (restructuring.hpp's with_restructure_planner): the
-/// budget of the run options, the fixture of --fixture, else `fixture_default`.
+/// budget of the run options less what the plan's report will take (reserve_for_report), the
+/// fixture of --fixture, else `fixture_default`.
 template <typename Body>
 ExitCode with_restructure_session(const RestructureOptions& options, const Structure& s,
                                   const CostEvaluator& costs, const CostWeights& weights,
                                   PieceId fixture_default, Body&& body) {
-  const Budget budget = options.control.budget();
+  const Budget budget = reserve_for_report(s, costs, options.control.budget());
   PieceId named = kNone;
   if (!options.fixture.empty()) named = parse_piece_spec(s, "--fixture", options.fixture);
   return with_restructure_planner(s, costs, weights, budget, named, fixture_default,

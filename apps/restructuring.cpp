@@ -83,16 +83,14 @@ StrutId parse_strut(const Structure& s, const std::string& option, const std::st
                    " and " + to_string(ends[1]));
 }
 
-RepairPhases phases_of(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
-                       const PlanResult& r) {
+RepairPhases phases_of(const CostWeights& w, const PlanResult& r, const io::PlanReplay& replay) {
   RepairPhases out;
   out.removed = PlanScenario::removals_before_install(r.tasks);
-  const std::vector<CostVector> per_task = task_cost_breakdown(s, costs, r.tasks, r.scenario);
-  for (std::size_t k = 0; k < per_task.size(); ++k) {
+  for (std::size_t k = 0; k < replay.costs.size(); ++k) {
     (static_cast<int>(k) < out.removed ? out.removal : out.reinstallation) +=
-        w.combine(per_task[k]);
+        w.combine(replay.costs[k]);
   }
-  out.replacement = w.combine(replacement_costs(costs, r.scenario));
+  out.replacement = w.combine(replay.replacement);
   return out;
 }
 
@@ -105,8 +103,9 @@ nlohmann::ordered_json phases_json(const RepairPhases& p) {
 
 std::string repair_file_text(const Structure& s, const CostEvaluator& costs,
                              const CostWeights& weights, const PlanResult& result,
-                             const RepairPhases& phases, const PlanResult& teardown) {
-  nlohmann::ordered_json j = io::plan_json(s, costs, weights, result);
+                             const RepairPhases& phases, const PlanResult& teardown,
+                             const io::PlanReplay& replay) {
+  nlohmann::ordered_json j = io::plan_json(s, costs, weights, result, nullptr, replay);
   j["phases"] = phases_json(phases);
   if (teardown.status == PlanStatus::Optimal) {
     j["teardown"] = {{"objective", teardown.objective},

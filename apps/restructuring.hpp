@@ -78,8 +78,8 @@ struct RepairPhases {
   double reinstallation = 0.0;
 };
 
-RepairPhases phases_of(const Structure& s, const CostEvaluator& costs, const CostWeights& w,
-                       const PlanResult& r);
+/// The phases of repair `r`, from its replay (`replay`, its tasks' costs).
+RepairPhases phases_of(const CostWeights& w, const PlanResult& r, const io::PlanReplay& replay);
 
 nlohmann::ordered_json phases_json(const RepairPhases& phases);
 
@@ -90,12 +90,15 @@ struct RepairRun {
   std::optional<RepairPhases> phases;
   std::optional<PlanResult> teardown;
   std::string file_text;
+  /// The optimal repair's replay, which its phases, its file and its table share.
+  io::PlanReplay replay;
 };
 
 /// The plan file of an optimal repair: the plan, its phases and the teardown's saving.
 std::string repair_file_text(const Structure& s, const CostEvaluator& costs,
                              const CostWeights& weights, const PlanResult& result,
-                             const RepairPhases& phases, const PlanResult& teardown);
+                             const RepairPhases& phases, const PlanResult& teardown,
+                             const io::PlanReplay& replay);
 
 /// The cheapest repair of `strut`, and what it is compared with.
 template <int W>
@@ -104,9 +107,10 @@ RepairRun repair_strut(RestructureSession<W>& session, StrutId strut) {
   run.result = session.planner.repair(strut, session.fixture, session.budget);
   if (run.result.status != PlanStatus::Optimal) return run;
   run.teardown = session.planner.teardown_and_rebuild(strut, session.fixture, session.budget);
-  run.phases = phases_of(session.structure, session.costs, session.weights, run.result);
+  run.replay = io::replay_plan(session.structure, session.costs, run.result);
+  run.phases = phases_of(session.weights, run.result, run.replay);
   run.file_text = repair_file_text(session.structure, session.costs, session.weights, run.result,
-                                   *run.phases, *run.teardown);
+                                   *run.phases, *run.teardown, run.replay);
   return run;
 }
 
