@@ -28,7 +28,7 @@ ExitCode repair_one(const RepairOptions& options, RestructureSession<W>& session
   const RepairRun run = repair_strut(session, strut);
   const PlanResult& result = run.result;
   if (result.status != PlanStatus::Optimal) {
-    emit_plan(s, session.costs, session.weights, result, nullptr, "", options.json);
+    emit_plan(s, session.costs, session.weights, result, nullptr, options.output, options.json);
     return exit_code_of(result);
   }
   const PlanResult& teardown = *run.teardown;

@@ -868,6 +868,17 @@ TEST_F(RestructureCliTest, DisassemblyRemovesEveryPieceTheFixtureLast) {
                         "tetrahedron fixture");
 }
 
+TEST_F(RestructureCliTest, AStoppedRepairStillWritesItsPlanFile) {
+  // A repair stopped by its time limit printed its plan but ignored -o.
+  const Result r = run("repair --hexagon 4 --strut 100 --cost translation --time-limit 1 -q -o " +
+                       scratch("r.json"));
+  ASSERT_EQ(r.exit_code, 21) << r.err;
+  const auto plan = nlohmann::json::parse(read_text(scratch_ / "r.json"));
+  EXPECT_EQ(plan["status"], "incomplete");
+  EXPECT_LE(plan["lower_bound"].get<double>(), plan["upper_bound"].get<double>());
+  expect_checked("r.json", "repair");
+}
+
 TEST_F(RestructureCliTest, ARepairWhoseTeardownStopsStillReportsItsBounds) {
   const std::string repair = "repair " + data("nasa-102.json") + " --strut 17 --cost rotation -q";
   const Result whole = run(repair + " --json");
