@@ -181,6 +181,35 @@ TEST(CompletionOracle, PlansOnTheLazyOracleEqualPlansOnTheFullSet) {
   });
 }
 
+TEST(CompletionOracle, AStarOnTheLazyOracleFindsTheSameFirstPiecesInfeasible) {
+  // On the lazy oracle A* dives from the empty state before it asks whether that state can be
+  // completed at all, and asks only when the dive finds no plan.
+  for_each_structure([](const auto& rules, const auto& backward) {
+    constexpr int W = std::decay_t<decltype(rules.complete_state())>::kWords;
+    const Structure& s = rules.structure();
+    const CostEvaluator costs(s, default_facility());
+    int infeasible = 0;
+    // Every third piece: a few seconds in all, feasible and infeasible first pieces alike.
+    for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); p += 3) {
+      SCOPED_TRACE(piece_label(s.piece(p)));
+      PlanOptions options;
+      options.method = PlanMethod::AStar;
+      options.weights = single_term_weights(CostTerm::Rotation);
+      options.first_piece = p;
+      CompletionOracle<W> lazy(rules);
+      const PlanResult a = plan_assembly(rules, backward, costs, options);
+      const PlanResult b = plan_assembly(rules, lazy, costs, options);
+      ASSERT_EQ(a.status, b.status);
+      if (a.status == PlanStatus::Infeasible) {
+        ++infeasible;
+        continue;
+      }
+      EXPECT_NEAR(a.objective, b.objective, 1e-9 * (1 + a.objective));
+    }
+    EXPECT_GT(infeasible, 0);
+  });
+}
+
 }  // namespace
 }  // namespace trussplan
 

@@ -171,10 +171,12 @@ class BestFirstSearch {
   ///   Completion dive(Id): a complete plan through the node, or none;
   ///   std::size_t memory_bytes(): what it holds besides the engine's tables;
   ///   RunStatus status(): Complete, or why its own work (the oracle's searches) stopped.
+  /// The planner dives after 1, 2, 4, ... expansions, from `first_dive` on (2: it dived from
+  /// the root already).
   template <typename Planner>
-  Outcome run(Planner& planner, const Budget& budget) {
+  Outcome run(Planner& planner, const Budget& budget, std::uint64_t first_dive = 1) {
     Outcome out;
-    std::uint64_t next_dive = 1;
+    std::uint64_t next_dive = first_dive;
     while (!open_.empty()) {
       const Entry top = open_.top();
       open_.pop();

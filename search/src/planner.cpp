@@ -746,11 +746,12 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                       const CostEvaluator& costs, const PlanOptions& options) {
   PlanResult result;
   result.method = "astar";
-  if (!oracle.can_complete(Bits<W>{})) {
+  const auto infeasible = [&result] {
     result.status = PlanStatus::Infeasible;
     result.objective = result.lower_bound = result.upper_bound = kInfinity;
     return result;
-  }
+  };
+  if (!oracle.lazy() && !oracle.can_complete(Bits<W>{})) return infeasible();
   TaskCostModel<W> model(rules, costs, options.weights);
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
   // Sized from the completable states up front where they are known: growing (rehashing,
@@ -759,7 +760,18 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
                             successor_bound(rules), options.budget);
   AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
   search.offer(Bits<W>{}, -1, -1, 0.0, {}, 0, [] { return 0.0; });
-  const auto outcome = search.run(assembly, options.budget);
+  std::uint64_t first_dive = 1;
+  if (oracle.lazy()) {
+    // Without the backward set, proving the empty state completable is a search through a
+    // whole assembly (8 s of the 18-ring's first plan), and the root's dive (the first node
+    // offered, id 0) is a plan, which proves it too. So the root is dived first, and the proof
+    // asked only when that dive found none.
+    Completion root = assembly.dive(0);
+    if (!(root.cost < kInfinity) && !oracle.can_complete(Bits<W>{})) return infeasible();
+    search.offer_plan(std::move(root));
+    first_dive = 2;
+  }
+  const auto outcome = search.run(assembly, options.budget, first_dive);
   result.stats.states_expanded = search.expansions();
   result.stats.states_generated = search.generated();
   result.stats.memory_bytes = search.memory_bytes() + assembly.memory_bytes();
