@@ -650,7 +650,9 @@ TEST(PlanCosts, TheReportsParallelStabilityAnalysesEqualTheOneByOneAnalyses) {
   ASSERT_EQ(optimal.status, PlanStatus::Optimal);
   const std::vector<PlannedTask>& tasks = optimal.tasks;
   ASSERT_GE(tasks.size(), 128u);
-  if (std::thread::hardware_concurrency() >= 2) EXPECT_GE(report_threads(tasks.size()), 2u);
+  if (std::thread::hardware_concurrency() >= 2) {
+    EXPECT_GE(report_threads(tasks.size()), 2u);
+  }
   std::uint64_t analyses = 0;
   const std::vector<CostVector> breakdown = task_cost_breakdown(s, costs, tasks, {}, &analyses);
   EXPECT_EQ(analyses, tasks.size() - 1);  // every step but the first pays
