@@ -68,7 +68,7 @@
 //   - with an inertia schedule: a plan's later steps carry more than the current inertia, at
 //     least the whole truss's less what the tasks after them can still add, which is at most
 //     their units' shares of the inertia (scheduled_entering_energy).
-//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,910 J.
+//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -488,8 +488,8 @@ class RemainingCostBound {
   /// as below), and at least B_t + c * I = A'_t + max(0, B_t + c * I - A_t) if it turns; a
   /// turning step that enters no unit costs at least the cheapest turn at I. So the rest costs
   /// at least the sum of the A'_t plus, for the `turns` cheapest, the least of the two extras.
-  double turning_entering_energy(const Entries& schedule, std::size_t turns, double inertia) const {
-    if (!schedule.complete) return 0.0;
+  double turning_entering_energy(const Entries& entries, std::size_t turns, double inertia) const {
+    if (!entries.complete) return 0.0;
     double cheapest_turn = kInf;
     for (const Turn& t : turns_) {
       if (std::isfinite(t.energy0))
@@ -497,16 +497,16 @@ class RemainingCostBound {
     }
     std::array<double, 256> extras;
     double sum = 0.0;
-    for (std::size_t k = 0; k < schedule.entered; ++k) {
-      const std::size_t t = schedule.targets[k];
+    for (std::size_t k = 0; k < entries.entered; ++k) {
+      const std::size_t t = entries.targets[k];
       const double turning = entry_turning_[t] + entry_turn_slope_ * inertia;
       sum += std::min(entry_level_[t], turning);
       extras[k] = std::min(cheapest_turn, std::max(0.0, turning - entry_level_[t]));
     }
     if (!std::isfinite(sum)) return sum;
-    const std::size_t from_entries = std::min(turns, schedule.entered);
+    const std::size_t from_entries = std::min(turns, entries.entered);
     std::partial_sort(extras.begin(), extras.begin() + static_cast<std::ptrdiff_t>(from_entries),
-                      extras.begin() + static_cast<std::ptrdiff_t>(schedule.entered));
+                      extras.begin() + static_cast<std::ptrdiff_t>(entries.entered));
     for (std::size_t k = 0; k < from_entries; ++k)
       sum += extras[k];
     return sum + static_cast<double>(turns - from_entries) * cheapest_turn;
@@ -522,13 +522,14 @@ class RemainingCostBound {
   /// A_t - max(0, D_t - c * I) with D_t = A_t - B_t. The entries take distinct slots; over the
   /// slots' least inertias L_1 <= L_2 <= ..., the assignment that saves most pairs the largest
   /// D with the smallest L (max(0, x) is convex, so sum max(0, D - c * L) is largest paired in
-  /// order), and that assignment's cost is below every real one.
-  double scheduled_entering_energy(Entries& schedule, double inertia) const {
-    if (!schedule.complete || schedule.entered == 0) return 0.0;
+  /// order), and that assignment's cost is below every real one. Sorts `entries`' unit
+  /// inertias.
+  double scheduled_entering_energy(Entries& entries, double inertia) const {
+    if (!entries.complete || entries.entered == 0) return 0.0;
     std::array<double, 256> savings;  // D_t of each entry
     double level_sum = 0.0;
-    for (std::size_t k = 0; k < schedule.entered; ++k) {
-      const std::size_t t = schedule.targets[k];
+    for (std::size_t k = 0; k < entries.entered; ++k) {
+      const std::size_t t = entries.targets[k];
       const double turning = entry_turning_[t];
       // With no step at one level, every entry turns: A_t stands at the dearest turn.
       const double level = std::min(entry_level_[t], turning + entry_turn_slope_ * whole_inertia_);
@@ -536,19 +537,19 @@ class RemainingCostBound {
       level_sum += level;
       savings[k] = level - turning;  // -inf: no turning step, nothing saved
     }
-    std::sort(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(schedule.entered),
+    std::sort(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(entries.entered),
               std::greater<>());
-    std::sort(schedule.unit_inertias.begin(),
-              schedule.unit_inertias.begin() + static_cast<std::ptrdiff_t>(schedule.units),
+    std::sort(entries.unit_inertias.begin(),
+              entries.unit_inertias.begin() + static_cast<std::ptrdiff_t>(entries.units),
               std::greater<>());
     // The last m tasks add at most the m largest unit inertias (largest[m - 1], summed).
     std::array<double, 257> largest;
     largest[0] = 0.0;
-    for (std::size_t k = 0; k < schedule.units; ++k)
-      largest[k + 1] = largest[k] + schedule.unit_inertias[k];
+    for (std::size_t k = 0; k < entries.units; ++k)
+      largest[k + 1] = largest[k] + entries.unit_inertias[k];
     double saved = 0.0;
-    for (std::size_t k = 0; k < schedule.entered; ++k) {
-      const std::size_t later_tasks = std::min(schedule.tasks - k, schedule.units);
+    for (std::size_t k = 0; k < entries.entered; ++k) {
+      const std::size_t later_tasks = std::min(entries.tasks - k, entries.units);
       // A margin for the rounding of the sums: the least inertia must not come out above.
       const double least =
           std::max(inertia, (whole_inertia_ - largest[later_tasks]) * (1.0 - 1e-9));
@@ -885,7 +886,7 @@ class RemainingCostBound {
   static constexpr std::size_t kInertiaSteps = 32;
   double inertia_step_ = 0.0;  // the whole truss's inertia / (kInertiaSteps - 1)
   double whole_inertia_ = 0.0;
-  std::vector<double> unit_inertia_;  // [unit]: its struts' and their nodes', with energy costed
+  std::vector<double> unit_inertia_;  // [unit]: its share_inertia_by_unit, with energy costed
   // [pose, then unit], with energy costed: the cheapest step into it from another unit's pose
   // with no turn (entry_level_), and the least energy at rest of one that turns (entry_turning_);
   // a turn costs at least entry_turn_slope_ more per unit of inertia carried.
