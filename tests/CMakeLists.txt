@@ -53,6 +53,9 @@ trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search EVERY_KE
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
 # The flat state memo the cost model memoises inertias and deflections in.
 trussplan_add_test(state_set_test state_set_test.cpp LIBS trussplan::search)
+# The packed form of the searches' stored states, against the states themselves.
+trussplan_add_test(state_codec_test state_codec_test.cpp LIBS trussplan::io)
+target_include_directories(state_codec_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 # The worked numbers and examples of docs/model.md, from the shipped data files.
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)

@@ -43,23 +43,24 @@ TEST(IdLimits, TheRegistryRefusesAStatePastItsLimitAndKeepsItsIds) {
 }
 
 // A budget poll must see the peak before it happens: the doubled hash table is allocated while
-// the old one is still held, and nodes come in chunks of 2^16.
+// the old one is still held, and nodes come in chunks of whole 2 MiB huge pages.
 TEST(IdLimits, TheNodeTableForeseesItsPeakWhileGrowing) {
   using Table = detail::NodeTable<std::uint64_t>;
   Table table(0);  // 2^16 slots
   const std::size_t slots = std::size_t{1} << 16;
-  const std::size_t chunk = (std::size_t{1} << 16) * sizeof(std::uint64_t);
+  const std::size_t chunk = std::size_t{2} << 20;  // 2^18 eight-byte nodes
   EXPECT_EQ(table.memory_bytes(), slots * sizeof(std::uint64_t));
   EXPECT_EQ(table.bytes_to_add(0), 0u);
   EXPECT_EQ(table.bytes_to_add(1), chunk);
   EXPECT_EQ(table.bytes_to_add(slots / 2), chunk);
   EXPECT_EQ(table.bytes_to_add(slots / 2 + 1), chunk + 2 * slots * sizeof(std::uint64_t));
   for (std::uint64_t key = 0; key < slots / 2; ++key)
-    table.find_or_add(key * 0x9e3779b97f4a7c15ULL, key, [&](std::uint64_t k) { return k == key; });
+    table.find_or_add(key * 0x9e3779b97f4a7c15ULL, key,
+                      [&](Table::Id, std::uint64_t k) { return k == key; });
   const std::size_t before = table.memory_bytes();
   EXPECT_EQ(table.bytes_to_add(0), 0u);
   EXPECT_EQ(table.bytes_to_add(1), 2 * slots * sizeof(std::uint64_t));
-  table.find_or_add(~std::uint64_t{0}, 7, [](std::uint64_t) { return false; });
+  table.find_or_add(~std::uint64_t{0}, 7, [](Table::Id, std::uint64_t) { return false; });
   EXPECT_EQ(table.memory_bytes(), before + slots * sizeof(std::uint64_t));  // the old one freed
 }
 
@@ -68,7 +69,7 @@ TEST(IdLimits, TheNodeTableRefusesANodePastItsLimitAndKeepsItsIds) {
   EXPECT_EQ(Table(0).id_limit(), std::size_t{std::numeric_limits<std::int32_t>::max()});
   Table table(0, 100);
   const auto same_as = [](std::uint64_t key) {
-    return [key](const std::uint64_t& node) { return node == key; };
+    return [key](Table::Id, const std::uint64_t& node) { return node == key; };
   };
   for (std::uint64_t k = 0; k < 100; ++k)
     ASSERT_EQ(table.find_or_add(k * 0x9e3779b97f4a7c15ULL, k, same_as(k)),

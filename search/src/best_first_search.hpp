@@ -25,6 +25,7 @@
 #include "cost_to_go.hpp"
 #include "node_symmetry.hpp"
 #include "node_table.hpp"
+#include "packed_state_store.hpp"
 #include "task_cost_model.hpp"
 #include "trussplan/search/budget.hpp"
 #include "trussplan/search/packed_state.hpp"
@@ -87,8 +88,8 @@ class BestFirstSearch {
   using State = Bits<W>;
   using Id = std::int32_t;
 
+  /// A node; its state is stored packed beside it (state()).
   struct Node {
-    State state;
     std::int32_t pose;  // -1: no task before
     std::int32_t tag;   // what else tells nodes apart: the first piece, the phase, or -1
     double g;
@@ -118,11 +119,13 @@ class BestFirstSearch {
     double lower_bound = 0.0;
   };
 
-  /// `expected`: the nodes the search is likely to reach, to size the table once;
-  /// `max_successors`: the most nodes one expansion offers (successor_bound()); `budget`'s id
-  /// limit caps the node ids.
-  BestFirstSearch(std::size_t expected, std::size_t max_successors, const Budget& budget)
+  /// `codec`: how the rules' states pack; `expected`: the nodes the search is likely to reach,
+  /// to size the table once; `max_successors`: the most nodes one expansion offers
+  /// (successor_bound()); `budget`'s id limit caps the node ids.
+  BestFirstSearch(StateCodec<W> codec, std::size_t expected, std::size_t max_successors,
+                  const Budget& budget)
       : nodes_(expected, budget.id_limit(NodeTable<Node>::kMaxNodes)),
+        states_(std::move(codec)),
         max_successors_(max_successors),
         deadline_(budget.deadline.value_or(std::chrono::steady_clock::time_point::max())) {}
 
@@ -133,8 +136,7 @@ class BestFirstSearch {
              std::int32_t progress, Bound&& bound) {
     std::uint64_t h = state.hash() ^ (static_cast<std::uint64_t>(pose + 7) * 0x9e3779b97f4a7c15ULL);
     h ^= static_cast<std::uint64_t>(tag + 3) * 0xc2b2ae3d27d4eb4fULL;
-    const Node fresh{state,
-                     pose,
+    const Node fresh{pose,
                      tag,
                      g,
                      0.0,
@@ -144,11 +146,14 @@ class BestFirstSearch {
                      static_cast<std::int8_t>(via.slot),
                      static_cast<std::int8_t>(via.frame),
                      false};
-    const auto [id, inserted] = nodes_.find_or_add(h ^ (h >> 29), fresh, [&](const Node& n) {
-      return n.pose == pose && n.tag == tag && n.state == state;
-    });
+    states_.stage(state);
+    const auto [id, inserted] =
+        nodes_.find_or_add(h ^ (h >> 29), fresh, [&](Id candidate, const Node& n) {
+          return n.pose == pose && n.tag == tag && states_.holds_staged(candidate);
+        });
     Node& node = nodes_[id];
     if (inserted) {
+      states_.push_back_staged();
       ++generated_;
       node.h = bound();
     } else {
@@ -166,7 +171,7 @@ class BestFirstSearch {
   }
 
   /// Expands nodes until one of the ways Outcome lists. The planner:
-  ///   bool is_goal(const Node&);
+  ///   bool is_goal(const Node&, const State&);
   ///   void expand(Id, const Node&): offers the node's successors;
   ///   Completion dive(Id): a complete plan through the node, or none;
   ///   std::size_t memory_bytes(): what it holds besides the engine's tables;
@@ -190,7 +195,7 @@ class BestFirstSearch {
       // greatest such f is a proven bound, though with an inconsistent h later ones can be less.
       popped_f_ = std::max(popped_f_, top.f);
       node.closed = true;
-      if (planner.is_goal(node)) {
+      if (planner.is_goal(node, states_[top.id])) {
         out.goal = top.id;
         out.lower_bound = node.g;
         return out;
@@ -275,6 +280,7 @@ class BestFirstSearch {
   }
 
   const Node& node(Id id) const { return nodes_[id]; }
+  State state(Id id) const { return states_[static_cast<std::size_t>(id)]; }
   /// The nodes from the start to `id`, the start excluded.
   std::vector<Id> path_to(Id id) const {
     std::vector<Id> path;
@@ -285,13 +291,15 @@ class BestFirstSearch {
 
   std::uint64_t expansions() const { return expansions_; }
   std::uint64_t generated() const { return generated_; }
-  std::size_t memory_bytes() const { return nodes_.memory_bytes() + open_.size() * sizeof(Entry); }
+  std::size_t memory_bytes() const {
+    return nodes_.memory_bytes() + states_.memory_bytes() + open_.size() * sizeof(Entry);
+  }
   /// What the engine may allocate beyond memory_bytes() before its next budget poll: the node
   /// table's growth that many expansions could set off, and the open list's vector, whose
   /// capacity doubles.
   std::size_t bytes_until_next_poll() const {
     const std::size_t more = kPollInterval * max_successors_;
-    return nodes_.bytes_to_add(more) +
+    return nodes_.bytes_to_add(more) + states_.bytes_to_add(more) +
            (std::bit_ceil(open_.size() + more) - open_.size()) * sizeof(Entry);
   }
 
@@ -312,6 +320,7 @@ class BestFirstSearch {
   static constexpr std::uint64_t kDiveInterval = std::uint64_t{1} << 16;
 
   NodeTable<Node> nodes_;
+  PackedStateStore<W> states_;  // node id's state
   std::size_t max_successors_;
   std::priority_queue<Entry, std::vector<Entry, HugePageAllocator<Entry>>, std::greater<>> open_;
   Completion incumbent_;

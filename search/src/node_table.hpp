@@ -33,9 +33,9 @@ class NodeTable {
     slots_.assign(std::bit_ceil(std::max<std::size_t>(1 << 16, 2 * expected)), kEmpty);
   }
 
-  /// The id of the node whose key `same` recognises (hash `hash`), adding `fresh` when there is
-  /// none; true when it was added. The caller keeps size() below id_limit(): past it the table
-  /// throws std::length_error rather than hand out an id that wraps.
+  /// The id of the node whose key `same`(id, node) recognises (hash `hash`), adding `fresh` when
+  /// there is none; true when it was added. The caller keeps size() below id_limit(): past it the
+  /// table throws std::length_error rather than hand out an id that wraps.
   template <typename Same>
   std::pair<Id, bool> find_or_add(std::uint64_t hash, const Node& fresh, Same&& same) {
     if ((size_ + 1) * 2 > slots_.size()) grow();
@@ -45,7 +45,7 @@ class NodeTable {
       const std::uint64_t slot = slots_[at];
       if ((slot >> 32) == tag) {
         const Id id = static_cast<Id>(slot & 0xffffffffULL);
-        if (same((*this)[id])) return {id, false};
+        if (same(id, (*this)[id])) return {id, false};
       }
       at = (at + 1) & (slots_.size() - 1);
     }
@@ -70,7 +70,7 @@ class NodeTable {
   }
   /// What adding `more` nodes may allocate beyond memory_bytes() at its peak: a growth
   /// allocates the doubled hash table while the old one is still there (a 3-ring search at 67 M
-  /// nodes held 1 GiB of old table beside 2 GiB of new), and the nodes' chunks grow 2^16 nodes
+  /// nodes held 1 GiB of old table beside 2 GiB of new), and the nodes' chunks grow one chunk
   /// at a time.
   std::size_t bytes_to_add(std::size_t more) const {
     const std::size_t chunks_then = (size_ + more + kChunk - 1) / kChunk;
@@ -81,7 +81,10 @@ class NodeTable {
   }
 
  private:
-  static constexpr std::size_t kChunkBits = 16;
+  // At least 2^16 nodes, and whole 2 MiB huge pages (huge_page_allocator.hpp): a chunk's last,
+  // partly used huge page is resident whole.
+  static constexpr std::size_t kChunkBits =
+      std::max<std::size_t>(16, 21 - std::countr_zero(sizeof(Node)));
   static constexpr std::size_t kChunk = std::size_t{1} << kChunkBits;
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   using Chunk = std::vector<Node, HugePageAllocator<Node>>;

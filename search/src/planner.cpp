@@ -538,12 +538,12 @@ class AssemblySearch {
       first_allowed_[static_cast<std::size_t>(p)] = 1;
   }
 
-  bool is_goal(const Node& n) const { return n.state == rules_.complete_state(); }
+  bool is_goal(const Node&, const State& s) const { return s == rules_.complete_state(); }
   std::size_t memory_bytes() const { return oracle_bytes(oracle_) + model_.memo_bytes(); }
   RunStatus status() const { return oracle_.status(); }
 
   void expand(Id id, const Node& node) {
-    const State s = node.state;
+    const State s = search_.state(id);
     const bool first_task = s.none();
     const double inertia = first_task ? 0.0 : model_.inertia(s);
     const std::vector<std::uint64_t> present = model_.present(s);
@@ -615,8 +615,8 @@ class AssemblySearch {
           [&](bool tested) {
             return accepting(tested, [&](const auto& accept) {
               rest.clear();
-              return complete_greedily(rules_, model_, accept, node.state, node.pose, fixture, rest,
-                                       ranking, give_up);
+              return complete_greedily(rules_, model_, accept, search_.state(id), node.pose,
+                                       fixture, rest, ranking, give_up);
             });
           },
           give_up);
@@ -663,7 +663,8 @@ class AssemblySearch {
       Entry entry;
     };
     const Node& node = search_.node(id);
-    std::vector<std::vector<Entry>> layers{{Entry{node.state, node.pose, node.g, -1, -1, -1}}};
+    std::vector<std::vector<Entry>> layers{
+        {Entry{search_.state(id), node.pose, node.g, -1, -1, -1}}};
     std::vector<Candidate> candidates;
     while (layers.back().front().state != rules_.complete_state()) {
       if (std::chrono::steady_clock::now() > until) return {};
@@ -756,7 +757,8 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   const RemainingCostBound<W> heuristic(rules, costs, options.weights);
   // Sized from the completable states up front where they are known: growing (rehashing,
   // first-touch page faults) was a third of the search time on the NASA truss.
-  BestFirstSearch<W> search(oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
+  BestFirstSearch<W> search(StateCodec<W>(rules),
+                            oracle.backward() != nullptr ? oracle.known_completable() : 1 << 16,
                             successor_bound(rules), options.budget);
   AssemblySearch<W> assembly(rules, oracle, model, heuristic, options, search);
   search.offer(Bits<W>{}, -1, -1, 0.0, {}, 0, [] { return 0.0; });

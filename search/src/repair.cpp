@@ -311,9 +311,9 @@ struct RestructurePlanner<W>::Impl {
     typename CompletionOracle<W>::Context successors_of;  // the state install_from expands
     typename detail::NodeSymmetry<W>::Images images;      // the expanded state's
 
-    bool is_goal(const Node& n) const {
-      return n.tag == kInstalling ? n.state == impl.rules.complete_state()
-                                  : job.when == Switch::Never && n.state.none();
+    bool is_goal(const Node& n, const State& s) const {
+      return n.tag == kInstalling ? s == impl.rules.complete_state()
+                                  : job.when == Switch::Never && s.none();
     }
     std::size_t memory_bytes() const {
       return impl.model.memo_bytes() + impl.oracle.memory_bytes() +
@@ -511,7 +511,7 @@ struct RestructurePlanner<W>::Impl {
     /// plan in hand neither runs past `until` or the search's deadline, whichever is later.
     detail::Completion dive(Id id, std::chrono::steady_clock::time_point until = {}) {
       const Node& node = search.node(id);
-      const State s = node.state;
+      const State s = search.state(id);
       const int pose = node.pose;
       const std::int32_t phase = node.tag;
       const double g = node.g;
@@ -534,13 +534,13 @@ struct RestructurePlanner<W>::Impl {
     }
 
     void expand(Id id, const Node& node) {
-      const State s = node.state;
+      const State s = search.state(id);
       symmetry.images(s, images);
       const bool has_before = node.pose >= 0;
       const double inertia = has_before ? impl.model.inertia(s) : 0.0;
       const std::int32_t depth = node.progress + 1;  // ties on f go to the deeper node
       if (node.tag == kInstalling) {
-        install_from(id, node, inertia, depth);
+        install_from(id, node, s, inertia, depth);
         return;
       }
       if (impl.may_switch(job, s)) {
@@ -563,8 +563,7 @@ struct RestructurePlanner<W>::Impl {
       });
     }
 
-    void install_from(Id id, const Node& node, double inertia, std::int32_t depth) {
-      const State s = node.state;
+    void install_from(Id id, const Node& node, const State& s, double inertia, std::int32_t depth) {
       const bool has_before = node.pose >= 0;
       const std::vector<std::uint64_t> present = impl.model.present(s);
       impl.oracle.prepare(s, successors_of);
@@ -705,7 +704,7 @@ struct RestructurePlanner<W>::Impl {
     if (down != nullptr) down->set_budget(searching);
     const std::uint64_t analyses_before = model.analyses();
 
-    Search search(1 << 16, detail::successor_bound(rules), searching);
+    Search search(StateCodec<W>(rules), 1 << 16, detail::successor_bound(rules), searching);
     const detail::NodeSymmetry<W>& fold = fold_for(job);
     Planner planner{*this, job, search, alive, down, fixture_bits(job.fixture), fold, {}, {}};
     const int start_pose = job.previous
