@@ -89,7 +89,7 @@ TEST(PackedStateStore, GivesBackEachStateByIdAndRecognisesOnlyItsOwn) {
   const RuleTables<2> rules(structure);
   detail::PackedStateStore<2> store{StateCodec<2>(rules)};
   EXPECT_EQ(store.memory_bytes(), 0u);
-  // Past one chunk of 2^18 states: the states of a walk, each stored 3 times over.
+  // Past one chunk (2^18 states of two words): the states of a walk, stored over and over.
   std::vector<Bits<2>> states;
   Bits<2> s{};
   while (true) {
@@ -99,14 +99,17 @@ TEST(PackedStateStore, GivesBackEachStateByIdAndRecognisesOnlyItsOwn) {
     s = next.front();
     states.push_back(s);
   }
-  const std::size_t count = (std::size_t{1} << 18) + 7;
-  EXPECT_EQ(store.bytes_to_add(count), 2 * (std::size_t{1} << 18) * store.words() * 8);
+  ASSERT_EQ(store.words(), 1);
+  ASSERT_EQ(store.chunk_states(), std::size_t{1} << 18);
+  const std::size_t count = store.chunk_states() + 7;
+  const std::size_t chunk_bytes = store.chunk_states() * 8;  // one 2 MiB huge page
+  EXPECT_EQ(store.bytes_to_add(count), 2 * chunk_bytes);
   for (std::size_t k = 0; k < count; ++k) {
     store.stage(states[k % states.size()]);
     store.push_back_staged();
   }
   ASSERT_EQ(store.size(), count);
-  EXPECT_EQ(store.memory_bytes(), 2 * (std::size_t{1} << 18) * store.words() * 8);
+  EXPECT_EQ(store.memory_bytes(), 2 * chunk_bytes);
   for (std::size_t k : {std::size_t{0}, std::size_t{1}, count / 2, count - 1}) {
     EXPECT_TRUE(store[k] == states[k % states.size()]);
     store.stage(states[k % states.size()]);
