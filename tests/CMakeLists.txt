@@ -59,6 +59,7 @@ target_include_directories(state_codec_test PRIVATE ${PROJECT_SOURCE_DIR}/search
 # The worked numbers and examples of docs/model.md, from the shipped data files.
 trussplan_add_test(model_doc_test model_doc_test.cpp LIBS trussplan::io)
 trussplan_add_test(rules_kernel_test rules_kernel_test.cpp LIBS trussplan::search)
+target_include_directories(rules_kernel_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 # The truss's symmetries under gravity: found from the model, they keep the rules and the sag.
 trussplan_add_test(symmetry_test symmetry_test.cpp LIBS trussplan::search)
 # The NASA truss's stability optimum with the first piece free against each first piece's.

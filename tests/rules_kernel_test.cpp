@@ -9,6 +9,7 @@
 #include <random>
 #include <tuple>
 
+#include "successor_frontier.hpp"  // search/src
 #include "trussplan/core/structure.hpp"
 #include "trussplan/search/rules.hpp"
 
@@ -109,6 +110,46 @@ TEST(RuleKernel, EqualsTheWalkOnOneToFourWordStates) {
     EXPECT_NE(std::find(layout_words.begin(), layout_words.end(), w), layout_words.end())
         << "no " << w << "-word layout";
   }
+}
+
+/// A dive's successors, kept up to date task by task (successor_frontier.hpp), against the walk
+/// over every unit: the same tasks, directions and order at every state of random assemblies.
+template <int W>
+void expect_frontier_equals_walk(const Structure& s) {
+  SCOPED_TRACE(s.name());
+  using Steps = std::vector<std::tuple<int, Bits<W>, unsigned>>;
+  const RuleTables<W> rules(s);
+  std::mt19937_64 random(11);
+  int states = 0;
+  for (int run = 0; run < 40; ++run) {
+    Steps first;
+    rules.for_each_successor(
+        Bits<W>{}, [&](int r, const Bits<W>& n, unsigned dirs) { first.emplace_back(r, n, dirs); });
+    const int pick = std::get<0>(first[random() % first.size()]);
+    detail::SuccessorFrontier<W> frontier(rules, rules.rule(pick).adds);
+    while (true) {
+      Steps kept, walked;
+      frontier.for_each_successor(
+          [&](int r, const Bits<W>& n, unsigned dirs) { kept.emplace_back(r, n, dirs); });
+      rules.for_each_successor(frontier.state(), [&](int r, const Bits<W>& n, unsigned dirs) {
+        walked.emplace_back(r, n, dirs);
+      });
+      ASSERT_EQ(kept, walked);
+      ++states;
+      if (kept.empty()) break;
+      const auto& [rule, next, dirs] = kept[random() % kept.size()];
+      frontier.install(rule, next);
+    }
+  }
+  EXPECT_GT(states, 1000);
+}
+
+TEST(SuccessorFrontier, EqualsTheWalkAlongRandomAssemblies) {
+  // Past RuleTables::kKernelWords the frontier keeps its own list; up to it, the kernel's walk.
+  expect_frontier_equals_walk<8>(generate::hexagon(4));
+  expect_frontier_equals_walk<16>(generate::parallelogram(12, 9));
+  expect_frontier_equals_walk<16>(generate::hexagon(3));
+  expect_frontier_equals_walk<4>(generate::hexagon(3));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "first_piece_orbits.hpp"
 #include "layered_closure.hpp"  // run_on_threads
 #include "node_symmetry.hpp"
+#include "successor_frontier.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/state_graph.hpp"
@@ -243,12 +244,13 @@ struct BoundLookahead {
 
 template <int W, typename Accept, typename Lookahead = NoLookahead>
 GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& model,
-                                 const Bits<W>& s, int pose, PieceId fixture, const Accept& accept,
-                                 const Lookahead& lookahead = {}) {
+                                 const SuccessorFrontier<W>& successors, int pose, PieceId fixture,
+                                 const Accept& accept, const Lookahead& lookahead = {}) {
+  const Bits<W>& s = successors.state();
   const double inertia = model.inertia(s);
   const std::vector<std::uint64_t> present = model.present(s);
   std::vector<GreedyStep<W>> candidates;  // each successor at its best reachable direction
-  rules.for_each_successor(s, [&](int rule_index, const Bits<W>& next, unsigned dirs) {
+  successors.for_each_successor([&](int rule_index, const Bits<W>& next, unsigned dirs) {
     const TaskRule<W>& r = rules.rule(rule_index);
     const double paid =
         model.install(model.struts_added(present, rule_index)) + model.stability(next, fixture);
@@ -276,19 +278,22 @@ GreedyStep<W> cheapest_next_task(const RuleTables<W>& rules, TaskCostModel<W>& m
 /// cost, +infinity when it found no way on or was still short of the goal at `give_up`.
 template <int W, typename Completable, typename Lookahead = NoLookahead>
 double complete_greedily(
-    const RuleTables<W>& rules, TaskCostModel<W>& model, const Completable& completable, Bits<W> s,
-    int pose, PieceId fixture, std::vector<PlannedTask>& tasks, const Lookahead& lookahead = {},
+    const RuleTables<W>& rules, TaskCostModel<W>& model, const Completable& completable,
+    const Bits<W>& s, int pose, PieceId fixture, std::vector<PlannedTask>& tasks,
+    const Lookahead& lookahead = {},
     std::chrono::steady_clock::time_point give_up = std::chrono::steady_clock::time_point::max()) {
   double total = 0.0;
-  while (s != rules.complete_state()) {
+  if (s == rules.complete_state()) return total;
+  SuccessorFrontier<W> successors(rules, s);
+  while (successors.state() != rules.complete_state()) {
     if (std::chrono::steady_clock::now() > give_up) return kInfinity;
     const GreedyStep<W> pick =
-        cheapest_next_task(rules, model, s, pose, fixture, completable, lookahead);
+        cheapest_next_task(rules, model, successors, pose, fixture, completable, lookahead);
     if (pick.rule < 0) return kInfinity;
     tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
     total += pick.cost;
     pose = model.pose_of(pick.rule, pick.slot);
-    s = pick.next;
+    successors.install(pick.rule, pick.next);
   }
   return total;
 }
@@ -838,6 +843,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     }
     if (pose < 0) continue;
     if (!oracle.can_complete(s)) dead_after = 1;
+    SuccessorFrontier<W> successors(rules, s);
     while (s != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
       if ((result.run_status = budget_status(
@@ -845,13 +851,14 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
           RunStatus::Complete) {
         break;
       }
-      const GreedyStep<W> pick =
-          cheapest_next_task(rules, model, s, pose, first, [](const Bits<W>&) { return true; });
+      const GreedyStep<W> pick = cheapest_next_task(rules, model, successors, pose, first,
+                                                    [](const Bits<W>&) { return true; });
       if (pick.rule < 0) break;
       tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
       total += pick.cost;
       pose = model.pose_of(pick.rule, pick.slot);
       s = pick.next;
+      successors.install(pick.rule, s);
       if (dead_after < 0 && !oracle.can_complete(s)) dead_after = static_cast<int>(tasks.size());
     }
     if (result.run_status != RunStatus::Complete) break;

@@ -1,6 +1,7 @@
 #include "trussplan/search/rules.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace trussplan {
 
@@ -164,6 +165,35 @@ RuleTables<W>::RuleTables(const Structure& structure, RuleKernel kernel)
     if (r.required.none()) first_piece_bits_ = std::max(first_piece_bits_, r.adds.count());
   }
   build_kernel();
+  build_readers();
+}
+
+template <int W>
+void RuleTables<W>::build_readers() {
+  const std::size_t unit_count = units_.size();
+  std::vector<int> unit_of_bit(static_cast<std::size_t>(layout_.bit_count()), -1);
+  for (std::size_t u = 0; u < unit_count; ++u) {
+    const int width = units_[u].octahedron ? 6 : 1;
+    for (int b = 0; b < width; ++b)
+      unit_of_bit[static_cast<std::size_t>(units_[u].offset + b)] = static_cast<int>(u);
+  }
+  std::vector<std::vector<int>> readers(unit_count);
+  for (int r = 0; r < static_cast<int>(rules_.size()); ++r) {
+    const State read = rules_[static_cast<std::size_t>(r)].attach_any |
+                       rules_[static_cast<std::size_t>(r)].support;
+    for (int w = 0; w < W; ++w) {
+      for (std::uint64_t bits = read.w[w]; bits != 0; bits &= bits - 1) {
+        const int unit = unit_of_bit[static_cast<std::size_t>(64 * w + std::countr_zero(bits))];
+        auto& list = readers[static_cast<std::size_t>(unit)];
+        if (list.empty() || list.back() != r) list.push_back(r);
+      }
+    }
+  }
+  reader_starts_.assign(1, 0);
+  for (const auto& list : readers) {
+    readers_.insert(readers_.end(), list.begin(), list.end());
+    reader_starts_.push_back(static_cast<int>(readers_.size()));
+  }
 }
 
 template <int W>

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "trussplan/core/structure.hpp"
@@ -91,6 +92,21 @@ class RuleTables {
   State complete_state() const { return complete_; }
   int task_count() const { return task_count_; }
   RuleKernel kernel() const { return kernel_; }
+
+  /// The indices [first, last) of unit `u`'s rules.
+  std::pair<int, int> rules_of(UnitId u) const {
+    const auto k = static_cast<std::size_t>(u);
+    return {units_[k].first_rule,
+            k + 1 < units_.size() ? units_[k + 1].first_rule : static_cast<int>(rules_.size())};
+  }
+  /// The rules whose attachment or support reads a bit of unit `u`, by increasing index. A task
+  /// that changes u can make these begin to apply, and u's own; no other rule, since installing
+  /// leaves every other unit as it was, never detaches a rule and never clears a direction.
+  std::span<const int> rules_reading(UnitId u) const {
+    const auto k = static_cast<std::size_t>(u);
+    return {readers_.data() + reader_starts_[k],
+            static_cast<std::size_t>(reader_starts_[k + 1] - reader_starts_[k])};
+  }
 
   /// Bitmask over rule.directions of the directions in which `rule` may be carried out in `s`;
   /// 0 when it cannot.
@@ -227,6 +243,7 @@ class RuleTables {
   }
 
   void build_kernel();
+  void build_readers();
 
   /// Tests one rule in a non-empty state.
   template <typename F>
@@ -252,6 +269,8 @@ class RuleTables {
   State complete_;
   int task_count_ = 0;
   int first_piece_bits_ = 0;  // the most bits a first piece (a rule that requires nothing) adds
+  std::vector<int> reader_starts_;  // unit u's rules_reading: readers_[starts[u] .. starts[u + 1])
+  std::vector<int> readers_;
 
   RuleKernel kernel_;
   std::vector<TetrahedronBlock> tetrahedron_blocks_;  // states of up to kKernelWords words
