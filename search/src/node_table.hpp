@@ -66,18 +66,17 @@ class NodeTable {
   std::size_t size() const { return size_; }
   std::size_t id_limit() const { return id_limit_; }
   std::size_t memory_bytes() const {
-    return chunks_.size() * kChunk * sizeof(Node) + slots_.size() * sizeof(std::uint64_t);
+    return chunked_resident_bytes(size_, sizeof(Node), kChunk) +
+           slots_.size() * sizeof(std::uint64_t);
   }
   /// What adding `more` nodes may allocate beyond memory_bytes() at its peak: a growth
   /// allocates the doubled hash table while the old one is still there (a 3-ring search at 67 M
-  /// nodes held 1 GiB of old table beside 2 GiB of new), and the nodes' chunks grow one chunk
-  /// at a time.
+  /// nodes held 1 GiB of old table beside 2 GiB of new), and the nodes' huge pages.
   std::size_t bytes_to_add(std::size_t more) const {
-    const std::size_t chunks_then = (size_ + more + kChunk - 1) / kChunk;
     const std::size_t growth =
         (size_ + more) * 2 > slots_.size() ? 2 * slots_.size() * sizeof(std::uint64_t) : 0;
-    return (std::max(chunks_then, chunks_.size()) - chunks_.size()) * kChunk * sizeof(Node) +
-           growth;
+    return chunked_resident_bytes(size_ + more, sizeof(Node), kChunk) -
+           chunked_resident_bytes(size_, sizeof(Node), kChunk) + growth;
   }
 
  private:

@@ -49,14 +49,10 @@ class PackedStateStore {
   /// The states one chunk holds.
   std::size_t chunk_states() const { return std::size_t{1} << chunk_bits_; }
 
-  std::size_t memory_bytes() const {
-    return chunks_.size() * chunk_words() * sizeof(std::uint64_t);
-  }
+  std::size_t memory_bytes() const { return resident_bytes(size_); }
   /// What storing `more` states may allocate beyond memory_bytes().
   std::size_t bytes_to_add(std::size_t more) const {
-    const std::size_t chunks_then = (size_ + more + chunk_mask()) >> chunk_bits_;
-    return (std::max(chunks_then, chunks_.size()) - chunks_.size()) * chunk_words() *
-           sizeof(std::uint64_t);
+    return resident_bytes(size_ + more) - resident_bytes(size_);
   }
 
  private:
@@ -69,6 +65,10 @@ class PackedStateStore {
     return 18 - std::max(0, static_cast<int>(std::bit_width(static_cast<unsigned>(words - 1))) - 3);
   }
   std::size_t chunk_mask() const { return chunk_states() - 1; }
+  std::size_t resident_bytes(std::size_t states) const {
+    return chunked_resident_bytes(states, static_cast<std::size_t>(codec_.words()) * 8,
+                                  chunk_states());
+  }
   std::size_t chunk_words() const {
     return chunk_states() * static_cast<std::size_t>(codec_.words());
   }

@@ -54,4 +54,16 @@ struct HugePageAllocator {
   }
 };
 
+/// What `items` items of `item_bytes` each, stored in chunks of `chunk_items` mapped as huge
+/// pages, make resident: every full chunk, and the touched huge pages of the last (a huge page
+/// touched at all is resident whole). Pages reserved but never touched are not counted, so a small
+/// search counts what it uses rather than a whole chunk.
+inline std::size_t chunked_resident_bytes(std::size_t items, std::size_t item_bytes,
+                                          std::size_t chunk_items) {
+  using Pages = HugePageAllocator<unsigned char>;
+  const std::size_t rest = items % chunk_items;
+  return items / chunk_items * Pages::mapped_size(chunk_items * item_bytes) +
+         (rest > 0 ? Pages::mapped_size(rest * item_bytes) : 0);
+}
+
 }  // namespace trussplan::detail
