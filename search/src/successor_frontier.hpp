@@ -3,7 +3,7 @@
 //
 // A task applies when its unit is in the state the task needs, an installed piece holds it
 // (attachment or support) and one of its directions is clear. Installing only adds bits: it
-// leaves every other unit as it was, never detaches a task and never clears a direction. So
+// leaves every other unit as it was, never detaches a task and never unblocks a direction. So
 // after a task at unit u the only tasks that can have begun to apply are u's own and those whose
 // attachment reads u (RuleTables::rules_reading); every other task that applies applied before.
 // A step tests those and the tasks that applied, a few hundred rules, where the walk over every

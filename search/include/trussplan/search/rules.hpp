@@ -101,7 +101,7 @@ class RuleTables {
   }
   /// The rules whose attachment or support reads a bit of unit `u`, by increasing index. A task
   /// that changes u can make these begin to apply, and u's own; no other rule, since installing
-  /// leaves every other unit as it was, never detaches a rule and never clears a direction.
+  /// leaves every other unit as it was, never detaches a rule and never unblocks a direction.
   std::span<const int> rules_reading(UnitId u) const {
     const auto k = static_cast<std::size_t>(u);
     return {readers_.data() + reader_starts_[k],
