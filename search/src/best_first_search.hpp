@@ -172,7 +172,7 @@ class BestFirstSearch {
 
   /// Expands nodes until one of the ways Outcome lists. The planner:
   ///   bool is_goal(const Node&, const State&);
-  ///   void expand(Id, const Node&): offers the node's successors;
+  ///   void expand(Id, const Node&, const State&): offers the node's successors;
   ///   Completion dive(Id): a complete plan through the node, or none;
   ///   std::size_t memory_bytes(): what it holds besides the engine's tables;
   ///   RunStatus status(): Complete, or why its own work (the oracle's searches) stopped.
@@ -195,7 +195,9 @@ class BestFirstSearch {
       // greatest such f is a proven bound, though with an inconsistent h later ones can be less.
       popped_f_ = std::max(popped_f_, top.f);
       node.closed = true;
-      if (planner.is_goal(node, states_[top.id])) {
+      // Unpacked once for the goal test and the expansion.
+      const State state = states_[static_cast<std::size_t>(top.id)];
+      if (planner.is_goal(node, state)) {
         out.goal = top.id;
         out.lower_bound = node.g;
         return out;
@@ -224,7 +226,7 @@ class BestFirstSearch {
         next_dive = std::min(next_dive * 2, next_dive + kDiveInterval);
         offer_plan(planner.dive(top.id));
       }
-      planner.expand(top.id, nodes_[top.id]);
+      planner.expand(top.id, nodes_[top.id], state);
     }
     out.lower_bound = incumbent_.cost;  // every node that could beat it was expanded
     return out;

@@ -283,7 +283,6 @@ double complete_greedily(
     const Lookahead& lookahead = {},
     std::chrono::steady_clock::time_point give_up = std::chrono::steady_clock::time_point::max()) {
   double total = 0.0;
-  if (s == rules.complete_state()) return total;
   SuccessorFrontier<W> successors(rules, s);
   while (successors.state() != rules.complete_state()) {
     if (std::chrono::steady_clock::now() > give_up) return kInfinity;
@@ -547,8 +546,7 @@ class AssemblySearch {
   std::size_t memory_bytes() const { return oracle_bytes(oracle_) + model_.memo_bytes(); }
   RunStatus status() const { return oracle_.status(); }
 
-  void expand(Id id, const Node& node) {
-    const State s = search_.state(id);
+  void expand(Id id, const Node& node, const State& s) {
     const bool first_task = s.none();
     const double inertia = first_task ? 0.0 : model_.inertia(s);
     const std::vector<std::uint64_t> present = model_.present(s);
@@ -844,7 +842,7 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     if (pose < 0) continue;
     if (!oracle.can_complete(s)) dead_after = 1;
     SuccessorFrontier<W> successors(rules, s);
-    while (s != rules.complete_state()) {
+    while (successors.state() != rules.complete_state()) {
       // A step can pay one stability analysis per successor: poll every step.
       if ((result.run_status = budget_status(
                options.budget, oracle_bytes(oracle) + model.memo_bytes(), oracle.status())) !=
@@ -857,12 +855,12 @@ PlanResult plan_greedy(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
       tasks.push_back(planned_task(rules.rule(pick.rule), pick.slot));
       total += pick.cost;
       pose = model.pose_of(pick.rule, pick.slot);
-      s = pick.next;
-      successors.install(pick.rule, s);
-      if (dead_after < 0 && !oracle.can_complete(s)) dead_after = static_cast<int>(tasks.size());
+      successors.install(pick.rule, pick.next);
+      if (dead_after < 0 && !oracle.can_complete(successors.state()))
+        dead_after = static_cast<int>(tasks.size());
     }
     if (result.run_status != RunStatus::Complete) break;
-    const bool complete = s == rules.complete_state();
+    const bool complete = successors.state() == rules.complete_state();
     if (complete && total < best) {
       best = total;
       result.tasks = tasks;

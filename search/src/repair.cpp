@@ -533,8 +533,7 @@ struct RestructurePlanner<W>::Impl {
                                plain < ahead ? plain_rest : ahead_rest);
     }
 
-    void expand(Id id, const Node& node) {
-      const State s = search.state(id);
+    void expand(Id id, const Node& node, const State& s) {
       symmetry.images(s, images);
       const bool has_before = node.pose >= 0;
       const double inertia = has_before ? impl.model.inertia(s) : 0.0;
