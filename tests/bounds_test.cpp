@@ -321,10 +321,14 @@ TEST(TranslationBound, AveragesMostOfTheCostToGoOnTheNasaTruss) {
 // (energy), and A* under time expanded 1,603,469 nodes instead of 277,746. Energy's cheapest steps
 // between units were then taken part by part (least at rest, least per inertia: 0.555); taken
 // whole at the inertia carried they average 0.719, and A* expands 12,862 nodes instead of 88,249.
+// The truss turns about its centre cell, so its units fall into groups of six that the turntable
+// turns onto one another, and only a unit of the same group can be entered by a pure turn: with
+// the runs through the groups that this forces on the entries, energy averages 0.733 (7,592
+// expansions).
 TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
   const Structure s = io::read_truss_file(truss_path("nasa-102"));
   const TrussTables tables(s);
-  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.7}}) {
+  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.73}}) {
     EngineModel engine(tables, default_facility(), parse_cost_expression(objective));
     const Tally t = check_alive_pairs(engine, nullptr);
     expect_admissible(t, std::string("nasa-102 free ") + objective);

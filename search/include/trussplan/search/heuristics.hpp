@@ -67,8 +67,12 @@
 //     (turning_entering_energy);
 //   - with an inertia schedule: a plan's later steps carry more than the current inertia, at
 //     least the whole truss's less what the tasks after them can still add, which is at most
-//     their units' shares of the inertia (scheduled_entering_energy).
-//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J.
+//     their units' shares of the inertia (scheduled_entering_energy). Only a unit of the same
+//     group (units the turntable turns onto one another) can be entered by a pure turn, so the
+//     entries come in runs through one group each, and a run's first entry, from another
+//     group, saves nothing.
+//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J, and the runs to
+//   6,080 J.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -306,7 +310,7 @@ class RemainingCostBound {
               static_cast<std::size_t>(std::popcount(headings & ~(1u << (pose % 6))));
           entering_energy =
               std::max({entering_energy, turning_entering_energy(entries_left, turns, inertia),
-                        scheduled_entering_energy(entries_left, inertia)});
+                        scheduled_entering_energy(entries_left, inertia, group_of_[from / 6])});
         }
         energy =
             std::max({energy, entering_energy, tree,
@@ -447,6 +451,7 @@ class RemainingCostBound {
     }
     if (!std::isfinite(entry_turn_slope_)) entry_turn_slope_ = 0.0;  // no step turns
     group_units(usable);
+    if (energy) tabulate_steps_from_other_groups();
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
       if (usable[p] && motion_.reachable(p)) usable_directions_[p / 6] |= 1u << (p % 6);
@@ -455,6 +460,30 @@ class RemainingCostBound {
   }
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  /// entry_turning_out_: the least energy at rest of a turning step into each pose, then each
+  /// unit, from a pose of a unit in another group (group_units); put_off_half_step_: the least
+  /// energy of any step into an octahedron's pose from another group's.
+  void tabulate_steps_from_other_groups() {
+    const Structure& st = rules_.structure();
+    entry_turning_out_.assign(poses_ + units_, kInf);
+    put_off_half_step_ = kInf;
+    for (std::size_t p = 0; p < poses_; ++p) {
+      if (!motion_.reachable(p)) continue;
+      for (std::size_t q = 0; q < poses_; ++q) {
+        if (!motion_.reachable(q) || group_of_[p / 6] == group_of_[q / 6]) continue;
+        const MotionStep step = motion_.compute(p, q);
+        if (step.energy_per_inertia > 0.0)
+          entry_turning_out_[q] = std::min(entry_turning_out_[q], step.energy_at_rest);
+        if (st.units()[q / 6].kind == UnitKind::Octahedron)
+          put_off_half_step_ = std::min(put_off_half_step_, step.energy_at_rest);
+      }
+    }
+    for (std::size_t q = 0; q < poses_; ++q) {
+      const std::size_t unit = poses_ + q / 6;
+      entry_turning_out_[unit] = std::min(entry_turning_out_[unit], entry_turning_out_[q]);
+    }
+  }
 
   /// What the entries' bounds with turns and with an inertia schedule read of a node: the
   /// targets still to be entered (the entry tables' indices), each remaining unit's share of
@@ -524,11 +553,30 @@ class RemainingCostBound {
   /// D with the smallest L (max(0, x) is convex, so sum max(0, D - c * L) is largest paired in
   /// order), and that assignment's cost is below every real one. Sorts `entries`' unit
   /// inertias.
-  double scheduled_entering_energy(Entries& entries, double inertia) const {
+  ///
+  /// Only an entry from a unit of the same group (group_units: units the turntable turns onto
+  /// one another) can be a pure turn, and a plan runs through a group's units in turn before it
+  /// steps to another group, so not every early slot can save. The tasks come in runs within
+  /// one group: the first run continues the group of the pose here (at most its h entries), and
+  /// every later run holds at most R entries, R the most any group has, and begins with a step
+  /// from another group's unit. That step is an entry or an octahedron's second half put off
+  /// after its first, which the entries do not count and which costs at least S. An entry from
+  /// another group costs at least min(E_t, F_t + c * I), E_t its cheapest step with no turn and
+  /// F_t its cheapest turning step from another group at rest: A_t plus at least
+  /// x(I) = max(0, min over the entries of min(E_t - A_t, F_t - A_t + c * I)), and it saves
+  /// nothing where no F_t is below its A_t. Where S is at least the largest saving plus x, a
+  /// plan costs least with the runs begun by entries, as late as they can be: slots h + 1,
+  /// h + 1 + R, ... cost x more and save nothing, and the others pair with the largest savings.
+  double scheduled_entering_energy(Entries& entries, double inertia, std::size_t here_group) const {
     if (!entries.complete || entries.entered == 0) return 0.0;
+    const std::size_t n = entries.entered;
     std::array<double, 256> savings;  // D_t of each entry
+    std::array<std::uint16_t, 256> groups;
     double level_sum = 0.0;
-    for (std::size_t k = 0; k < entries.entered; ++k) {
+    double largest_saving = -kInf;
+    bool outside_saves = false;  // some entry from another group's unit saves at rest
+    double level_extra = kInf, turning_extra = kInf;  // x(I) = max(0, min(these, this + c * I))
+    for (std::size_t k = 0; k < n; ++k) {
       const std::size_t t = entries.targets[k];
       const double turning = entry_turning_[t];
       // With no step at one level, every entry turns: A_t stands at the dearest turn.
@@ -536,9 +584,29 @@ class RemainingCostBound {
       if (!std::isfinite(level)) return kInf;
       level_sum += level;
       savings[k] = level - turning;  // -inf: no turning step, nothing saved
+      largest_saving = std::max(largest_saving, savings[k]);
+      groups[k] = group_of_target(t);
+      outside_saves = outside_saves || level > entry_turning_out_[t];
+      level_extra = std::min(level_extra, entry_level_[t] - level);
+      turning_extra = std::min(turning_extra, entry_turning_out_[t] - level);
     }
-    std::sort(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(entries.entered),
-              std::greater<>());
+    const auto outside_extra = [&](double least) {
+      return std::max(0.0, std::min(level_extra, turning_extra + entry_turn_slope_ * least));
+    };
+    // h and R; or no run breaks.
+    std::size_t here_run = n, longest_run = n;
+    if (!outside_saves && put_off_half_step_ >= largest_saving + outside_extra(whole_inertia_)) {
+      std::sort(groups.begin(), groups.begin() + static_cast<std::ptrdiff_t>(n));
+      here_run = 0;
+      longest_run = 0;
+      for (std::size_t first = 0, end = 0; first < n; first = end) {
+        while (end < n && groups[end] == groups[first])
+          ++end;
+        if (groups[first] == here_group) here_run = end - first;
+        longest_run = std::max(longest_run, end - first);
+      }
+    }
+    std::sort(savings.begin(), savings.begin() + static_cast<std::ptrdiff_t>(n), std::greater<>());
     std::sort(entries.unit_inertias.begin(),
               entries.unit_inertias.begin() + static_cast<std::ptrdiff_t>(entries.units),
               std::greater<>());
@@ -548,14 +616,22 @@ class RemainingCostBound {
     for (std::size_t k = 0; k < entries.units; ++k)
       largest[k + 1] = largest[k] + entries.unit_inertias[k];
     double saved = 0.0;
-    for (std::size_t k = 0; k < entries.entered; ++k) {
+    for (std::size_t k = 0, next = 0; k < n; ++k) {
       const std::size_t later_tasks = std::min(entries.tasks - k, entries.units);
       // A margin for the rounding of the sums: the least inertia must not come out above.
       const double least =
           std::max(inertia, (whole_inertia_ - largest[later_tasks]) * (1.0 - 1e-9));
-      saved += std::max(0.0, savings[k] - entry_turn_slope_ * least);
+      if (k >= here_run && (k - here_run) % longest_run == 0) {  // a run's first entry
+        saved -= outside_extra(least);
+      } else {
+        saved += std::max(0.0, savings[next++] - entry_turn_slope_ * least);
+      }
     }
     return level_sum - saved;
+  }
+
+  std::uint16_t group_of_target(std::size_t target) const {
+    return group_of_[target < poses_ ? target / 6 : target - poses_];
   }
 
   /// Each unit's share of the truss's inertia: each strut's divided evenly among the units that
@@ -891,6 +967,8 @@ class RemainingCostBound {
   // with no turn (entry_level_), and the least energy at rest of one that turns (entry_turning_);
   // a turn costs at least entry_turn_slope_ more per unit of inertia carried.
   std::vector<double> entry_level_, entry_turning_;
+  std::vector<double> entry_turning_out_;  // the same from other groups' units only
+  double put_off_half_step_ = kInf;        // tabulate_steps_from_other_groups
   double entry_turn_slope_ = kInf;
   std::vector<double> unit_energy_;   // [inertia step][unit][unit], with energy costed
   std::vector<double> entry_energy_;  // [inertia step][pose, then unit], with energy costed
