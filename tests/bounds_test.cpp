@@ -324,11 +324,12 @@ TEST(TranslationBound, AveragesMostOfTheCostToGoOnTheNasaTruss) {
 // The truss turns about its centre cell, so its units fall into groups of six that the turntable
 // turns onto one another, and only a unit of the same group can be entered by a pure turn: with
 // the runs through the groups that this forces on the entries, energy averages 0.733 (7,592
-// expansions).
+// expansions); with each entry's inertia also at least what the entries before it add, 0.744
+// (4,576 expansions).
 TEST(MotionBounds, CountTheWholeRestOfThePlanOnTheNasaTruss) {
   const Structure s = io::read_truss_file(truss_path("nasa-102"));
   const TrussTables tables(s);
-  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.73}}) {
+  for (const auto& [objective, least_mean] : {std::pair{"time", 0.97}, {"energy", 0.74}}) {
     EngineModel engine(tables, default_facility(), parse_cost_expression(objective));
     const Tally t = check_alive_pairs(engine, nullptr);
     expect_admissible(t, std::string("nasa-102 free ") + objective);

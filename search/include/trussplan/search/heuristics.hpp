@@ -70,9 +70,11 @@
 //     their units' shares of the inertia (scheduled_entering_energy). Only a unit of the same
 //     group (units the turntable turns onto one another) can be entered by a pure turn, so the
 //     entries come in runs through one group each, and a run's first entry, from another
-//     group, saves nothing.
-//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J, and the runs to
-//   6,080 J.
+//     group, saves nothing. The inertia an entry carries is also at least the current one plus
+//     what the entries before it add: each adds at least the shares of the struts its task
+//     installs (least_addition).
+//   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J, the runs to
+//   6,080 J and the inertia the entries add to 6,430 J.
 // - stability: 0 (a deflection is never negative).
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
@@ -219,7 +221,10 @@ class RemainingCostBound {
           entering_time += entry_time_[q];
           if (entries != nullptr) {
             entering_energy += entries[q];
-            entries_left.add_entry(q);
+            if (entries_left.complete) {
+              const unsigned value = unit.kind == UnitKind::Octahedron ? s.field6(offset) : 0u;
+              entries_left.add_entry(q, least_addition(s, u, value));
+            }
           }
         }
         if (entries != nullptr) {
@@ -491,14 +496,16 @@ class RemainingCostBound {
   /// (`complete` false).
   struct Entries {
     std::array<std::uint32_t, 256> targets;
+    std::array<double, 256> additions;  // [entry]: the least inertia its unit's task adds
     std::array<double, 256> unit_inertias;
     std::size_t entered = 0, units = 0, tasks = 0;
     bool complete = true;
-    void add_entry(std::size_t target) {
+    void add_entry(std::size_t target, double addition) {
       if (entered == targets.size()) {
         complete = false;
         return;
       }
+      additions[entered] = addition;
       targets[entered++] = static_cast<std::uint32_t>(target);
     }
     void add_unit(double unit_inertia, std::size_t unit_tasks) {
@@ -545,7 +552,9 @@ class RemainingCostBound {
   /// current one. The j-th of the n tasks still to do carries the whole truss's inertia less
   /// what tasks j..n add, and those n - j + 1 tasks touch as many units at most: so at least the
   /// whole inertia less the n - j + 1 largest remaining unit inertias, and at least the current
-  /// inertia. The k-th entry is at least the k-th task. An entry into target t costs at least
+  /// inertia. The k-th entry is at least the k-th task. It also carries what the k - 1 entries
+  /// before it add, each at least its least_addition: so at least the current inertia plus the
+  /// k - 1 smallest of those. An entry into target t costs at least
   /// min(A_t, B_t + c * I) at inertia I (A_t its cheapest step with no turn, B_t the cheapest
   /// turning step's energy at rest, c the least energy per inertia of any turn), that is
   /// A_t - max(0, D_t - c * I) with D_t = A_t - B_t. The entries take distinct slots; over the
@@ -610,17 +619,20 @@ class RemainingCostBound {
     std::sort(entries.unit_inertias.begin(),
               entries.unit_inertias.begin() + static_cast<std::ptrdiff_t>(entries.units),
               std::greater<>());
+    std::sort(entries.additions.begin(),
+              entries.additions.begin() + static_cast<std::ptrdiff_t>(n));
     // The last m tasks add at most the m largest unit inertias (largest[m - 1], summed).
     std::array<double, 257> largest;
     largest[0] = 0.0;
     for (std::size_t k = 0; k < entries.units; ++k)
       largest[k + 1] = largest[k] + entries.unit_inertias[k];
     double saved = 0.0;
-    for (std::size_t k = 0, next = 0; k < n; ++k) {
+    double added = 0.0;  // by the entries before the k-th, at least
+    for (std::size_t k = 0, next = 0; k < n; added += entries.additions[k++]) {
       const std::size_t later_tasks = std::min(entries.tasks - k, entries.units);
       // A margin for the rounding of the sums: the least inertia must not come out above.
-      const double least =
-          std::max(inertia, (whole_inertia_ - largest[later_tasks]) * (1.0 - 1e-9));
+      const double least = std::max(inertia + added * (1.0 - 1e-9),
+                                    (whole_inertia_ - largest[later_tasks]) * (1.0 - 1e-9));
       if (k >= here_run && (k - here_run) % longest_run == 0) {  // a run's first entry
         saved -= outside_extra(least);
       } else {
@@ -663,6 +675,101 @@ class RemainingCostBound {
       for (const NodeId n : unit_nodes[u])
         unit_inertia_[u] += costs_.node_inertia(n) / node_holders[static_cast<std::size_t>(n)];
     }
+    list_first_pieces(strut_holders);
+  }
+
+  /// The tables of least_addition: each strut's holders and the values of their state bits that
+  /// install it, and the struts that each unit's next task may install (by the unit's value).
+  void list_first_pieces(const std::vector<int>& strut_holders) {
+    const Structure& st = rules_.structure();
+    const auto piece_struts = [&](std::size_t u, Hour apex) -> const std::vector<StrutId>& {
+      return st.piece(st.piece_of(static_cast<UnitId>(u), apex)).struts;
+    };
+    strut_holders_at_.assign(st.struts().size() + 1, 0);
+    for (std::size_t e = 0; e < st.struts().size(); ++e)
+      strut_holders_at_[e + 1] = strut_holders_at_[e] + static_cast<std::size_t>(strut_holders[e]);
+    strut_holders_.assign(strut_holders_at_.back(), {});
+    std::vector<std::size_t> filled(strut_holders_at_.begin(), strut_holders_at_.end() - 1);
+    for (std::size_t u = 0; u < units_; ++u) {
+      for (const StrutId e : st.units()[u].struts) {
+        StrutHolder& holder = strut_holders_[filled[static_cast<std::size_t>(e)]++];
+        holder.unit = static_cast<std::uint32_t>(u);
+        holder.offset = rules_.layout().offset(static_cast<UnitId>(u));
+        holder.octahedron = st.units()[u].kind == UnitKind::Octahedron;
+      }
+    }
+    const auto hold = [&](std::size_t u, const std::vector<StrutId>& struts, unsigned value) {
+      for (const StrutId e : struts) {
+        const auto at = static_cast<std::size_t>(e);
+        for (std::size_t k = strut_holders_at_[at]; k < strut_holders_at_[at + 1]; ++k) {
+          if (strut_holders_[k].unit == u) strut_holders_[k].values |= std::uint64_t{1} << value;
+        }
+      }
+    };
+    next_struts_at_.assign(units_ * 64 + 1, 0);
+    next_struts_.clear();
+    for (std::size_t u = 0; u < units_; ++u) {
+      const Unit& unit = st.units()[u];
+      const bool octahedron = unit.kind == UnitKind::Octahedron;
+      if (octahedron) {
+        hold(u, unit.struts, 63);
+        for (const Hour h : kAllHours)
+          hold(u, piece_struts(u, h), half_face_code(h));
+      } else {
+        hold(u, piece_struts(u, unit.apex), 1);
+      }
+      for (unsigned value = 0; value < 64; ++value) {
+        if (!octahedron) {
+          if (value == 0) {
+            const std::vector<StrutId>& piece = piece_struts(u, unit.apex);
+            next_struts_.insert(next_struts_.end(), piece.begin(), piece.end());
+          }
+        } else if (value == 0) {  // either half first: least_addition takes the cheaper
+          for (const Hour h : kAllHours) {
+            next_struts_.insert(next_struts_.end(), piece_struts(u, h).begin(),
+                                piece_struts(u, h).end());
+            next_struts_.push_back(kNone);  // ends one half's list
+          }
+        } else if (kApexSlotOfHalfCode[value] >= 0) {  // the other half
+          const std::vector<StrutId>& half =
+              piece_struts(u, Hour::from_index(kApexSlotOfHalfCode[value]));
+          for (const StrutId e : unit.struts) {
+            if (std::find(half.begin(), half.end(), e) == half.end()) next_struts_.push_back(e);
+          }
+        }
+        next_struts_at_[u * 64 + value + 1] = next_struts_.size();
+      }
+    }
+    strut_share_.resize(st.struts().size());
+    for (std::size_t e = 0; e < st.struts().size(); ++e)
+      strut_share_[e] = costs_.strut_inertia(static_cast<StrutId>(e)) / strut_holders[e];
+  }
+
+  /// The least inertia that the next task at unit u adds to `s`: the shares (the strut's
+  /// inertia divided evenly among the units that hold it) of the struts of its piece that `s`
+  /// lacks, the cheaper half for an empty octahedron. Over any tasks at distinct units each
+  /// missing strut is counted at most once per holder, so their sum is at most what they add.
+  /// Nodes are left out (they only add).
+  double least_addition(const Bits<W>& s, std::size_t u, unsigned value) const {
+    const auto missing = [&](StrutId e) {
+      const auto at = static_cast<std::size_t>(e);
+      for (std::size_t k = strut_holders_at_[at]; k < strut_holders_at_[at + 1]; ++k) {
+        if ((strut_holders_[k].values >> strut_holders_[k].value(s)) & 1u) return false;
+      }
+      return true;
+    };
+    double least = kInf, sum = 0.0;
+    for (std::size_t k = next_struts_at_[u * 64 + value]; k < next_struts_at_[u * 64 + value + 1];
+         ++k) {
+      const StrutId e = next_struts_[k];
+      if (e == kNone) {  // the end of one half of an empty octahedron
+        least = std::min(least, sum);
+        sum = 0.0;
+      } else if (missing(e)) {
+        sum += strut_share_[static_cast<std::size_t>(e)];
+      }
+    }
+    return std::isfinite(least) ? least : sum;  // least: the halves of an empty octahedron
   }
 
   static constexpr std::size_t kPairUnits = 8;
@@ -963,6 +1070,23 @@ class RemainingCostBound {
   double inertia_step_ = 0.0;  // the whole truss's inertia / (kInertiaSteps - 1)
   double whole_inertia_ = 0.0;
   std::vector<double> unit_inertia_;  // [unit]: its share_inertia_by_unit, with energy costed
+  // least_addition's tables, with energy costed: each strut's holders (from strut_holders_at_[e])
+  // with the values of their bits that hold it; the struts a unit's next task may add, by the
+  // unit's value (from next_struts_at_[u * 64 + value]); each strut's share of its inertia.
+  struct StrutHolder {
+    std::uint64_t values = 0;  // bit v: the unit's value v holds the strut
+    std::uint32_t unit = 0;
+    std::int32_t offset = 0;  // of the unit's bits
+    bool octahedron = false;
+    unsigned value(const Bits<W>& s) const {
+      return octahedron ? s.field6(offset) : (s.test(offset) ? 1u : 0u);
+    }
+  };
+  std::vector<StrutHolder> strut_holders_;
+  std::vector<std::size_t> strut_holders_at_;
+  std::vector<StrutId> next_struts_;
+  std::vector<std::size_t> next_struts_at_;
+  std::vector<double> strut_share_;
   // [pose, then unit], with energy costed: the cheapest step into it from another unit's pose
   // with no turn (entry_level_), and the least energy at rest of one that turns (entry_turning_);
   // a turn costs at least entry_turn_slope_ more per unit of inertia carried.
