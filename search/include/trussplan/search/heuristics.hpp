@@ -561,7 +561,7 @@ class RemainingCostBound {
   /// slots' least inertias L_1 <= L_2 <= ..., the assignment that saves most pairs the largest
   /// D with the smallest L (max(0, x) is convex, so sum max(0, D - c * L) is largest paired in
   /// order), and that assignment's cost is below every real one. Sorts `entries`' unit
-  /// inertias.
+  /// inertias and additions.
   ///
   /// Only an entry from a unit of the same group (group_units: units the turntable turns onto
   /// one another) can be a pure turn, and a plan runs through a group's units in turn before it
