@@ -346,6 +346,21 @@ TEST(MotionBounds, ChargeTheTurnsAtTheInertiaTheyMustCarry) {
   EXPECT_GE(t.ratio_sum / static_cast<double>(t.pairs), 0.6);
 }
 
+// A bound keeps only the tables its weighted terms read: each from every pose to every unit is
+// 393 MB on the 18-ring, where all three were built whatever the cost.
+TEST(EngineTables, HoldOnlyWhatTheirTermsRead) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const Rules rules(s);
+  const CostEvaluator costs(s, default_facility());
+  const std::size_t pairs = s.units().size() * 6 * s.units().size();  // poses x units
+  const RemainingCostBound<1> translation(rules, costs, parse_cost_expression("translation"));
+  const RemainingCostBound<1> time(rules, costs, parse_cost_expression("time"));
+  const RemainingCostBound<1> all(rules, costs, parse_cost_expression("translation+time+energy"));
+  EXPECT_LT(translation.table_bytes(), 2 * pairs * sizeof(double));
+  EXPECT_LT(time.table_bytes(), 2 * pairs * sizeof(double));
+  EXPECT_GT(all.table_bytes(), 3 * pairs * sizeof(double));
+}
+
 TEST(EngineTables, KeepTheWeightsTheyWereGiven) {
   // The cost model and the bound kept a reference to the weights, so one built from a temporary
   // read a dead object (AddressSanitizer: stack use after scope). Each now keeps its own copy.

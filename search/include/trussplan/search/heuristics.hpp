@@ -140,6 +140,15 @@ class RemainingCostBound {
   /// anything installed (a disassembly), or both (a plan that removes and installs).
   enum class Visits : std::uint8_t { Incomplete, Installed, Both };
 
+  /// The bytes its tables over pairs of poses and units hold.
+  std::size_t table_bytes() const {
+    std::size_t doubles = 0;
+    for (const auto* v : {&nearest_translation_, &nearest_time_, &nearest_moving_energy_,
+                          &unit_distance_, &unit_time_, &unit_energy_, &entry_energy_})
+      doubles += v->capacity();
+    return doubles * sizeof(double);
+  }
+
   /// A lower bound on the cost of completing `s` after a task at `pose` (-1: nothing done yet,
   /// bound 0), with turntable inertia `inertia` of the structure in `s` and `missing_struts`
   /// struts not yet installed.
@@ -250,7 +259,7 @@ class RemainingCostBound {
       }
       // A tetrahedron not yet installed will be approached from a direction clear now: occupancy
       // only grows, so a blocked direction stays blocked.
-      double near_u = nearest_translation_[from * units_ + u];
+      double near_u = nearest_translation_.empty() ? 0.0 : nearest_translation_[from * units_ + u];
       unsigned open = usable_directions_[u];
       if (installs_only && unit.is_tetrahedron() && !s.test(offset)) {
         near_u = kInf;
@@ -269,10 +278,10 @@ class RemainingCostBound {
       if (remaining_count < remaining.size()) {
         remaining[remaining_count] = static_cast<std::uint16_t>(u);
         directions[remaining_count] = static_cast<std::uint8_t>(open);
-        near_time[remaining_count] = nearest_time_[from * units_ + u];
+        near_time[remaining_count] = nearest_time_.empty() ? 0.0 : nearest_time_[from * units_ + u];
         near[remaining_count++] = near_u;
       }
-      time = std::max(time, nearest_time_[from * units_ + u]);
+      if (!nearest_time_.empty()) time = std::max(time, nearest_time_[from * units_ + u]);
       if (!weights_.uses(CostTerm::Energy)) continue;
       double best_e = kInf;
       for (std::size_t q = u * 6; q < u * 6 + 6; ++q) {
@@ -303,10 +312,13 @@ class RemainingCostBound {
                          path_bound(Metric::Time, first, groups)});
       }
       if (weights_.uses(CostTerm::Energy)) {
-        const double* step = &unit_energy_[inertia_step(inertia) * units_ * units_];
-        const double tree = prim(near_energy, remaining_count, [&](std::size_t a, std::size_t b) {
-          return step[remaining[a] * units_ + remaining[b]];
-        });
+        const double* step =
+            unit_energy_.empty() ? nullptr : &unit_energy_[inertia_step(inertia) * units_ * units_];
+        const double tree =
+            step == nullptr ? 0.0
+                            : prim(near_energy, remaining_count, [&](std::size_t a, std::size_t b) {
+                                return step[remaining[a] * units_ + remaining[b]];
+                              });
         const double first = first_leg(
             [&](std::size_t k) { return nearest_moving_energy_[from * units_ + remaining[k]]; });
         if (installs_only) {
@@ -383,22 +395,30 @@ class RemainingCostBound {
     // inertia I reads the greatest of them at most I (energy only grows with I). Taking the two
     // parts' least separately let a turn's small energy at rest and a same-heading step's zero
     // turn meet in one step that no pair of poses offers.
-    unit_distance_.assign(units_ * units_, kInf);
-    unit_time_.assign(units_ * units_, kInf);
+    //
+    // Each table is kept only where a weighted term reads it: from each pose to each unit they
+    // are 8 bytes a pair (393 MB each on the 18-ring), and the energy between units at each
+    // inertia 256 bytes a pair of units, so that spanning tree is left out past kEnergyTreeUnits
+    // units (2.1 GB and half the tables' time on the 18-ring).
+    const bool translation = weights_.uses(CostTerm::Translation);
+    const bool time = weights_.uses(CostTerm::Time);
     const bool energy = weights_.uses(CostTerm::Energy);
-    const bool full_steps = weights_.uses(CostTerm::Time) || energy;
+    const bool full_steps = time || energy;
+    const bool energy_tree = energy && units_ <= kEnergyTreeUnits;
+    unit_distance_.assign(units_ * units_, kInf);
+    if (time) unit_time_.assign(units_ * units_, kInf);
     if (energy) {
       whole_inertia_ = costs_.structure_inertia(rules_.structure().strut_ids());
       inertia_step_ = whole_inertia_ / (kInertiaSteps - 1);
-      unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
+      if (energy_tree) unit_energy_.assign(kInertiaSteps * units_ * units_, kInf);
       share_inertia_by_unit();
       entry_level_.assign(poses_ + units_, kInf);
       entry_turning_.assign(poses_ + units_, kInf);
     }
     // The nearest pose of each unit from each pose, over every reachable direction.
-    nearest_translation_.assign(poses_ * units_, kInf);
-    nearest_time_.assign(poses_ * units_, kInf);
-    nearest_moving_energy_.assign(poses_ * units_, kInf);
+    if (translation) nearest_translation_.assign(poses_ * units_, kInf);
+    if (time) nearest_time_.assign(poses_ * units_, kInf);
+    if (energy) nearest_moving_energy_.assign(poses_ * units_, kInf);
     // The cheapest step into each pose from another unit's (entry_time_[p]), then into each
     // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
     entry_time_.assign(poses_ + units_, kInf);
@@ -410,9 +430,11 @@ class RemainingCostBound {
         const MotionStep step = full_steps ? motion_.compute(p, q)
                                            : MotionStep{motion_.translation(p, q), 0.0, 0.0, 0.0};
         const std::size_t nearest_at = p * units_ + q / 6;
-        nearest_translation_[nearest_at] =
-            std::min(nearest_translation_[nearest_at], step.translation);
-        nearest_time_[nearest_at] = std::min(nearest_time_[nearest_at], step.time);
+        if (translation) {
+          nearest_translation_[nearest_at] =
+              std::min(nearest_translation_[nearest_at], step.translation);
+        }
+        if (time) nearest_time_[nearest_at] = std::min(nearest_time_[nearest_at], step.time);
         if (energy) {
           nearest_moving_energy_[nearest_at] =
               std::min(nearest_moving_energy_[nearest_at], moving_cost(Metric::Energy, p, q));
@@ -435,8 +457,8 @@ class RemainingCostBound {
         if (!from_usable || !usable[q]) continue;
         const std::size_t units_at = (p / 6) * units_ + q / 6;
         unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
-        unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
-        for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
+        if (time) unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
+        for (std::size_t k = 0; energy_tree && k < kInertiaSteps; ++k) {
           double& least = unit_energy_[k * units_ * units_ + units_at];
           least = std::min(least, step_energy(step, tabulated_inertia(k)));
         }
@@ -456,7 +478,9 @@ class RemainingCostBound {
     }
     if (!std::isfinite(entry_turn_slope_)) entry_turn_slope_ = 0.0;  // no step turns
     group_units(usable);
-    if (energy) tabulate_steps_from_other_groups();
+    // Past kEnergyTreeUnits units the entries' bounds serve only the last 256 units, which
+    // would not repay another pass over every pair of poses (4.6 s on the 18-ring).
+    if (energy_tree) tabulate_steps_from_other_groups();
     usable_directions_.assign(units_, 0);
     for (std::size_t p = 0; p < poses_; ++p) {
       if (usable[p] && motion_.reachable(p)) usable_directions_[p / 6] |= 1u << (p % 6);
@@ -583,7 +607,9 @@ class RemainingCostBound {
     std::array<std::uint16_t, 256> groups;
     double level_sum = 0.0;
     double largest_saving = -kInf;
-    bool outside_saves = false;  // some entry from another group's unit saves at rest
+    // Some entry from another group's unit saves at rest (or the steps from other groups were
+    // not tabulated).
+    bool outside_saves = entry_turning_out_.empty();
     double level_extra = kInf, turning_extra = kInf;  // x(I) = max(0, min(these, this + c * I))
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t t = entries.targets[k];
@@ -595,7 +621,8 @@ class RemainingCostBound {
       savings[k] = level - turning;  // -inf: no turning step, nothing saved
       largest_saving = std::max(largest_saving, savings[k]);
       groups[k] = group_of_target(t);
-      outside_saves = outside_saves || level > entry_turning_out_[t];
+      if (outside_saves) continue;
+      outside_saves = level > entry_turning_out_[t];
       level_extra = std::min(level_extra, entry_level_[t] - level);
       turning_extra = std::min(turning_extra, entry_turning_out_[t] - level);
     }
@@ -778,6 +805,8 @@ class RemainingCostBound {
   /// The linear axes' share of a step (moving_cost): translation, motion time, energy.
   enum class Metric : std::uint8_t { Translation, Time, Energy };
   static constexpr std::size_t kMetrics = 3;
+  static constexpr std::array<CostTerm, kMetrics> kMetricTerms = {CostTerm::Translation,
+                                                                  CostTerm::Time, CostTerm::Energy};
 
   /// The weight of a minimum spanning tree over here and the first `count` units of `units`
   /// (Prim's algorithm; `near` the distances from here).
@@ -994,6 +1023,9 @@ class RemainingCostBound {
     }
     for (std::size_t m = 0; m < kMetrics; ++m) {
       const auto metric = static_cast<Metric>(m);
+      // Only the weighted terms' path bounds read their metric (three passes over every pair
+      // of poses: seconds on the 18-ring).
+      if (!weights_.uses(kMetricTerms[m])) continue;
       std::vector<double>& least = group_least_[m];
       least.assign(group_count_ * group_count_, kInf);
       for (std::size_t p = 0; p < poses_; ++p) {
@@ -1067,6 +1099,7 @@ class RemainingCostBound {
   // A step's energy grows with the inertia of the structure carried; the cheapest steps are
   // tabulated at kInertiaSteps inertias, evenly from none to the whole truss's.
   static constexpr std::size_t kInertiaSteps = 32;
+  static constexpr std::size_t kEnergyTreeUnits = 1024;  // 256 MiB of unit_energy_
   double inertia_step_ = 0.0;  // the whole truss's inertia / (kInertiaSteps - 1)
   double whole_inertia_ = 0.0;
   std::vector<double> unit_inertia_;  // [unit]: its share_inertia_by_unit, with energy costed
