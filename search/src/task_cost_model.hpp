@@ -358,17 +358,10 @@ class TaskCostModel {
       }
     };
     for (std::size_t u = 0; u < units; ++u) {
-      const Unit& unit = structure_.units()[u];
-      if (!octahedral_[u]) {
-        add(unit_entry_[u] + 1,
-            structure_.piece(structure_.piece_of(static_cast<UnitId>(u), unit.apex)).struts);
-        continue;
-      }
-      add(unit_entry_[u] + 63, unit.struts);
-      for (const Hour h : kAllHours) {
-        const PieceId half = structure_.piece_of(static_cast<UnitId>(u), h);
-        add(unit_entry_[u] + half_face_code(h), structure_.piece(half).struts);
-      }
+      for_each_unit_value(structure_, static_cast<UnitId>(u),
+                          [&](unsigned value, const std::vector<StrutId>& struts) {
+                            add(unit_entry_[u] + value, struts);
+                          });
     }
   }
 

@@ -695,10 +695,13 @@ class RemainingCostBound {
         ++node_holders[static_cast<std::size_t>(n)];
       unit_nodes.push_back(std::move(nodes));
     }
+    strut_share_.resize(st.struts().size());
+    for (std::size_t e = 0; e < st.struts().size(); ++e)
+      strut_share_[e] = costs_.strut_inertia(static_cast<StrutId>(e)) / strut_holders[e];
     unit_inertia_.assign(units_, 0.0);
     for (std::size_t u = 0; u < units_; ++u) {
       for (const StrutId e : st.units()[u].struts)
-        unit_inertia_[u] += costs_.strut_inertia(e) / strut_holders[static_cast<std::size_t>(e)];
+        unit_inertia_[u] += strut_share_[static_cast<std::size_t>(e)];
       for (const NodeId n : unit_nodes[u])
         unit_inertia_[u] += costs_.node_inertia(n) / node_holders[static_cast<std::size_t>(n)];
     }
@@ -707,6 +710,7 @@ class RemainingCostBound {
 
   /// The tables of least_addition: each strut's holders and the values of their state bits that
   /// install it, and the struts that each unit's next task may install (by the unit's value).
+  /// strut_share_ is filled before.
   void list_first_pieces(const std::vector<int>& strut_holders) {
     const Structure& st = rules_.structure();
     const auto piece_struts = [&](std::size_t u, Hour apex) -> const std::vector<StrutId>& {
@@ -725,7 +729,7 @@ class RemainingCostBound {
         holder.octahedron = st.units()[u].kind == UnitKind::Octahedron;
       }
     }
-    const auto hold = [&](std::size_t u, const std::vector<StrutId>& struts, unsigned value) {
+    const auto hold = [&](std::size_t u, unsigned value, const std::vector<StrutId>& struts) {
       for (const StrutId e : struts) {
         const auto at = static_cast<std::size_t>(e);
         for (std::size_t k = strut_holders_at_[at]; k < strut_holders_at_[at + 1]; ++k) {
@@ -738,13 +742,9 @@ class RemainingCostBound {
     for (std::size_t u = 0; u < units_; ++u) {
       const Unit& unit = st.units()[u];
       const bool octahedron = unit.kind == UnitKind::Octahedron;
-      if (octahedron) {
-        hold(u, unit.struts, 63);
-        for (const Hour h : kAllHours)
-          hold(u, piece_struts(u, h), half_face_code(h));
-      } else {
-        hold(u, piece_struts(u, unit.apex), 1);
-      }
+      for_each_unit_value(
+          st, static_cast<UnitId>(u),
+          [&](unsigned value, const std::vector<StrutId>& struts) { hold(u, value, struts); });
       for (unsigned value = 0; value < 64; ++value) {
         if (!octahedron) {
           if (value == 0) {
@@ -767,9 +767,6 @@ class RemainingCostBound {
         next_struts_at_[u * 64 + value + 1] = next_struts_.size();
       }
     }
-    strut_share_.resize(st.struts().size());
-    for (std::size_t e = 0; e < st.struts().size(); ++e)
-      strut_share_[e] = costs_.strut_inertia(static_cast<StrutId>(e)) / strut_holders[e];
   }
 
   /// The least inertia that the next task at unit u adds to `s`: the shares (the strut's

@@ -52,6 +52,21 @@ constexpr unsigned half_face_code(Hour apex) {
   return (1u << k) | (1u << floor_mod(k - 1, 6)) | (1u << floor_mod(k + 1, 6));
 }
 
+/// Calls f(value, struts) for each value of unit `u`'s state bits that holds struts, with the
+/// struts it holds: a tetrahedron's or pentahedron's piece (value 1); an octahedron's whole (63)
+/// and each of its six halves (their face codes).
+template <typename F>
+void for_each_unit_value(const Structure& structure, UnitId u, F&& f) {
+  const Unit& unit = structure.units()[static_cast<std::size_t>(u)];
+  if (unit.kind != UnitKind::Octahedron) {
+    f(1u, structure.piece(structure.piece_of(u, unit.apex)).struts);
+    return;
+  }
+  f(63u, unit.struts);
+  for (const Hour h : kAllHours)
+    f(half_face_code(h), structure.piece(structure.piece_of(u, h)).struts);
+}
+
 /// Apex hour index of the half whose face code this is; -1 for codes that are no half.
 inline constexpr std::array<std::int8_t, 64> kApexSlotOfHalfCode = [] {
   std::array<std::int8_t, 64> table{};
