@@ -243,33 +243,40 @@ TEST(CanonicalForm, ImagesAndNeighboursAgreeWithTheStateSymmetries) {
   const Structure s = generate::hexagon(2);
   const RuleTables<1> rules(s);
   const std::vector<Symmetry> group = vertical_symmetries(s);
-  const CanonicalForm<1> form(rules, group);
-  std::mt19937_64 random(13);
-  for (int walk = 0; walk < 50; ++walk) {
-    Bits<1> state;
-    for (int step = 0; step < 30; ++step) {
-      CanonicalForm<1>::Images images;
-      form.images(state, images);
-      Bits<1> least = state;
-      int fixing = 0;
-      for (std::size_t g = 0; g < group.size(); ++g) {
-        const Bits<1> image = StateSymmetry<1>(rules, group[g]).image(state);
-        EXPECT_EQ(images[g], image);
-        if (image < least) least = image;
+  // With byte tables, and past their cap (the 18-ring's), bit by bit.
+  const CanonicalForm<1> tables(rules, group);
+  const CanonicalForm<1> bits(rules, group, 0);
+  ASSERT_TRUE(tables.uses_byte_tables());
+  ASSERT_FALSE(bits.uses_byte_tables());
+  for (const CanonicalForm<1>* form_of : {&tables, &bits}) {
+    const CanonicalForm<1>& form = *form_of;
+    std::mt19937_64 random(13);
+    for (int walk = 0; walk < 50; ++walk) {
+      Bits<1> state;
+      for (int step = 0; step < 30; ++step) {
+        CanonicalForm<1>::Images images;
+        form.images(state, images);
+        Bits<1> least = state;
+        int fixing = 0;
+        for (std::size_t g = 0; g < group.size(); ++g) {
+          const Bits<1> image = StateSymmetry<1>(rules, group[g]).image(state);
+          EXPECT_EQ(images[g], image);
+          if (image < least) least = image;
+        }
+        for (std::size_t g = 0; g < group.size(); ++g)
+          fixing += images[g] == least ? 1 : 0;
+        const CanonicalForm<1>::Canonical c = form.canonical(images);
+        EXPECT_EQ(c.state, least);
+        EXPECT_EQ(c.orbit * fixing, static_cast<int>(group.size()));
+        std::vector<std::pair<int, Bits<1>>> next;
+        rules.for_each_successor(state, [&](int rule, const Bits<1>& n, unsigned) {
+          next.push_back({rule, n});
+        });
+        for (const auto& [rule, n] : next)
+          EXPECT_EQ(form.neighbour(images, rule).state, form(n).state);
+        if (next.empty()) break;
+        state = next[random() % next.size()].second;
       }
-      for (std::size_t g = 0; g < group.size(); ++g)
-        fixing += images[g] == least ? 1 : 0;
-      const CanonicalForm<1>::Canonical c = form.canonical(images);
-      EXPECT_EQ(c.state, least);
-      EXPECT_EQ(c.orbit * fixing, static_cast<int>(group.size()));
-      std::vector<std::pair<int, Bits<1>>> next;
-      rules.for_each_successor(state, [&](int rule, const Bits<1>& n, unsigned) {
-        next.push_back({rule, n});
-      });
-      for (const auto& [rule, n] : next)
-        EXPECT_EQ(form.neighbour(images, rule).state, form(n).state);
-      if (next.empty()) break;
-      state = next[random() % next.size()].second;
     }
   }
 }

@@ -8,6 +8,11 @@
 // the state with one rule's bits flipped, and a bit permutation commutes with XOR, so
 // g(s ^ adds) = g(s) ^ g(adds). The engines image each expanded state once and each of its
 // neighbours with one XOR per symmetry.
+//
+// The byte tables hold bytes * 256 states a symmetry, so they grow as the square of the state's
+// width: 268 MB a symmetry on the 18-ring's 8,192-bit states, where building them was 2.5 s of
+// a plan's setup. Past kMaxByteTableBytes a state's image is its bits moved one by one
+// (StateSymmetry::image): the same image, at a cost that grows with the bits set alone.
 #pragma once
 
 #include <algorithm>
@@ -42,18 +47,31 @@ class CanonicalForm {
     unsigned symmetries = 1;
   };
 
+  static constexpr std::size_t kMaxByteTableBytes = std::size_t{128} << 20;
+
   /// `group`: symmetries of the rules' structure closed under composition, the identity first.
-  CanonicalForm(const RuleTables<W>& rules, const std::vector<Symmetry>& group)
+  CanonicalForm(const RuleTables<W>& rules, const std::vector<Symmetry>& group,
+                std::size_t max_byte_table_bytes = kMaxByteTableBytes)
       : order_(static_cast<int>(group.size())),
         bytes_((rules.layout().bit_count() + 7) / 8),
         adds_image_(rules.rules().size() * group.size()) {
     if (group.empty() || group.size() > kMaxGroup || !group.front().is_identity())
       throw std::invalid_argument("CanonicalForm: a group of 1 to 12 symmetries, identity first");
     // The identity needs no table (images[0] is the state itself).
-    byte_image_.resize((group.size() - 1) * static_cast<std::size_t>(bytes_) * 256);
+    const std::size_t table_entries = (group.size() - 1) * static_cast<std::size_t>(bytes_) * 256;
+    const bool byte_tables = table_entries <= max_byte_table_bytes / sizeof(State);
+    if (byte_tables) byte_image_.resize(table_entries);
     for (int g = 0; g < order_; ++g) {
-      const StateSymmetry<W> map(rules, group[static_cast<std::size_t>(g)]);
-      for (int byte = 0; g > 0 && byte < bytes_; ++byte) {
+      StateSymmetry<W> map(rules, group[static_cast<std::size_t>(g)]);
+      for (std::size_t r = 0; r < rules.rules().size(); ++r)
+        adds_image_[r * group.size() + static_cast<std::size_t>(g)] =
+            map.image(rules.rules()[r].adds);
+      if (g == 0) continue;
+      if (!byte_tables) {
+        bit_maps_.push_back(std::move(map));
+        continue;
+      }
+      for (int byte = 0; byte < bytes_; ++byte) {
         // The last byte's bits past the layout are never set (and have no image).
         const int valid = std::min(8, rules.layout().bit_count() - 8 * byte);
         for (unsigned value = 0; value < 256; ++value) {
@@ -63,18 +81,19 @@ class CanonicalForm {
           byte_image_[table_index(g, byte, value)] = map.image(bits);
         }
       }
-      for (std::size_t r = 0; r < rules.rules().size(); ++r)
-        adds_image_[r * group.size() + static_cast<std::size_t>(g)] =
-            map.image(rules.rules()[r].adds);
     }
   }
 
   int group_order() const { return order_; }
+  /// Whether images come from the byte tables (else bit by bit).
+  bool uses_byte_tables() const { return bit_maps_.empty(); }
 
   /// The images of `s` under every symmetry, in the group's order (so images[0] is s).
   void images(const State& s, Images& out) const {
     out[0] = s;
-    for (int g = 1; g < order_; ++g) {
+    for (std::size_t g = 0; g < bit_maps_.size(); ++g)
+      out[g + 1] = bit_maps_[g].image(s);
+    for (int g = 1; uses_byte_tables() && g < order_; ++g) {
       State image;
       for (int byte = 0; byte < bytes_; ++byte) {
         const auto value =
@@ -138,8 +157,9 @@ class CanonicalForm {
 
   int order_;
   int bytes_;
-  std::vector<State> byte_image_;  // [symmetry - 1][byte][value]
-  std::vector<State> adds_image_;  // [rule][symmetry]
+  std::vector<State> byte_image_;           // [symmetry - 1][byte][value], or empty
+  std::vector<StateSymmetry<W>> bit_maps_;  // [symmetry - 1], where there are no byte tables
+  std::vector<State> adds_image_;           // [rule][symmetry]
 };
 
 }  // namespace trussplan
