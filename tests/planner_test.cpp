@@ -7,6 +7,7 @@
 #include <map>
 #include <thread>
 
+#include "budget_poll.hpp"    // search/src: when the engines poll their budgets
 #include "node_symmetry.hpp"  // search/src: the symmetries A* folds by
 #include "trussplan/core/structure.hpp"
 #include "trussplan/costs/cost_model.hpp"
@@ -531,6 +532,31 @@ TEST(PlannerBudget, APassedDeadlineStopsEveryEngineWithStability) {
   budget.deadline = std::chrono::steady_clock::now();
   expect_stopped_cleanly(s, costs, parse_cost_expression("stability+rotation"), budget,
                          RunStatus::OutOfTime);
+}
+
+// An A* expansion on the 18-ring bounds some 50 nodes (40 ms): polling every 64 expansions
+// overran a deadline by 2.4 s. The schedule polls after each slow unit of work and every
+// kPollInterval fast ones; the first unit is always done, so that A* has its root's bound.
+TEST(PlannerBudget, PollsAfterEverySlowUnitOfWorkAndEvery64FastOnes) {
+  detail::PollSchedule poll;
+  EXPECT_FALSE(poll.due(1));
+  ASSERT_TRUE(poll.due(2));
+  std::uint64_t done = 2;
+  for (int k = 0; k < 3; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    poll.polled(done);
+    EXPECT_TRUE(poll.due(++done)) << k;  // slow units: the next poll is after the next unit
+  }
+  // Fast units: the interval grows to kPollInterval and stays there.
+  for (int k = 0; k < 40; ++k) {
+    while (!poll.due(done))
+      ++done;
+    poll.polled(done);
+  }
+  const std::uint64_t polled_at = done;
+  while (!poll.due(done))
+    ++done;
+  EXPECT_EQ(done - polled_at, detail::kPollInterval);
 }
 
 // Issue 18: ids are 32 bits, and a search that would need more stops as out of memory, with what

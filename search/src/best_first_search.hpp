@@ -205,7 +205,8 @@ class BestFirstSearch {
       // Ids are int32 (or fewer, under the budget's id limit): a search that could need more
       // in this expansion stops as out of memory, before the table would refuse a node.
       const bool ids_left = nodes_.size() + max_successors_ <= nodes_.id_limit();
-      if (++expansions_ % kPollInterval == 0 || !ids_left) {
+      if (poll_.due(++expansions_) || !ids_left) {
+        poll_.polled(expansions_);
         // The growth the next expansions may set off is planned, so that both the engine's
         // count and the process's resident memory are held to the budget during it.
         out.run_status =
@@ -328,6 +329,7 @@ class BestFirstSearch {
   Completion incumbent_;
   double popped_f_ = 0.0;  // the greatest f popped so far
   std::uint64_t expansions_ = 0;
+  PollSchedule poll_;
   std::uint64_t generated_ = 0;
   std::chrono::steady_clock::time_point deadline_;  // the budget's, or none
 };
