@@ -361,6 +361,42 @@ TEST(EngineTables, HoldOnlyWhatTheirTermsRead) {
   EXPECT_GT(all.table_bytes(), 3 * pairs * sizeof(double));
 }
 
+// The threads that share the tables' pass over the pairs of poses each keep their own least
+// entries, merged after: the bound is the one thread's, bit for bit, along a walk of assembly.
+TEST(EngineTables, AreTheSameWhateverTheThreadsThatBuildThem) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const Rules rules(s);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights all = parse_cost_expression("translation+time+energy");
+  const RemainingCostBound<1> one(rules, costs, all, 1);
+  const RemainingCostBound<1> two(rules, costs, all, 2);
+  const RemainingCostBound<1> three(rules, costs, all, 3);
+  EXPECT_EQ(one.table_bytes(), two.table_bytes());
+  State state;
+  int pose = 0;
+  for (int step = 0; step < 40; ++step) {
+    for (int q = 0; q < static_cast<int>(s.units().size()) * 6; q += 7) {
+      for (const double inertia : {0.0, 150.0, 4000.0}) {
+        const double h = one.lower_bound(state, q, inertia, 5);
+        ASSERT_EQ(two.lower_bound(state, q, inertia, 5), h) << step << " " << q;
+        ASSERT_EQ(three.lower_bound(state, q, inertia, 5), h) << step << " " << q;
+      }
+    }
+    int next_rule = -1;
+    State next;
+    rules.for_each_successor(state, [&](int rule, const State& n, unsigned) {
+      if (next_rule < 0 || (rule * 7 + step) % 5 == 0) {
+        next_rule = rule;
+        next = n;
+      }
+    });
+    if (next_rule < 0) break;
+    state = next;
+    pose = static_cast<int>(rules.rule(next_rule).unit) * 6;
+  }
+  EXPECT_GT(pose, 0);
+}
+
 TEST(EngineTables, KeepTheWeightsTheyWereGiven) {
   // The cost model and the bound kept a reference to the weights, so one built from a temporary
   // read a dead object (AddressSanitizer: stack use after scope). Each now keeps its own copy.

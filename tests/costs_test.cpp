@@ -193,16 +193,18 @@ TEST(MotionCosts, EveryStepIsTheEvaluatorsOwnValueBitForBit) {
       EXPECT_EQ(motion.reachable(p), costs.reachable(a)) << p;
       for (std::size_t q = 0; q < motion.pose_count(); ++q) {
         const Pose b = pose_number(s, q);
-        const MotionStep& step = motion.step(p, q);
+        const MotionStep step = motion.step(p, q);
         const double e0 = costs.motion_energy(a, b, 0.0);
         ASSERT_TRUE(same_bits(motion.rotation(p, q), costs.rotation(a, b))) << p << " " << q;
         ASSERT_TRUE(same_bits(step.translation, costs.translation(a, b))) << p << " " << q;
         ASSERT_TRUE(same_bits(step.time, costs.motion_time(a, b))) << p << " " << q;
+        ASSERT_TRUE(same_bits(motion.time(p, q), step.time)) << p << " " << q;
+        ASSERT_TRUE(same_bits(motion.translation(p, q), step.translation)) << p << " " << q;
         ASSERT_TRUE(same_bits(step.energy_at_rest, e0)) << p << " " << q;
         ASSERT_TRUE(same_bits(step.energy_per_inertia, costs.motion_energy(a, b, 1.0) - e0))
             << p << " " << q;
         // The bounds read the steps into a pose from that pose's row.
-        const MotionStep& back = motion.step(q, p);
+        const MotionStep back = motion.step(q, p);
         ASSERT_TRUE(same_bits(back.time, step.time) &&
                     same_bits(back.translation, step.translation) &&
                     same_bits(back.energy_at_rest, step.energy_at_rest) &&
@@ -218,17 +220,45 @@ TEST(MotionCosts, FillsARowOnFirstUseAndSharesItWithTheEvaluatorsCopies) {
   const CostEvaluator costs(s, default_facility());
   const MotionCosts& motion = costs.motion_costs();
   EXPECT_EQ(motion.memory_bytes(), 0u);
-  const MotionStep* row = motion.from(7);
+  const MotionStep* row = motion.from(7).filled();
+  ASSERT_NE(row, nullptr);
   const std::size_t row_bytes = motion.pose_count() * sizeof(MotionStep);
   EXPECT_EQ(motion.memory_bytes(), row_bytes);
-  EXPECT_EQ(motion.from(7), row);  // filled once
+  EXPECT_EQ(motion.from(7).filled(), row);  // filled once
+  EXPECT_EQ(motion.unfilled(8).filled(), nullptr);
+  EXPECT_EQ(motion.memory_bytes(), row_bytes);
   const CostEvaluator copy = costs;
   EXPECT_EQ(&copy.motion_costs(), &motion);
-  EXPECT_EQ(copy.motion_costs().from(7), row);
+  EXPECT_EQ(copy.motion_costs().from(7).filled(), row);
   // Another evaluator of the same truss has rows of its own.
   const CostEvaluator other(s, default_facility());
   EXPECT_NE(&other.motion_costs(), &motion);
   EXPECT_EQ(other.motion_costs().memory_bytes(), 0u);
+}
+
+TEST(MotionCosts, PastItsRowCacheComputesEachStepWhenReadAndKeepsNoRow) {
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const MotionCosts& kept = costs.motion_costs();
+  ASSERT_TRUE(kept.keeps_rows());
+  const std::size_t all_rows = kept.pose_count() * kept.pose_count() * sizeof(MotionStep);
+  EXPECT_TRUE(MotionCosts(s, default_facility(), all_rows).keeps_rows());
+  const MotionCosts computed(s, default_facility(), all_rows - 1);
+  ASSERT_FALSE(computed.keeps_rows());
+  for (std::size_t p = 0; p < kept.pose_count(); ++p) {
+    const MotionCosts::Row row = computed.from(p);
+    EXPECT_EQ(row.filled(), nullptr);
+    for (std::size_t q = 0; q < kept.pose_count(); ++q) {
+      const MotionStep a = kept.step(p, q);
+      const MotionStep b = row[q];
+      ASSERT_TRUE(same_bits(a.translation, b.translation) && same_bits(a.time, b.time) &&
+                  same_bits(a.energy_at_rest, b.energy_at_rest) &&
+                  same_bits(a.energy_per_inertia, b.energy_per_inertia) &&
+                  same_bits(row.translation(q), a.translation))
+          << p << " " << q;
+    }
+  }
+  EXPECT_EQ(computed.memory_bytes(), 0u);
 }
 
 TEST(MotionCosts, ThreadsFillingTheSameRowsAgreeOnThem) {
@@ -238,11 +268,11 @@ TEST(MotionCosts, ThreadsFillingTheSameRowsAgreeOnThem) {
   std::vector<const MotionStep*> seen_a(motion.pose_count()), seen_b(motion.pose_count());
   std::thread a([&] {
     for (std::size_t p = 0; p < motion.pose_count(); ++p)
-      seen_a[p] = motion.from(p);
+      seen_a[p] = motion.from(p).filled();
   });
   std::thread b([&] {
     for (std::size_t p = motion.pose_count(); p-- > 0;)
-      seen_b[p] = motion.from(p);
+      seen_b[p] = motion.from(p).filled();
   });
   a.join();
   b.join();

@@ -277,10 +277,10 @@ CostVector CostEvaluator::task_costs(Pose from, Pose to, int struts_added, doubl
   return costs;
 }
 
-MotionCosts::MotionCosts(const Structure& structure, Facility facility)
-    : facility_(std::move(facility)),
-      poses_(structure.units().size() * 6),
-      rows_(std::make_unique<std::atomic<MotionStep*>[]>(poses_)) {
+MotionCosts::MotionCosts(const Structure& structure, Facility facility, std::size_t row_cache_bytes)
+    : facility_(std::move(facility)), poses_(structure.units().size() * 6) {
+  if (poses_ == 0 || poses_ <= row_cache_bytes / sizeof(MotionStep) / poses_)
+    rows_ = std::make_unique<std::atomic<MotionStep*>[]>(poses_);
   for (const Hour a : kAllHours) {
     reachable_[static_cast<std::size_t>(a.index())] = reachable_in(facility_, a);
     for (const Hour b : kAllHours) {
@@ -296,7 +296,7 @@ MotionCosts::MotionCosts(const Structure& structure, Facility facility)
 }
 
 MotionCosts::~MotionCosts() {
-  for (std::size_t p = 0; p < poses_; ++p)
+  for (std::size_t p = 0; keeps_rows() && p < poses_; ++p)
     delete[] rows_[p].load(std::memory_order_relaxed);
 }
 
@@ -314,6 +314,10 @@ MotionStep MotionCosts::compute(std::size_t from_pose, std::size_t to_pose) cons
 
 double MotionCosts::translation(std::size_t from_pose, std::size_t to_pose) const {
   return translation_in(lab_[from_pose], lab_[to_pose]);
+}
+
+double MotionCosts::time(std::size_t from_pose, std::size_t to_pose) const {
+  return motion_time_in(facility_, rotation(from_pose, to_pose), lab_[from_pose], lab_[to_pose]);
 }
 
 const MotionStep* MotionCosts::fill(std::size_t pose) const {

@@ -347,7 +347,7 @@ std::vector<PieceId> planned_first_pieces(const RuleTables<W>& rules, const Task
 template <int W>
 double lower_bound_from_empty(const RuleTables<W>& rules, const CostEvaluator& costs,
                               TaskCostModel<W>& model, const PlanOptions& options) {
-  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
+  const RemainingCostBound<W> heuristic(rules, costs, options.weights, options.threads);
   const std::vector<std::uint64_t> none = model.present(Bits<W>{});
   double bound = kInfinity;
   for (PieceId first : first_pieces(rules, options)) {
@@ -757,7 +757,7 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   };
   if (!oracle.lazy() && !oracle.can_complete(Bits<W>{})) return infeasible();
   TaskCostModel<W> model(rules, costs, options.weights);
-  const RemainingCostBound<W> heuristic(rules, costs, options.weights);
+  const RemainingCostBound<W> heuristic(rules, costs, options.weights, options.threads);
   // Sized from the completable states up front where they are known: growing (rehashing,
   // first-touch page faults) was a third of the search time on the NASA truss.
   BestFirstSearch<W> search(StateCodec<W>(rules),

@@ -97,21 +97,22 @@ class TaskCostModel {
     double to(int next, double inertia) const {
       const auto q = static_cast<std::size_t>(next);
       const double rotation = model_.weighted_rotation(from_, q);
-      if (row_ == nullptr) return rotation;  // rotation alone
-      const MotionStep& step = row_[q];
+      if (model_.rotation_only_) return rotation;
+      const MotionStep step = row_[q];
       const double at_rest = model_.motion_at_rest(rotation, step);
       return model_.uses_energy_ ? at_rest + inertia * model_.per_inertia(step) : at_rest;
     }
 
    private:
     friend class TaskCostModel;
+    // Rotation alone reads no row: it asks for none, so none is filled.
     MotionsFrom(const TaskCostModel& model, std::size_t from)
         : model_(model),
           from_(from),
-          row_(model.rotation_only_ ? nullptr : model.motion_.from(from)) {}
+          row_(model.rotation_only_ ? model.motion_.unfilled(from) : model.motion_.from(from)) {}
     const TaskCostModel& model_;
     std::size_t from_;
-    const MotionStep* row_;
+    MotionCosts::Row row_;
   };
   MotionsFrom motions_from(int pose) const { return {*this, static_cast<std::size_t>(pose)}; }
   /// Weighted motion from one pose to the next with the given structure turning on the table.

@@ -8,6 +8,11 @@
 // lab positions; a pose no step starts from costs no row. Safe to use from many threads at once:
 // a row is published with an atomic pointer, and two threads that fill one keep the first.
 //
+// Rows are kept only where all of them would fit in kRowCacheBytes (the 10-ring's 5,226 poses:
+// 874 MB). On a larger truss a dive visits thousands of poses once each and reads a few dozen
+// steps from each: filling their rows (550 KB each on the 18-ring) was most of its first plan's
+// time and 2.8 GB. There each step is computed when read.
+//
 // Each value comes from the closed forms the evaluator's own functions use, so an engine's
 // costs equal the evaluator's bit for bit. Steps are symmetric: the step from p to q costs what the
 // step from q to p does.
@@ -40,20 +45,49 @@ inline bool reads_step_rows(const CostWeights& weights) {
 
 class MotionCosts {
  public:
-  /// Numbers the poses of `structure` and finds their lab positions; fills no row yet. The
-  /// structure must outlive it (CostEvaluator holds both).
-  MotionCosts(const Structure& structure, Facility facility);
+  static constexpr std::size_t kRowCacheBytes = std::size_t{1} << 30;
+
+  /// Numbers the poses of `structure` and finds their lab positions; fills no row yet. Rows are
+  /// kept where all of them fit in `row_cache_bytes`. The structure must outlive it
+  /// (CostEvaluator holds both).
+  MotionCosts(const Structure& structure, Facility facility,
+              std::size_t row_cache_bytes = kRowCacheBytes);
   ~MotionCosts();
   MotionCosts(const MotionCosts&) = delete;
   MotionCosts& operator=(const MotionCosts&) = delete;
 
   std::size_t pose_count() const { return poses_; }
-  /// The steps from `pose` to every pose, by target pose (the row is filled on first use).
-  const MotionStep* from(std::size_t pose) const {
+  bool keeps_rows() const { return rows_ != nullptr; }
+
+  /// The steps from one pose, by target pose: read from its row where rows are kept (the row is
+  /// filled on first use), otherwise computed.
+  class Row {
+   public:
+    MotionStep operator[](std::size_t to) const {
+      return row_ != nullptr ? row_[to] : costs_->compute(from_, to);
+    }
+    double translation(std::size_t to) const {
+      return row_ != nullptr ? row_[to].translation : costs_->translation(from_, to);
+    }
+    /// The filled row (nullptr where rows are not kept).
+    const MotionStep* filled() const { return row_; }
+
+   private:
+    friend class MotionCosts;
+    Row(const MotionCosts& costs, std::size_t from, const MotionStep* row)
+        : costs_(&costs), from_(from), row_(row) {}
+    const MotionCosts* costs_;
+    std::size_t from_;
+    const MotionStep* row_;
+  };
+  Row from(std::size_t pose) const {
+    if (!keeps_rows()) return unfilled(pose);
     const MotionStep* row = rows_[pose].load(std::memory_order_acquire);
-    return row != nullptr ? row : fill(pose);
+    return {*this, pose, row != nullptr ? row : fill(pose)};
   }
-  const MotionStep& step(std::size_t from_pose, std::size_t to_pose) const {
+  /// The steps from `pose`, each computed when read, whether or not rows are kept.
+  Row unfilled(std::size_t pose) const { return {*this, pose, nullptr}; }
+  MotionStep step(std::size_t from_pose, std::size_t to_pose) const {
     return from(from_pose)[to_pose];
   }
   /// The step computed afresh and kept nowhere, for a table that reads each of many pairs once
@@ -61,6 +95,8 @@ class MotionCosts {
   MotionStep compute(std::size_t from_pose, std::size_t to_pose) const;
   /// Its translation alone, the cheapest of its terms.
   double translation(std::size_t from_pose, std::size_t to_pose) const;
+  /// Its motion time alone.
+  double time(std::size_t from_pose, std::size_t to_pose) const;
   /// Turntable travel in degrees (CostEvaluator::rotation): +infinity to or from a pose beyond a
   /// travel limit.
   double rotation(std::size_t from_pose, std::size_t to_pose) const {

@@ -93,6 +93,8 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "trussplan/costs/cost_model.hpp"
@@ -104,8 +106,9 @@ namespace trussplan {
 template <int W>
 class RemainingCostBound {
  public:
+  /// `threads` share the pass over every pair of poses that builds the motion tables.
   RemainingCostBound(const RuleTables<W>& rules, const CostEvaluator& costs,
-                     const CostWeights& weights)
+                     const CostWeights& weights, int threads = 1)
       : rules_(rules), costs_(costs), motion_(costs.motion_costs()), weights_(weights) {
     const Structure& s = rules.structure();
     units_ = s.units().size();
@@ -133,7 +136,7 @@ class RemainingCostBound {
                static_cast<std::size_t>(r.directions[static_cast<std::size_t>(d)].index())] = 1;
     }
     // Rotation alone reads none of the motion tables, nor the shared rows behind them.
-    if (reads_step_rows(weights_)) tabulate_motion(usable);
+    if (reads_step_rows(weights_)) tabulate_motion(usable, static_cast<std::size_t>(threads));
   }
 
   /// Which units the rest of a plan must visit: those not complete (an assembly), those with
@@ -218,7 +221,7 @@ class RemainingCostBound {
       if (fixed_direction >= 0) headings |= 1u << fixed_direction;
       if (!need_motion) continue;
       const std::size_t from = static_cast<std::size_t>(pose);
-      const MotionStep* steps = motion_.from(from);
+      const MotionCosts::Row steps = motion_.from(from);
       if (installs_only && entering_counts) {
         const std::size_t q = fixed_direction >= 0
                                   ? u * 6 + static_cast<std::size_t>(fixed_direction)
@@ -243,7 +246,7 @@ class RemainingCostBound {
       }
       if (fixed_direction >= 0) {
         const std::size_t q = u * 6 + static_cast<std::size_t>(fixed_direction);
-        const MotionStep& step = steps[q];
+        const MotionStep step = steps[q];
         const bool ok = motion_.reachable(q);
         translation = std::max(translation, ok ? step.translation : kInf);
         time = std::max(time, ok ? step.time : kInf);
@@ -267,7 +270,7 @@ class RemainingCostBound {
         for (int d = 0; d < 6; ++d) {
           const std::size_t q = u * 6 + static_cast<std::size_t>(d);
           if (motion_.reachable(q) && !s.intersects(tetrahedron_blocked_[q])) {
-            near_u = std::min(near_u, steps[q].translation);
+            near_u = std::min(near_u, steps.translation(q));
             open |= 1u << d;
           }
         }
@@ -385,9 +388,10 @@ class RemainingCostBound {
   /// pose), in one pass over the pairs of poses. Each step is computed where it is read
   /// (MotionCosts::compute) rather than read from the shared rows: filling those for every pose
   /// would keep 32 bytes a pair (870 MB on the 10-ring), where a search reads the rows of the
-  /// poses it visits. Where no weighted term reads a step's time or energy, its translation
-  /// alone is computed.
-  void tabulate_motion(const std::vector<char>& usable) {
+  /// poses it visits. Only the terms the weighted ones read are computed: translation alone,
+  /// or with time (a step's energy costs as much again). `threads` share the pass (13 s of the
+  /// 18-ring's tables under time on one core).
+  void tabulate_motion(const std::vector<char>& usable, std::size_t threads) {
     // The nearest poses of two units, over every usable reachable direction of each, and the
     // cheapest step between them in time and in energy. A step's energy grows with the inertia
     // I of the structure carried (energy0 + I * energy1), so the cheapest step between two units
@@ -403,7 +407,6 @@ class RemainingCostBound {
     const bool translation = weights_.uses(CostTerm::Translation);
     const bool time = weights_.uses(CostTerm::Time);
     const bool energy = weights_.uses(CostTerm::Energy);
-    const bool full_steps = time || energy;
     const bool energy_tree = energy && units_ <= kEnergyTreeUnits;
     unit_distance_.assign(units_ * units_, kInf);
     if (time) unit_time_.assign(units_ * units_, kInf);
@@ -423,44 +426,85 @@ class RemainingCostBound {
     // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
     entry_time_.assign(poses_ + units_, kInf);
     if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
-    for (std::size_t p = 0; p < poses_; ++p) {
-      const bool from_usable = motion_.reachable(p) && usable[p];
-      for (std::size_t q = 0; q < poses_; ++q) {
-        if (!motion_.reachable(q)) continue;
-        const MotionStep step = full_steps ? motion_.compute(p, q)
-                                           : MotionStep{motion_.translation(p, q), 0.0, 0.0, 0.0};
-        const std::size_t nearest_at = p * units_ + q / 6;
-        if (translation) {
-          nearest_translation_[nearest_at] =
-              std::min(nearest_translation_[nearest_at], step.translation);
-        }
-        if (time) nearest_time_[nearest_at] = std::min(nearest_time_[nearest_at], step.time);
-        if (energy) {
-          nearest_moving_energy_[nearest_at] =
-              std::min(nearest_moving_energy_[nearest_at], moving_cost(Metric::Energy, p, q));
-        }
-        if (motion_.reachable(p) && p / 6 != q / 6) {
-          // The step from p into q, which costs what the step from q into p does
-          // (motion_costs.hpp).
-          entry_time_[q] = std::min(entry_time_[q], step.time);
-          for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
-            double& least = entry_energy_[k * (poses_ + units_) + q];
+    // The poses p are split among the threads by whole units: each writes its own rows of the
+    // tables by p and by p's unit, and keeps its own least entries into every pose, merged after.
+    const std::size_t parts = std::clamp<std::size_t>(threads, 1, units_ == 0 ? 1 : units_);
+    std::vector<EntryMinima> minima(parts);
+    minima[0].take(*this);
+    for (std::size_t k = 1; k < parts; ++k)
+      minima[k] = minima[0];
+    const auto pass = [&](std::size_t part) {
+      EntryMinima& e = minima[part];
+      const std::size_t end = units_ * (part + 1) / parts * 6;
+      for (std::size_t p = units_ * part / parts * 6; p < end; ++p) {
+        const bool from_usable = motion_.reachable(p) && usable[p];
+        for (std::size_t q = 0; q < poses_; ++q) {
+          if (!motion_.reachable(q)) continue;
+          MotionStep step{motion_.translation(p, q), 0.0, 0.0, 0.0};
+          if (energy) {
+            step = motion_.compute(p, q);
+          } else if (time) {
+            step.time = motion_.time(p, q);
+          }
+          const std::size_t nearest_at = p * units_ + q / 6;
+          if (translation) {
+            nearest_translation_[nearest_at] =
+                std::min(nearest_translation_[nearest_at], step.translation);
+          }
+          if (time) nearest_time_[nearest_at] = std::min(nearest_time_[nearest_at], step.time);
+          if (energy) {
+            nearest_moving_energy_[nearest_at] =
+                std::min(nearest_moving_energy_[nearest_at], moving_cost(Metric::Energy, p, q));
+          }
+          if (motion_.reachable(p) && p / 6 != q / 6) {
+            // The step from p into q, which costs what the step from q into p does
+            // (motion_costs.hpp).
+            e.time[q] = std::min(e.time[q], step.time);
+            if (energy) {
+              const std::size_t by_direction = q * 6 + p % 6;
+              e.at_rest[by_direction] = std::min(e.at_rest[by_direction], step.energy_at_rest);
+              e.slope[by_direction] = std::min(e.slope[by_direction], step.energy_per_inertia);
+            }
+            if (energy && step.energy_per_inertia > 0.0) {
+              e.turning[q] = std::min(e.turning[q], step.energy_at_rest);
+              e.turn_slope = std::min(e.turn_slope, step.energy_per_inertia);
+            } else if (energy) {
+              e.level[q] = std::min(e.level[q], step.energy_at_rest);
+            }
+          }
+          if (!from_usable || !usable[q]) continue;
+          const std::size_t units_at = (p / 6) * units_ + q / 6;
+          unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
+          if (time) unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
+          for (std::size_t k = 0; energy_tree && k < kInertiaSteps; ++k) {
+            double& least = unit_energy_[k * units_ * units_ + units_at];
             least = std::min(least, step_energy(step, tabulated_inertia(k)));
           }
-          if (energy && step.energy_per_inertia > 0.0) {
-            entry_turning_[q] = std::min(entry_turning_[q], step.energy_at_rest);
-            entry_turn_slope_ = std::min(entry_turn_slope_, step.energy_per_inertia);
-          } else if (energy) {
-            entry_level_[q] = std::min(entry_level_[q], step.energy_at_rest);
-          }
         }
-        if (!from_usable || !usable[q]) continue;
-        const std::size_t units_at = (p / 6) * units_ + q / 6;
-        unit_distance_[units_at] = std::min(unit_distance_[units_at], step.translation);
-        if (time) unit_time_[units_at] = std::min(unit_time_[units_at], step.time);
-        for (std::size_t k = 0; energy_tree && k < kInertiaSteps; ++k) {
-          double& least = unit_energy_[k * units_ * units_ + units_at];
-          least = std::min(least, step_energy(step, tabulated_inertia(k)));
+      }
+    };
+    {
+      std::vector<std::jthread> helpers;
+      for (std::size_t k = 1; k < parts; ++k)
+        helpers.emplace_back(pass, k);
+      pass(0);
+    }
+    for (std::size_t k = 1; k < parts; ++k)
+      minima[0].merge(minima[k]);
+    minima[0].give(*this);
+    // A step's energy at inertia I is a + I b, and its b (the turn's share) depends on its two
+    // directions alone: so into pose q the least at each tabulated inertia is the least over the
+    // directions d of p of (least a) + I (least b), taken over the steps from d. Up to rounding
+    // it is the least over every step; it is never more. One pass over the pairs keeps two
+    // minima a pair instead of kInertiaSteps (15 s of the 18-ring's 18 s of energy tables).
+    for (std::size_t q = 0; energy && q < poses_; ++q) {
+      for (std::size_t d = 0; d < 6; ++d) {
+        const double a = minima[0].at_rest[q * 6 + d];
+        const double b = minima[0].slope[q * 6 + d];
+        if (!(a < kInf)) continue;
+        for (std::size_t k = 0; k < kInertiaSteps; ++k) {
+          double& least = entry_energy_[k * (poses_ + units_) + q];
+          least = std::min(least, a + tabulated_inertia(k) * b);
         }
       }
     }
@@ -489,6 +533,40 @@ class RemainingCostBound {
   }
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  /// The least steps into each pose (then unit) that one thread of tabulate_motion has seen.
+  /// With energy, also the least energy at rest and per inertia of the steps into each pose from
+  /// each direction (by pose * 6 + direction).
+  struct EntryMinima {
+    std::vector<double> time, level, turning, at_rest, slope;
+    double turn_slope = kInf;
+
+    void take(RemainingCostBound& b) {
+      time = std::move(b.entry_time_);
+      level = std::move(b.entry_level_);
+      turning = std::move(b.entry_turning_);
+      turn_slope = b.entry_turn_slope_;
+      if (!b.entry_energy_.empty()) {
+        at_rest.assign(b.poses_ * 6, kInf);
+        slope.assign(b.poses_ * 6, kInf);
+      }
+    }
+    void give(RemainingCostBound& b) {
+      b.entry_time_ = std::move(time);
+      b.entry_level_ = std::move(level);
+      b.entry_turning_ = std::move(turning);
+      b.entry_turn_slope_ = turn_slope;
+    }
+    void merge(const EntryMinima& o) {
+      for (auto [mine, theirs] :
+           {std::pair{&time, &o.time}, std::pair{&level, &o.level}, std::pair{&turning, &o.turning},
+            std::pair{&at_rest, &o.at_rest}, std::pair{&slope, &o.slope}}) {
+        for (std::size_t k = 0; k < mine->size(); ++k)
+          (*mine)[k] = std::min((*mine)[k], (*theirs)[k]);
+      }
+      turn_slope = std::min(turn_slope, o.turn_slope);
+    }
+  };
 
   /// entry_turning_out_: the least energy at rest of a turning step into each pose, then each
   /// unit, from a pose of a unit in another group (group_units); put_off_half_step_: the least
