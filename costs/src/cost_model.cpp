@@ -78,18 +78,56 @@ double translation_in(const LabPose& a, const LabPose& b) {
   return std::abs(b.x - a.x) + std::abs(b.y - a.y);
 }
 
+/// A step's three axis moves: the turn of `angle` degrees, and the carriage's and the base's
+/// between lab positions a and b. Every motion term of the step is a closed form of these.
+struct StepMoves {
+  double angle, dx, dy;
+  AxisMove turn, carriage, base;
+
+  StepMoves(const Facility& f, double turn_degrees, const LabPose& a, const LabPose& b)
+      : angle(turn_degrees),
+        dx(std::abs(b.x - a.x)),
+        dy(std::abs(b.y - a.y)),
+        turn(trapezoidal_move(angle, f.turntable)),
+        carriage(trapezoidal_move(dx, f.carriage)),
+        base(trapezoidal_move(dy, f.base)) {}
+
+  /// The linear axes' energies (carriage, base), which no inertia changes.
+  struct Linear {
+    double carriage, base;
+  };
+
+  double time() const { return std::max({turn.time, carriage.time, base.time}); }
+  Linear linear_energy(const Facility& f) const {
+    return {axis_energy_of(carriage, dx, f.carriage), axis_energy_of(base, dy, f.base)};
+  }
+  /// The energy with the structure's `inertia` on the turntable, summed turntable, carriage,
+  /// base in that order (so that every caller's sum has the same bits).
+  double energy(const Facility& f, double inertia, const Linear& linear) const {
+    if (!std::isfinite(angle)) return kInfinity;
+    return turntable_energy_of(turn, angle, f.turntable, inertia) + linear.carriage + linear.base;
+  }
+
+  static double axis_energy_of(const AxisMove& move, double distance, const AxisLimits& axis) {
+    return axis.moving_mass * move.peak_speed * move.peak_speed + axis.friction * distance;
+  }
+  static double turntable_energy_of(const AxisMove& move, double degrees,
+                                    const AxisLimits& turntable, double structure_inertia) {
+    const double omega = move.peak_speed * kRadiansPerDegree;
+    return (turntable.moving_mass + structure_inertia) * omega * omega +
+           turntable.friction * degrees * kRadiansPerDegree;
+  }
+};
+
 /// The motion time of a step turning `angle` degrees between lab positions a and b.
 double motion_time_in(const Facility& f, double angle, const LabPose& a, const LabPose& b) {
-  return std::max({trapezoidal_move(angle, f.turntable).time,
-                   trapezoidal_move(std::abs(b.x - a.x), f.carriage).time,
-                   trapezoidal_move(std::abs(b.y - a.y), f.base).time});
+  return StepMoves(f, angle, a, b).time();
 }
 
 double motion_energy_in(const Facility& f, double angle, const LabPose& a, const LabPose& b,
                         double structure_inertia) {
-  if (!std::isfinite(angle)) return kInfinity;
-  return turntable_energy(angle, f.turntable, structure_inertia) +
-         axis_energy(std::abs(b.x - a.x), f.carriage) + axis_energy(std::abs(b.y - a.y), f.base);
+  const StepMoves moves(f, angle, a, b);
+  return moves.energy(f, structure_inertia, moves.linear_energy(f));
 }
 
 }  // namespace
@@ -107,14 +145,12 @@ AxisMove trapezoidal_move(double distance, const AxisLimits& limits) {
 }
 
 double axis_energy(double distance, const AxisLimits& axis) {
-  const double v = trapezoidal_move(distance, axis).peak_speed;
-  return axis.moving_mass * v * v + axis.friction * distance;
+  return StepMoves::axis_energy_of(trapezoidal_move(distance, axis), distance, axis);
 }
 
 double turntable_energy(double degrees, const AxisLimits& turntable, double structure_inertia) {
-  const double omega = trapezoidal_move(degrees, turntable).peak_speed * kRadiansPerDegree;
-  return (turntable.moving_mass + structure_inertia) * omega * omega +
-         turntable.friction * degrees * kRadiansPerDegree;
+  return StepMoves::turntable_energy_of(trapezoidal_move(degrees, turntable), degrees, turntable,
+                                        structure_inertia);
 }
 
 struct CostEvaluator::Impl {
@@ -306,9 +342,12 @@ MotionStep MotionCosts::compute(std::size_t from_pose, std::size_t to_pose) cons
   const double angle = rotation(from_pose, to_pose);
   MotionStep step;
   step.translation = translation_in(a, b);
-  step.time = motion_time_in(facility_, angle, a, b);
-  step.energy_at_rest = motion_energy_in(facility_, angle, a, b, 0.0);
-  step.energy_per_inertia = motion_energy_in(facility_, angle, a, b, 1.0) - step.energy_at_rest;
+  // The three moves once, where the terms one by one computed them five times.
+  const StepMoves moves(facility_, angle, a, b);
+  const StepMoves::Linear linear = moves.linear_energy(facility_);
+  step.time = moves.time();
+  step.energy_at_rest = moves.energy(facility_, 0.0, linear);
+  step.energy_per_inertia = moves.energy(facility_, 1.0, linear) - step.energy_at_rest;
   return step;
 }
 
