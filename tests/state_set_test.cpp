@@ -7,6 +7,7 @@
 #include <bit>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "trussplan/search/state_set.hpp"
 
@@ -38,6 +39,22 @@ TEST(Bits, CountsAsStdPopcountDoes) {
   }
   EXPECT_EQ(bit_count(~std::uint64_t{0}), 64);
   EXPECT_EQ(bit_count(0), 0);
+}
+
+TEST(Bits, VisitsTheBitsSetInIncreasingOrderAsTestingEachDoes) {
+  std::mt19937_64 random(29);
+  for (int round = 0; round < 200; ++round) {
+    Bits<4> a{};
+    for (int k = 0; k < 4; ++k)
+      a.w[k] = round % 2 ? random() : random() & random() & random();
+    std::vector<int> visited;
+    a.for_each_set([&](int bit) { visited.push_back(bit); });
+    std::vector<int> tested;
+    for (int bit = 0; bit < 256; ++bit) {
+      if (a.test(bit)) tested.push_back(bit);
+    }
+    ASSERT_EQ(visited, tested) << round;
+  }
 }
 
 TEST(Bits, SharesTwoAcrossWordsAndWithinOne) {

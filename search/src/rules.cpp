@@ -39,11 +39,16 @@ StateLayout::StateLayout(const Structure& structure) {
 namespace {
 
 template <int W>
-Bits<W> unit_bits(const Structure& s, const StateLayout& layout, UnitId unit) {
-  Bits<W> b;
+void set_unit_bits(Bits<W>& b, const Structure& s, const StateLayout& layout, UnitId unit) {
   const int width = s.unit(unit).kind == UnitKind::Octahedron ? 6 : 1;
   for (int k = 0; k < width; ++k)
     b.set(layout.offset(unit) + k);
+}
+
+template <int W>
+Bits<W> unit_bits(const Structure& s, const StateLayout& layout, UnitId unit) {
+  Bits<W> b;
+  set_unit_bits(b, s, layout, unit);
   return b;
 }
 
@@ -63,9 +68,10 @@ Bits<W> blocked_mask(const Structure& s, const StateLayout& layout, Cell c, Hour
   Bits<W> b;
   for (std::size_t k = 0; k < s.units().size(); ++k) {
     const Cell x = s.units()[k].cell;
-    if ((x.i - c.i) * dir.i + 3 * (x.j - c.j) * dir.j > 0) {
-      b |= unit_bits<W>(s, layout, static_cast<UnitId>(k));
-    }
+    // Set in place: OR-ing a whole-width mask per unit made the 18-ring's 22,000 masks a pass
+    // over 2,863 masks of 1 KB each.
+    if ((x.i - c.i) * dir.i + 3 * (x.j - c.j) * dir.j > 0)
+      set_unit_bits(b, s, layout, static_cast<UnitId>(k));
   }
   return b;
 }
@@ -89,6 +95,12 @@ RuleTables<W>::RuleTables(const Structure& structure, RuleKernel kernel)
   if (layout_.word_count() > W) throw std::length_error("RuleTables: too few words for structure");
   task_count_ = structure.task_count();
   const auto& units = structure.units();
+  // Reserved: the rules are 11 KB each at 128 words, and growing copied them all.
+  rules_.reserve(static_cast<std::size_t>(
+                     std::count_if(units.begin(), units.end(),
+                                   [](const Unit& u) { return u.kind == UnitKind::Octahedron; })) *
+                     11 +
+                 units.size());
   for (std::size_t k = 0; k < units.size(); ++k) {
     const Unit& u = units[k];
     const auto uid = static_cast<UnitId>(k);

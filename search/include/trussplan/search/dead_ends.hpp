@@ -68,15 +68,12 @@ class DeadEndTest {
   /// Fills `c` for state `s` (reusing its storage): once per state whose successors are tested.
   void prepare(const State& s, Context& c) const {
     c.closed.assign(slots_ * unit_words_, 0);
-    for (int k = 0; k < W; ++k) {
-      for (std::uint64_t b = s.w[k]; b != 0; b &= b - 1) {
-        const std::uint64_t* by_bit =
-            &closed_by_bit_[static_cast<std::size_t>(k * 64 + std::countr_zero(b)) *
-                            c.closed.size()];
-        for (std::size_t i = 0; i < c.closed.size(); ++i)
-          c.closed[i] |= by_bit[i];
-      }
-    }
+    s.for_each_set([&](int bit) {
+      const std::uint64_t* by_bit =
+          &closed_by_bit_[static_cast<std::size_t>(bit) * c.closed.size()];
+      for (std::size_t i = 0; i < c.closed.size(); ++i)
+        c.closed[i] |= by_bit[i];
+    });
     c.to_begin.assign(unit_words_, 0);
     c.halves.clear();
     for (std::size_t u = 0; u < units_.size(); ++u) {
@@ -171,9 +168,8 @@ class DeadEndTest {
       const std::size_t at = slot * unit_words_ + u / 64;
       const std::uint64_t bit = std::uint64_t{1} << (u % 64);
       has_way_[at] |= bit;
-      for (int b = 0; b < W * 64; ++b) {
-        if (blocked.test(b)) closed_by_bit_[static_cast<std::size_t>(b) * stride + at] |= bit;
-      }
+      blocked.for_each_set(
+          [&](int b) { closed_by_bit_[static_cast<std::size_t>(b) * stride + at] |= bit; });
     };
     for (std::size_t u = 0; u < units_.size(); ++u) {
       for (std::size_t j = 0; j < units_[u].clear_any.size(); ++j)
@@ -184,11 +180,10 @@ class DeadEndTest {
     }
     for (const TaskRule<W>& r : rules.rules()) {
       std::vector<std::uint64_t> blocks(stride, 0);
-      for (int b = 0; b < W * 64; ++b) {
-        if (!r.adds.test(b)) continue;
+      r.adds.for_each_set([&](int b) {
         for (std::size_t i = 0; i < stride; ++i)
           blocks[i] |= closed_by_bit_[static_cast<std::size_t>(b) * stride + i];
-      }
+      });
       closed_by_rule_.insert(closed_by_rule_.end(), blocks.begin(), blocks.end());
       const UnitWays& ways = units_[static_cast<std::size_t>(r.unit)];
       const int half_slot =

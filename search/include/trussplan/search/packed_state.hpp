@@ -79,6 +79,15 @@ struct Bits {
   constexpr bool test(int bit) const { return (w[bit >> 6] >> (bit & 63)) & 1u; }
   constexpr void set(int bit) { w[bit >> 6] |= std::uint64_t{1} << (bit & 63); }
   constexpr void reset(int bit) { w[bit >> 6] &= ~(std::uint64_t{1} << (bit & 63)); }
+  /// f(bit) for each bit set, in increasing order, a word at a time (testing each of the 8,192
+  /// bits of the 18-ring's masks one by one was a second of its setup).
+  template <typename F>
+  constexpr void for_each_set(F&& f) const {
+    for (int k = 0; k < W; ++k) {
+      for (std::uint64_t b = w[k]; b != 0; b &= b - 1)
+        f(64 * k + std::countr_zero(b));
+    }
+  }
   /// Six bits starting at `bit` (never straddling a word: the layout aligns them).
   constexpr unsigned field6(int bit) const {
     return static_cast<unsigned>((w[bit >> 6] >> (bit & 63)) & 63u);

@@ -68,12 +68,10 @@ class StateSymmetry {
     // Bits no unit uses (past the layout, or between an octahedron's fields) are in no state;
     // masks built over whole bytes or words may hold them, and they have no image.
     Bits<W> out;
-    for (int k = 0; k < W; ++k) {
-      for (std::uint64_t b = s.w[static_cast<std::size_t>(k)]; b != 0; b &= b - 1) {
-        const std::size_t bit = static_cast<std::size_t>(64 * k + std::countr_zero(b));
-        if (bit < bit_image_.size() && bit_image_[bit] >= 0) out.set(bit_image_[bit]);
-      }
-    }
+    s.for_each_set([&](int b) {
+      const auto bit = static_cast<std::size_t>(b);
+      if (bit < bit_image_.size() && bit_image_[bit] >= 0) out.set(bit_image_[bit]);
+    });
     return out;
   }
   int rule_image(int rule) const { return rule_image_[static_cast<std::size_t>(rule)]; }
