@@ -95,12 +95,12 @@ RuleTables<W>::RuleTables(const Structure& structure, RuleKernel kernel)
   if (layout_.word_count() > W) throw std::length_error("RuleTables: too few words for structure");
   task_count_ = structure.task_count();
   const auto& units = structure.units();
-  // Reserved: the rules are 11 KB each at 128 words, and growing copied them all.
-  rules_.reserve(static_cast<std::size_t>(
-                     std::count_if(units.begin(), units.end(),
-                                   [](const Unit& u) { return u.kind == UnitKind::Octahedron; })) *
-                     11 +
-                 units.size());
+  // Reserved, twelve rules an octahedron and one another unit: at 128 words a rule is 11 KB,
+  // and growing copied them all.
+  std::size_t rule_count = 0;
+  for (const Unit& u : units)
+    rule_count += u.kind == UnitKind::Octahedron ? 12 : 1;
+  rules_.reserve(rule_count);
   for (std::size_t k = 0; k < units.size(); ++k) {
     const Unit& u = units[k];
     const auto uid = static_cast<UnitId>(k);
