@@ -193,13 +193,11 @@ void RuleTables<W>::build_readers() {
   for (int r = 0; r < static_cast<int>(rules_.size()); ++r) {
     const State read = rules_[static_cast<std::size_t>(r)].attach_any |
                        rules_[static_cast<std::size_t>(r)].support;
-    for (int w = 0; w < W; ++w) {
-      for (std::uint64_t bits = read.w[w]; bits != 0; bits &= bits - 1) {
-        const int unit = unit_of_bit[static_cast<std::size_t>(64 * w + std::countr_zero(bits))];
-        auto& list = readers[static_cast<std::size_t>(unit)];
-        if (list.empty() || list.back() != r) list.push_back(r);
-      }
-    }
+    read.for_each_set([&](int bit) {
+      const int unit = unit_of_bit[static_cast<std::size_t>(bit)];
+      auto& list = readers[static_cast<std::size_t>(unit)];
+      if (list.empty() || list.back() != r) list.push_back(r);
+    });
   }
   reader_starts_.assign(1, 0);
   for (const auto& list : readers) {

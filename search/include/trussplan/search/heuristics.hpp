@@ -430,7 +430,7 @@ class RemainingCostBound {
     // tables by p and by p's unit, and keeps its own least entries into every pose, merged after.
     const std::size_t parts = std::clamp<std::size_t>(threads, 1, units_ == 0 ? 1 : units_);
     std::vector<EntryMinima> minima(parts);
-    minima[0].take(*this);
+    minima[0].take(*this, energy);
     for (std::size_t k = 1; k < parts; ++k)
       minima[k] = minima[0];
     const auto pass = [&](std::size_t part) {
@@ -541,12 +541,12 @@ class RemainingCostBound {
     std::vector<double> time, level, turning, at_rest, slope;
     double turn_slope = kInf;
 
-    void take(RemainingCostBound& b) {
+    void take(RemainingCostBound& b, bool energy) {
       time = std::move(b.entry_time_);
       level = std::move(b.entry_level_);
       turning = std::move(b.entry_turning_);
       turn_slope = b.entry_turn_slope_;
-      if (!b.entry_energy_.empty()) {
+      if (energy) {
         at_rest.assign(b.poses_ * 6, kInf);
         slope.assign(b.poses_ * 6, kInf);
       }
