@@ -216,7 +216,7 @@ std::string scores_csv(const std::vector<ScoreRow>& rows, const std::vector<Cost
                                      "dead_end_fraction"};
   for (CostTerm t : terms)
     header.push_back(optimum_column(t));
-  for (const char* h : {"score", "note", "seconds", "peak_bytes"})
+  for (const char* h : {"score", "seconds", "peak_bytes"})
     header.emplace_back(h);
   std::string out;
   for (std::size_t k = 0; k < header.size(); ++k)
@@ -242,7 +242,6 @@ std::string scores_csv(const std::vector<ScoreRow>& rows, const std::vector<Cost
     for (CostTerm t : terms)
       f.push_back(csv_value(reported_optimum(s, t)));
     f.push_back(csv_value(s.score));
-    f.push_back(s.note);
     f.push_back(r.status == "not-started" ? "" : fmt::format("{}", s.seconds));
     f.push_back(r.status == "not-started" ? "" : std::to_string(s.peak_bytes));
     for (std::size_t k = 0; k < f.size(); ++k)
@@ -289,7 +288,6 @@ ordered_json scores_json(const std::vector<ScoreRow>& rows, const std::vector<Co
       optimum[optimum_column(term).substr(8)] = json_value(reported_optimum(s, term));
     c["optimum"] = optimum;
     c["score"] = json_value(s.score);
-    c["note"] = s.note.empty() ? ordered_json() : ordered_json(s.note);
     c["seconds"] = r.status == "not-started" ? ordered_json() : ordered_json(s.seconds);
     c["peak_bytes"] = r.status == "not-started" ? ordered_json() : ordered_json(s.peak_bytes);
     list.push_back(std::move(c));
@@ -355,6 +353,7 @@ ScoreBatch score_candidates(const std::vector<Candidate>& candidates,
       ScoreOptions so;
       so.terms = options.terms;
       so.dead_ends = options.dead_ends;
+      so.threads = std::max(1, options.threads / batch.threads);  // the cores left over
       so.budget.max_memory_bytes = candidate_memory;
       so.budget.max_resident_bytes = overall.max_resident_bytes;
       so.budget.interrupt = overall.interrupt;

@@ -20,6 +20,7 @@ struct EnumerateOptions {
   RunControl control;
   std::string first;
   bool json = false;
+  bool reachable = false;
 };
 
 std::string percent(double fraction) {
@@ -76,8 +77,11 @@ void print_canonical_layers(const EnumerationReport& r) {
   }
   std::printf("%5s %16s %16s\n", "total", count_or_not(true, completable).c_str(),
               count_or_not(r.alive_counted, r.alive_states).c_str());
-  std::printf(
-      "reachable states and dead ends: not counted (past two state words they do not fit)\n");
+  if (r.forward.layers.empty()) {
+    std::printf(
+        "reachable states and dead ends: not counted (past two state words, --reachable counts "
+        "them)\n");
+  }
 }
 
 void print_text(const EnumerationReport& r) {
@@ -86,6 +90,7 @@ void print_text(const EnumerationReport& r) {
   const bool backward_complete = r.stopped_in != "the backward pass";
   if (r.canonical && backward_complete) {
     print_canonical_layers(r);
+    if (!r.forward.layers.empty()) print_forward_layers(r);
   } else {
     print_forward_layers(r);
   }
@@ -140,7 +145,9 @@ ExitCode run_enumerate(const EnumerateOptions& options) {
       options.control.enumeration_options(options.control.budget(), progress.get());
   if (!options.first.empty()) engine.first_piece = parse_piece_spec(s, "--first", options.first);
 
-  const EnumerationReport report = enumerate_structure(s, engine, options.first, start);
+  CanonicalPasses canonical;
+  canonical.reachable = options.reachable;
+  const EnumerationReport report = enumerate_structure(s, engine, options.first, start, canonical);
   if (options.json) {
     std::cout << enumeration_json(report).dump(2) << '\n';
   } else {
@@ -162,6 +169,10 @@ Subcommand add_enumerate_command(CLI::App& app) {
   command->add_option("--first", options->first,
                       "Restrict the first task to this piece, CELL:PIECE (e.g. 1,1:P8, 0,0:T)");
   command->add_flag("--json", options->json, "Print the results as JSON");
+  command->add_flag("--reachable", options->reachable,
+                    "Past two state words (the 3-ring and larger), count the reachable states and "
+                    "dead ends too: a last pass over canonical states, far more than the "
+                    "completable ones (up to two words they are always counted)");
   return {command, [options] { return run_enumerate(*options); }};
 }
 

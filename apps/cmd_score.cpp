@@ -78,9 +78,6 @@ void print_table(const std::vector<ScoreRow>& rows, const std::vector<CostTerm>&
                         r.status == "not-started" ? "" : fmt::format("{:.2f}", s.seconds));
     std::cout << line << "\n";
   }
-  for (const ScoreRow& r : rows) {
-    if (!r.score.note.empty()) std::cout << r.candidate << ": " << r.score.note << "\n";
-  }
 }
 
 ExitCode run_score(const ScoreCommandOptions& options) {

@@ -12,13 +12,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 /// Past two state words (the 3-ring, three: some 6 x 10^8 completable states) only canonical
-/// states are stored, and the reachable states, far more, are not counted. Up to two words the
-/// direct passes run, which count the reachable states too where they fit.
+/// states are stored, and the reachable states, far more, are counted only when asked for. Up to
+/// two words the direct passes run, which count the reachable states too where they fit.
 template <int W>
 void enumerate_canonically(const RuleTables<W>& rules, const EnumerationOptions& options,
-                           EnumerationReport& report) {
-  const CanonicalEnumeration c =
-      enumerate_canonical(rules, enumeration_symmetries(rules, options.first_piece), options);
+                           CanonicalPasses passes, EnumerationReport& report) {
+  const CanonicalEnumeration c = enumerate_canonical(
+      rules, enumeration_symmetries(rules, options.first_piece), options, passes);
   report.canonical = true;
   report.symmetries = c.symmetries;
   report.completable_per_layer = c.completable;
@@ -30,6 +30,8 @@ void enumerate_canonically(const RuleTables<W>& rules, const EnumerationOptions&
   report.peak_bytes = c.peak_bytes;
   report.status = c.status;
   report.stopped_in = c.stopped_in;
+  if (c.forward) report.forward = *c.forward;
+  report.reachable_counted = c.reachable_counted();
   if (!c.alive_counted()) return;
   report.alive_counted = true;
   report.alive_states = c.alive_states();
@@ -39,10 +41,10 @@ void enumerate_canonically(const RuleTables<W>& rules, const EnumerationOptions&
 
 template <int W>
 void enumerate_with(const Structure& s, const EnumerationOptions& options,
-                    EnumerationReport& report) {
+                    CanonicalPasses canonical, EnumerationReport& report) {
   const RuleTables<W> rules(s);
   if (W > 2) {
-    enumerate_canonically(rules, options, report);
+    enumerate_canonically(rules, options, canonical, report);
     return;
   }
   // Backward first: it is small, and alive states and sequence counts are exact even when the
@@ -107,14 +109,15 @@ void enumerate_with(const Structure& s, const EnumerationOptions& options,
 
 EnumerationReport enumerate_structure(const Structure& s, const EnumerationOptions& options,
                                       const std::string& first_piece,
-                                      std::chrono::steady_clock::time_point start) {
+                                      std::chrono::steady_clock::time_point start,
+                                      CanonicalPasses canonical) {
   EnumerationReport report;
   report.structure = s.name().empty() ? "(unnamed structure)" : s.name();
   report.tasks = s.task_count();
   report.budget_bytes = options.budget.max_memory_bytes;
   if (options.first_piece) report.first_piece = first_piece;
   dispatch_word_count(StateLayout(s).word_count(), [&](auto words) {
-    enumerate_with<decltype(words)::value>(s, options, report);
+    enumerate_with<decltype(words)::value>(s, options, canonical, report);
   });
   report.total_seconds = seconds_since(start);
   return report;

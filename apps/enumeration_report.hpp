@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "trussplan/core/structure.hpp"
+#include "trussplan/search/canonical_enumerate.hpp"
 #include "trussplan/search/enumerate.hpp"
 
 namespace trussplan::apps {
@@ -35,8 +36,8 @@ struct EnumerationReport {
   /// the others.
   std::vector<std::optional<std::uint64_t>> alive_per_layer;
   /// False when the forward pass did not run to its end: reachable states, edges and dead ends
-  /// were not counted. Past one state word the states are enumerated canonically and the
-  /// reachable ones are not counted (the 3-ring's do not fit).
+  /// were not counted. Past two state words the states are enumerated canonically, and the
+  /// reachable ones are counted (canonically too) only when CanonicalPasses::reachable asks.
   bool reachable_counted = false;
   /// Whether only canonical states were stored (search/canonical_enumerate.hpp), under how many
   /// symmetries, and how many in the layers the backward pass finished.
@@ -54,10 +55,12 @@ struct EnumerationReport {
 };
 
 /// Enumerates `structure` under `options`; `first_piece` is the piece spec that `options`'s first
-/// piece was read from ("" when free), `start` when the run began (for the total time).
+/// piece was read from ("" when free), `start` when the run began (for the total time),
+/// `canonical` the passes beyond the backward and alive ones past two state words.
 EnumerationReport enumerate_structure(const Structure& structure, const EnumerationOptions& options,
                                       const std::string& first_piece,
-                                      std::chrono::steady_clock::time_point start);
+                                      std::chrono::steady_clock::time_point start,
+                                      CanonicalPasses canonical = {});
 
 /// The report as `enumerate --json` prints it: what a stop left uncounted is null, never 0.
 nlohmann::ordered_json enumeration_json(const EnumerationReport& report);

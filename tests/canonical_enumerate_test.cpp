@@ -1,8 +1,9 @@
 // Enumeration on canonical states (search/canonical_enumerate.hpp) against the direct engines:
 // the backward set and the alive graph, state by state. Per layer, the orbit-weighted counts of
 // completable and alive states and the paths into the alive states must equal the direct ones, on
-// every shipped truss and on generated ones up to the 2-ring; a wrong orbit size, a wrong image
-// or a canonical form that is not the least image changes them.
+// every shipped truss and on generated ones up to the 2-ring, and so must the reachable states
+// and the score; a wrong orbit size, a wrong image or a canonical form that is not the least
+// image changes them.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -17,6 +18,8 @@
 #include "trussplan/io/truss_file.hpp"
 #include "trussplan/search/canonical_enumerate.hpp"
 #include "trussplan/search/canonical_form.hpp"
+#include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/score.hpp"
 #include "trussplan/search/state_graph.hpp"
 #include "trussplan/search/state_symmetry.hpp"
 
@@ -32,6 +35,7 @@ struct DirectCounts {
   std::vector<cpp_int> alive_paths;  // paths from the empty state into the layer's alive states
   std::uint64_t alive_edges = 0;
   cpp_int sequences;
+  std::vector<LayerCounts> reachable;  // the forward pass's layers
 };
 
 template <int W>
@@ -58,6 +62,7 @@ DirectCounts direct_counts(const RuleTables<W>& rules, std::optional<PieceId> fi
   }
   d.alive_edges = alive.edge_count();
   d.sequences = alive.count_sequences();
+  d.reachable = enumerate_forward(rules, options).layers;
   return d;
 }
 
@@ -70,8 +75,11 @@ void expect_canonical_counts_equal_direct(const Structure& s, std::optional<Piec
   options.first_piece = first;
   options.threads = threads;
   const std::vector<Symmetry> group = enumeration_symmetries(rules, first);
-  const CanonicalEnumeration c = enumerate_canonical(rules, group, options);
+  CanonicalPasses passes;
+  passes.reachable = true;
+  const CanonicalEnumeration c = enumerate_canonical(rules, group, options, passes);
   ASSERT_EQ(c.status, RunStatus::Complete);
+  ASSERT_TRUE(c.reachable_counted());
   EXPECT_EQ(c.symmetries, static_cast<int>(group.size()));
   ASSERT_EQ(c.completable.size(), d.completable.size());
   std::uint64_t canonical = 0;
@@ -84,6 +92,12 @@ void expect_canonical_counts_equal_direct(const Structure& s, std::optional<Piec
   }
   EXPECT_EQ(c.alive_edges, d.alive_edges);
   EXPECT_EQ(c.sequences(), d.sequences);
+  ASSERT_EQ(c.forward->layers.size(), d.reachable.size());
+  for (std::size_t k = 0; k < d.reachable.size(); ++k) {
+    SCOPED_TRACE("reachable layer " + std::to_string(k));
+    EXPECT_EQ(c.forward->layers[k].states, d.reachable[k].states);
+    EXPECT_EQ(c.forward->layers[k].edges, d.reachable[k].edges);
+  }
   // Each orbit is stored once: at least a group's worth fewer states, but none lost.
   EXPECT_GE(canonical * group.size(), c.completable_states());
   EXPECT_LE(canonical, c.completable_states());
@@ -173,12 +187,11 @@ TEST(CanonicalEnumerate, AStopReportsTheLayersTheBackwardPassFinished) {
   EXPECT_EQ(c.sequences(), 0);
 }
 
-/// Asks the run to stop (through the budget's interrupt flag) when the alive pass begins its
-/// step out of layer `layer`.
-class StopAtAliveLayer : public ProgressObserver {
+/// Asks the run to stop (through the budget's interrupt flag) when a pass begins the phase of
+/// that name ("alive 3/7": the alive pass's step out of layer 3).
+class StopAtPhase : public ProgressObserver {
  public:
-  StopAtAliveLayer(int layer, int tasks, std::atomic<bool>& stop)
-      : phase_("alive " + std::to_string(layer) + "/" + std::to_string(tasks)), stop_(stop) {}
+  StopAtPhase(std::string phase, std::atomic<bool>& stop) : phase_(std::move(phase)), stop_(stop) {}
   void begin(std::string_view phase, std::uint64_t) override {
     if (phase == phase_) stop_ = true;
   }
@@ -201,7 +214,7 @@ TEST(CanonicalEnumerate, AStopInTheAlivePassReportsTheBackwardLayersAndTheAliveO
   const int stop_at = 3;
   ASSERT_LT(stop_at, tasks);
   std::atomic<bool> stop{false};
-  StopAtAliveLayer observer(stop_at, tasks, stop);
+  StopAtPhase observer("alive " + std::to_string(stop_at) + "/" + std::to_string(tasks), stop);
   EnumerationOptions options;
   options.budget.interrupt = &stop;
   options.progress = &observer;
@@ -279,6 +292,86 @@ TEST(CanonicalForm, ImagesAndNeighboursAgreeWithTheStateSymmetries) {
       }
     }
   }
+}
+
+/// The score of the full-set engines: the walk over the alive graph (score.cpp), on one word.
+double full_set_score(const Structure& s, std::optional<PieceId> first) {
+  EXPECT_EQ(StateLayout(s).word_count(), 1);
+  const CostEvaluator costs(s, default_facility());
+  ScoreOptions options;
+  options.terms = {};
+  options.dead_ends = false;
+  options.first_piece = first;
+  return score_candidate(costs, options).score.value();
+}
+
+template <int W>
+CanonicalEnumeration with_score(const Structure& s, std::optional<PieceId> first,
+                                const EnumerationOptions& base = {}) {
+  const RuleTables<W> rules(s);
+  EnumerationOptions options = base;
+  options.first_piece = first;
+  CanonicalPasses passes;
+  passes.completion_probability = true;
+  return enumerate_canonical(rules, enumeration_symmetries(rules, first), options, passes);
+}
+
+template <int W>
+double canonical_score(const Structure& s, std::optional<PieceId> first, int threads = 1) {
+  EnumerationOptions options;
+  options.threads = threads;
+  const CanonicalEnumeration c = with_score<W>(s, first, options);
+  EXPECT_EQ(c.status, RunStatus::Complete);
+  return c.completion_probability.value();
+}
+
+TEST(CanonicalEnumerate, TheScoreOnCanonicalStatesIsTheFullSetEnginesOne) {
+  std::vector<Structure> trusses = shipped_and_generated();
+  trusses.push_back(generate::parallelogram(2, 4));  // not assemblable: 0
+  int strictly_between = 0;
+  for (const Structure& s : trusses) {
+    SCOPED_TRACE(s.name());
+    const double direct = full_set_score(s, std::nullopt);
+    EXPECT_NEAR(canonical_score<1>(s, std::nullopt), direct, 1e-12);
+    strictly_between += direct > 0.0 && direct < 1.0;
+  }
+  EXPECT_GE(strictly_between, 10);
+  EXPECT_EQ(canonical_score<1>(generate::parallelogram(2, 4), std::nullopt), 0.0);
+}
+
+TEST(CanonicalEnumerate, TheScoreFromEachFirstPieceWiderStatesAndMoreThreads) {
+  for (const Structure& s : {generate::hexagon(1), generate::parallelogram(3, 3)}) {
+    SCOPED_TRACE(s.name());
+    for (PieceId p = 0; p < static_cast<PieceId>(s.pieces().size()); ++p) {
+      if (!AssemblyReplay(s).check(p).feasible()) continue;  // not installable first
+      SCOPED_TRACE(piece_label(s.piece(p)));
+      EXPECT_NEAR(canonical_score<1>(s, p), full_set_score(s, p), 1e-12);
+    }
+  }
+  const Structure hexagon = generate::hexagon(1);
+  EXPECT_NEAR(canonical_score<4>(hexagon, std::nullopt), full_set_score(hexagon, std::nullopt),
+              1e-12);
+  const Structure triangle = generate::triangle(4);
+  EXPECT_NEAR(canonical_score<1>(triangle, std::nullopt, 2), full_set_score(triangle, std::nullopt),
+              1e-12);
+}
+
+TEST(CanonicalEnumerate, AStopInTheScorePassReportsTheBackwardLayersAndNoAliveOne) {
+  const Structure s = generate::hexagon(2);
+  const int tasks = s.task_count();
+  std::atomic<bool> stop{false};
+  StopAtPhase observer("score 10/" + std::to_string(tasks), stop);
+  EnumerationOptions options;
+  options.budget.interrupt = &stop;
+  options.progress = &observer;
+  const CanonicalEnumeration c = with_score<1>(s, std::nullopt, options);
+  EXPECT_TRUE(stop.load());
+  EXPECT_EQ(c.status, RunStatus::Interrupted);
+  EXPECT_EQ(c.stopped_in, "the score pass");
+  EXPECT_FALSE(c.completion_probability.has_value());
+  EXPECT_EQ(c.completable_states(), 449'703u);
+  for (const auto& a : c.alive)
+    EXPECT_FALSE(a.has_value());
 }
 
 }  // namespace

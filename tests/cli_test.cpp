@@ -532,23 +532,25 @@ TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndSaysWhatItLeftOut) {
   }
 }
 
-// Past one state word score gives what the lazy oracle and A* can: assemblable, the first pieces
-// that can be completed, the optima; the counts and the score are null, and a note says why.
-TEST_F(CliTest, ScoreOnTheThreeRingGivesTheFirstPiecesAndOptima) {
+// Past one state word score gives the first pieces that can be completed from the lazy oracle,
+// and the optima from A* on it; the counts on canonical states take minutes on the 3-ring, so in
+// their share of 20 s they stop (null, and the status says so) and the optimum still comes.
+TEST_F(CliTest, ScoreOnTheThreeRingGivesTheFirstPiecesAndOptimaPastItsCountsShare) {
   const fs::path truss = scratch_ / "h3.json";
   ASSERT_EQ(run("generate --hexagon 3 -o " + quoted(truss.string())).exit_code, 0);
   const Result r =
       run("score " + quoted(truss.string()) + " --terms rotation --time-limit 20 --json -");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json c = nlohmann::json::parse(r.out)["candidates"][0];
-  EXPECT_EQ(c["status"], "ok") << c.dump(2);
+  EXPECT_EQ(c["status"], "over-time-budget") << c.dump(2);
+  EXPECT_EQ(c["stopped_in"], "counts (the backward pass)");
   EXPECT_EQ(c["assemblable"], true);
   EXPECT_GT(c["assemblable_first_pieces"].get<int>(), 0);
   EXPECT_LE(c["assemblable_first_pieces"].get<int>(), c["first_pieces"].get<int>());
   EXPECT_DOUBLE_EQ(c["optimum"]["rotation_deg"].get<double>(), 240.0);
   EXPECT_TRUE(c["score"].is_null());
   EXPECT_TRUE(c["complete_sequences"].is_null());
-  EXPECT_NE(c["note"].get<std::string>().find("past one state word"), std::string::npos);
+  EXPECT_TRUE(c["dead_ends"].is_null());
 }
 
 TEST_F(CliTest, GreedyDeadEndExitsWithElevenAndItsPlanIsIncomplete) {

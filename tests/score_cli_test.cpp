@@ -92,7 +92,7 @@ TEST_F(ScoreCliTest, CsvAndJsonAgreeFieldByField) {
   ASSERT_EQ(rows.size(), 7u);  // the header and six candidates
   ASSERT_EQ(j["candidates"].size(), 6u);
   const std::vector<std::string>& header = rows[0];
-  EXPECT_EQ(header.size(), 23u);  // 4 motion terms by default
+  EXPECT_EQ(header.size(), 22u);  // 4 motion terms by default
   bool quoted_name = false;
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const nlohmann::json& c = j["candidates"][k - 1];

@@ -11,8 +11,10 @@
 #include "test_files.hpp"
 #include "trussplan/core/structure.hpp"
 #include "trussplan/io/truss_file.hpp"
+#include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/reference_rules.hpp"
 #include "trussplan/search/score.hpp"
+#include "trussplan/search/state_graph.hpp"
 
 namespace trussplan {
 namespace {
@@ -141,6 +143,56 @@ TEST(Score, CountsAgreeWithTheEnumerationOfTheNasaTrussFamily) {
               static_cast<double>(*r.dead_ends) / static_cast<double>(*r.reachable_states), 1e-15);
   EXPECT_GT(*r.score, 0.0);
   EXPECT_LT(*r.score, 1.0);
+}
+
+TEST(Score, PastOneStateWordComesFromCanonicalStatesAndEqualsTheWalkAndTheFullSetCounts) {
+  // 25 units of the 3-ring, 35 tasks in two state words: the canonical path, as on the 3-ring.
+  const Structure s = generate::random_hexagon_subset(3, 25, 2);
+  ASSERT_EQ(StateLayout(s).word_count(), 2);
+  const CandidateScore r = score(s);
+  ASSERT_EQ(r.status, RunStatus::Complete);
+  EXPECT_NEAR(*r.score, RandomWalk(s).run(), 1e-12);
+  EXPECT_GT(*r.score, 0.0);
+  // The full-set engines at the same width: the whole backward set, the alive graph and the
+  // forward pass.
+  const RuleTables<2> rules(s);
+  const LayeredStates<2> backward = enumerate_backward(rules, {});
+  const AliveGraph<2> alive = AliveGraph<2>::build(rules, backward, std::nullopt);
+  EXPECT_EQ(*r.alive_states, alive.size());
+  EXPECT_EQ(*r.reachable_states, enumerate_forward(rules, {}).total_states());
+  EXPECT_EQ(*r.dead_ends, *r.reachable_states - *r.alive_states);
+  EXPECT_GT(*r.dead_ends, 0u);
+  EXPECT_EQ(*r.complete_sequences, alive.count_sequences().str());
+  EXPECT_EQ(*r.assemblable_first_pieces, alive.layer_begin(2) - alive.layer_begin(1));
+  // From one assemblable first piece the walk starts with it.
+  const Bits<2> first_state = alive.state(alive.layer_begin(1));
+  PieceId first = kNone;
+  rules.for_each_successor(Bits<2>{}, [&](int rule, const Bits<2>& next, unsigned) {
+    if (next == first_state) first = rules.rule(rule).piece;
+  });
+  ASSERT_NE(first, kNone);
+  const CandidateScore one = score(s, first, false);
+  ASSERT_EQ(one.status, RunStatus::Complete);
+  EXPECT_NEAR(*one.score, RandomWalk(s).run(first), 1e-12);
+  EXPECT_FALSE(one.dead_ends.has_value());  // not asked for
+}
+
+TEST(Score, PastOneStateWordTheCountsShareTheTimeAndTheOptimaRunAfterThem) {
+  // The 3-ring's counts take minutes; in their share of 6 s (3 s) they stop, and the rotation
+  // optimum (a fraction of a second) is still proven in the share left.
+  const Structure s = generate::hexagon(3);
+  const CostEvaluator costs(s, default_facility());
+  ScoreOptions options;
+  options.terms = {CostTerm::Rotation};
+  options.budget.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(6);
+  const CandidateScore r = score_candidate(costs, options);
+  EXPECT_EQ(r.status, RunStatus::OutOfTime);
+  EXPECT_EQ(r.stopped_in, "counts (the backward pass)");
+  EXPECT_FALSE(r.score.has_value());
+  EXPECT_FALSE(r.complete_sequences.has_value());
+  EXPECT_EQ(*r.assemblable_first_pieces, 117u);
+  EXPECT_EQ(*r.first_pieces, 163u);
+  EXPECT_EQ(*r.optimum[index_of(CostTerm::Rotation)], 240.0);
 }
 
 TEST(Score, ATimeBudgetStopsACandidateAndSaysWhere) {

@@ -71,7 +71,9 @@ def test_runs_release_the_gil_and_report_progress(data):
     counter.start()
     started = time.monotonic()
     try:
-        trussplan.enumerate(trussplan.Structure.from_file(data / "strip-3x8.json"), threads=1,
+        # About 2 s on one thread: a run that must last over half a second on a fast machine too
+        # (the 3x8 strip took 0.4 s on the project machine).
+        trussplan.enumerate(trussplan.Structure.from_file(data / "nasa-102.json"), threads=1,
                             progress=lambda phase, done, total: seen.append((phase, done, total)))
     finally:
         elapsed = time.monotonic() - started

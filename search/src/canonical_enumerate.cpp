@@ -31,6 +31,10 @@ std::uint64_t CanonicalEnumeration::completable_states() const {
   return n;
 }
 
+bool CanonicalEnumeration::reachable_counted() const {
+  return forward && forward->status == RunStatus::Complete;
+}
+
 template <int W>
 std::vector<Symmetry> enumeration_symmetries(const RuleTables<W>& rules,
                                              std::optional<PieceId> first_piece) {
@@ -115,6 +119,84 @@ RunStatus backward_pass(const RuleTables<W>& rules, const CanonicalForm<W>& form
   }
   out.peak_bytes = std::max(out.peak_bytes, expander.peak_bytes());
   return status;
+}
+
+/// The random-walk completion probability (score.hpp) of the empty state, down the backward
+/// layers: P(complete) = 1, and a canonical completable state's P is the sum of its completable
+/// successors' P over the number of pieces feasible there. A symmetry maps the walks from a
+/// state onto those from its image, so P is the same on a whole orbit and the canonical states
+/// carry it; a successor whose canonical form the layer above lacks is a dead end (0). Holds the
+/// values of two layers at a time, by bucket and index as the layers hold their states.
+template <int W>
+RunStatus probability_pass(const RuleTables<W>& rules, const CanonicalForm<W>& form,
+                           const EnumerationOptions& options,
+                           const std::vector<detail::SegmentedLayer<W>>& layers,
+                           std::size_t held_bytes, CanonicalEnumeration& out) {
+  using Values = std::vector<std::vector<double>>;
+  constexpr std::size_t kPollEvery = 2048;
+  const int tasks = rules.task_count();
+  const int threads = std::max(1, options.threads);
+  std::optional<Bits<W>> first;
+  if (options.first_piece) first = first_piece_state(rules, *options.first_piece);
+  Values above(Expander<W>::kBuckets);
+  above[Expander<W>::bucket_of(rules.complete_state())] = {1.0};
+  std::atomic<int> stop{static_cast<int>(RunStatus::Complete)};
+  for (int k = tasks - 1; k >= 0; --k) {
+    const detail::SegmentedLayer<W>& layer = layers[static_cast<std::size_t>(k)];
+    const detail::SegmentedLayer<W>& upper = layers[static_cast<std::size_t>(k) + 1];
+    const std::size_t values_bytes = (layer.size() + upper.size()) * sizeof(double);
+    const auto probability_of = [&](const Bits<W>& s, typename CanonicalForm<W>::Images& images) {
+      form.images(s, images);
+      unsigned feasible = 0;
+      double sum = 0.0;
+      rules.for_each_successor(s, [&](int rule, const Bits<W>& next, unsigned) {
+        if (first && k == 0 && next != *first) return;  // the walk starts with that piece
+        ++feasible;
+        const Bits<W> t = form.neighbour(images, rule).state;
+        const std::size_t b = Expander<W>::bucket_of(t);
+        const auto& known = upper.segments[b];
+        const auto at = std::lower_bound(known.begin(), known.end(), t);
+        if (at != known.end() && *at == t)
+          sum += above[b][static_cast<std::size_t>(at - known.begin())];
+      });
+      return feasible == 0 ? 0.0 : sum / static_cast<double>(feasible);
+    };
+    if (options.progress != nullptr)
+      options.progress->begin("score " + std::to_string(k) + "/" + std::to_string(tasks),
+                              layer.size());
+    std::atomic<std::size_t> next_bucket{0};
+    std::atomic<std::size_t> done{0};
+    Values here(Expander<W>::kBuckets);
+    detail::run_on_threads(threads, [&](int t) {
+      typename CanonicalForm<W>::Images images;
+      for (std::size_t b = next_bucket++; b < layer.segments.size(); b = next_bucket++) {
+        const auto& states = layer.segments[b];
+        here[b].resize(states.size());
+        for (std::size_t i = 0; i < states.size(); ++i) {
+          if (i % kPollEvery == 0) {
+            if (stop.load(std::memory_order_relaxed) != static_cast<int>(RunStatus::Complete))
+              return;
+            const RunStatus status =
+                detail::budget_status(options.budget, held_bytes + values_bytes);
+            if (status != RunStatus::Complete) stop.store(static_cast<int>(status));
+          }
+          here[b][i] = probability_of(states[i], images);
+        }
+        done += states.size();
+        if (t == 0 && options.progress != nullptr) options.progress->advance(done.load());
+      }
+    });
+
+    if (options.progress != nullptr) options.progress->end();
+    const auto status = static_cast<RunStatus>(stop.load());
+    if (status != RunStatus::Complete) return status;
+    out.peak_bytes = std::max(out.peak_bytes, held_bytes + values_bytes);
+    above = std::move(here);
+  }
+  // Layer 0 holds the empty state exactly when it can be completed.
+  out.completion_probability =
+      layers[0].size() == 1 ? above[Expander<W>::bucket_of(Bits<W>{})][0] : 0.0;
+  return RunStatus::Complete;
 }
 
 /// A layer of the alive pass: per bucket (Expander::bucket_of), its canonical states in order,
@@ -381,12 +463,56 @@ RunStatus alive_pass(const RuleTables<W>& rules, const CanonicalForm<W>& form,
   return RunStatus::Complete;
 }
 
+/// Every canonical state reachable from the empty state, by layers up (two at a time), as the
+/// forward pass of the direct enumeration counts them: each layer's orbit sizes summed, and the
+/// task-direction edges leaving it (an orbit's states have the same, so each canonical state's
+/// count its orbit's size times).
+template <int W>
+EnumerationSummary reachable_pass(const RuleTables<W>& rules, const CanonicalForm<W>& form,
+                                  const EnumerationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int threads = std::max(1, options.threads);
+  std::optional<Bits<W>> first;
+  if (options.first_piece) first = first_piece_state(rules, *options.first_piece);
+  const auto expand = [&](const Bits<W>& s, auto& emit) {
+    typename CanonicalForm<W>::Images images;
+    form.images(s, images);
+    const auto orbit = static_cast<unsigned>(form.canonical(images).orbit);
+    const bool empty = s == Bits<W>{};
+    rules.for_each_successor(s, [&](int rule, const Bits<W>& next, unsigned dirs) {
+      if (first && empty && next != *first) return;  // the assembly starts with that piece
+      emit(form.neighbour(images, rule).state, detail::direction_count(dirs) * orbit);
+    });
+  };
+  EnumerationSummary summary;
+  Expander<W> expander(threads, options.budget, options.progress, false);
+  detail::SegmentedLayer<W> current = one_state_layer(Bits<W>{});
+  for (int k = 0;; ++k) {
+    LayerCounts counts;
+    counts.states = orbit_total(form, current, threads);
+    if (counts.states == 0) break;
+    detail::SegmentedLayer<W> next;
+    summary.status = expander.expand_layer(
+        "reachable " + std::to_string(k) + "/" + std::to_string(rules.task_count()), current, next,
+        counts, current.memory_bytes(), expand);
+    if (summary.status != RunStatus::Complete) break;
+    counts.transitions = 0;  // between canonical states: not the direct pass's count
+    summary.layers.push_back(counts);
+    current = std::move(next);
+  }
+  summary.peak_bytes = expander.peak_bytes();
+  summary.seconds = seconds_since(start);
+  summary.phase_seconds = expander.phase_seconds();
+  return summary;
+}
+
 }  // namespace
 
 template <int W>
 CanonicalEnumeration enumerate_canonical(const RuleTables<W>& rules,
                                          const std::vector<Symmetry>& group,
-                                         const EnumerationOptions& options) {
+                                         const EnumerationOptions& options,
+                                         CanonicalPasses passes) {
   const CanonicalForm<W> form(rules, group);
   CanonicalEnumeration out;
   out.symmetries = form.group_order();
@@ -404,18 +530,41 @@ CanonicalEnumeration enumerate_canonical(const RuleTables<W>& rules,
     out.stopped_in = "the backward pass";
     return out;
   }
+  if (passes.completion_probability) {
+    start = std::chrono::steady_clock::now();
+    std::size_t held = 0;
+    for (const auto& layer : layers)
+      held += layer.memory_bytes();
+    out.status = probability_pass(rules, form, options, layers, held, out);
+    out.probability_seconds = seconds_since(start);
+    if (out.status != RunStatus::Complete) {
+      out.stopped_in = "the score pass";
+      return out;
+    }
+  }
   start = std::chrono::steady_clock::now();
   out.status = alive_pass(rules, form, options, layers, out);
   out.alive_seconds = seconds_since(start);
-  if (out.status != RunStatus::Complete) out.stopped_in = "the alive pass";
+  if (out.status != RunStatus::Complete) {
+    out.stopped_in = "the alive pass";
+    return out;
+  }
+  if (passes.reachable) {
+    layers.clear();
+    out.forward = reachable_pass(rules, form, options);
+    out.peak_bytes = std::max(out.peak_bytes, out.forward->peak_bytes);
+    out.status = out.forward->status;
+    if (out.status != RunStatus::Complete) out.stopped_in = "the reachable pass";
+  }
   return out;
 }
 
-#define TRUSSPLAN_INSTANTIATE(W)                                                    \
-  template std::vector<Symmetry> enumeration_symmetries<W>(const RuleTables<W>&,    \
-                                                           std::optional<PieceId>); \
-  template CanonicalEnumeration enumerate_canonical<W>(                             \
-      const RuleTables<W>&, const std::vector<Symmetry>&, const EnumerationOptions&);
+#define TRUSSPLAN_INSTANTIATE(W)                                                     \
+  template std::vector<Symmetry> enumeration_symmetries<W>(const RuleTables<W>&,     \
+                                                           std::optional<PieceId>);  \
+  template CanonicalEnumeration enumerate_canonical<W>(                              \
+      const RuleTables<W>&, const std::vector<Symmetry>&, const EnumerationOptions&, \
+      CanonicalPasses);
 TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_INSTANTIATE)
 #undef TRUSSPLAN_INSTANTIATE
 

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "budget_poll.hpp"
+#include "trussplan/search/canonical_enumerate.hpp"
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/enumerate.hpp"
 #include "trussplan/search/planner.hpp"
@@ -43,17 +44,23 @@ double completion_probability(const RuleTables<W>& rules, const AliveGraph<W>& g
   return p[g.source()];
 }
 
-/// Past one state word the completable states are not enumerated (5.8 x 10^8 on the 3-ring):
-/// whether the truss and each first piece can be completed comes from the lazy completion
-/// oracle, and each term's optimum from A* on it, each term with an equal share of the time
-/// left (a term not proven in its share is left empty, and the next term runs). The counts, the
-/// dead ends and the score need every completable state: left empty.
+/// The reachable states and, from the alive ones already set, the dead ends.
+void set_reachable(std::uint64_t reachable, CandidateScore& out) {
+  out.reachable_states = reachable;
+  out.dead_ends = reachable - *out.alive_states;
+  out.dead_end_fraction =
+      reachable == 0 ? 0.0 : static_cast<double>(*out.dead_ends) / static_cast<double>(reachable);
+}
+
+/// Past one state word the completable states are not held one by one (5.8 x 10^8 on the
+/// 3-ring). Whether the truss and each first piece can be completed comes from the lazy
+/// completion oracle. The counts, the score and the dead ends come from the enumeration on
+/// canonical states (canonical_enumerate.hpp), and each term's optimum from A* on the oracle;
+/// the counts and each term have an equal share of the time left, and one stopped in its share
+/// is left empty while the next runs.
 template <int W>
 void score_past_one_word(const RuleTables<W>& rules, const CostEvaluator& costs,
                          const ScoreOptions& options, CandidateScore& out) {
-  out.note =
-      "past one state word (64 bits): no sequence count, dead ends or score (they need every "
-      "completable state)";
   CompletionOracle<W> oracle(rules);
   oracle.set_budget(options.budget);
   std::uint64_t first = 0;
@@ -71,6 +78,29 @@ void score_past_one_word(const RuleTables<W>& rules, const CostEvaluator& costs,
   out.first_pieces = first;
   out.assemblable_first_pieces = completable;
   out.assemblable = completable > 0;
+  {
+    EnumerationOptions enumeration;
+    enumeration.first_piece = options.first_piece;
+    enumeration.threads = options.threads;
+    enumeration.budget = options.budget.share_of_time(options.terms.size() + 1);
+    CanonicalPasses passes;
+    passes.completion_probability = true;
+    passes.reachable = options.dead_ends;
+    const CanonicalEnumeration counts = enumerate_canonical(
+        rules, enumeration_symmetries(rules, options.first_piece), enumeration, passes);
+    out.peak_bytes = std::max(out.peak_bytes, counts.peak_bytes);
+    if (counts.alive_counted()) {
+      out.alive_states = counts.alive_states();
+      out.complete_sequences = counts.sequences().str();
+      out.score = counts.completion_probability;
+    }
+    if (counts.reachable_counted()) set_reachable(counts.forward->total_states(), out);
+    if (counts.status != RunStatus::Complete) {
+      out.status = counts.status;
+      out.stopped_in = "counts (" + counts.stopped_in + ")";
+      if (counts.status == RunStatus::Interrupted) return;
+    }
+  }
   for (std::size_t k = 0; k < options.terms.size(); ++k) {
     const CostTerm term = options.terms[k];
     PlanOptions plan;
@@ -102,7 +132,7 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
     return;
   }
   EnumerationOptions enumeration;
-  enumeration.threads = 1;
+  enumeration.threads = options.threads;
   enumeration.budget = options.budget;
   enumeration.first_piece = options.first_piece;
   const LayeredStates<W> backward = enumerate_backward(rules, enumeration);
@@ -154,11 +184,7 @@ void score_with(const Structure& s, const CostEvaluator& costs, const ScoreOptio
       out.stopped_in = "forward pass";
       return;
     }
-    const std::uint64_t reachable = summary.total_states();
-    out.reachable_states = reachable;
-    out.dead_ends = reachable - *out.alive_states;
-    out.dead_end_fraction =
-        reachable == 0 ? 0.0 : static_cast<double>(*out.dead_ends) / static_cast<double>(reachable);
+    set_reachable(summary.total_states(), out);
   }
   for (CostTerm term : options.terms) {
     PlanOptions plan;

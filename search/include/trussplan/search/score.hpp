@@ -26,6 +26,8 @@ struct ScoreOptions {
   bool dead_ends = true;
   /// Restrict the first task to this piece (the walk then starts with it).
   std::optional<PieceId> first_piece;
+  /// Threads for the candidate's enumerations (the searches for the optima run on one).
+  int threads = 1;
   Budget budget;
 };
 
@@ -58,14 +60,12 @@ struct CandidateScore {
   /// no complete assembly exists.
   std::array<std::optional<double>, kCostTermCount> optimum;
 
-  /// What was left out and why (the counts past one state word), empty when nothing was.
-  std::string note;
   double seconds = 0.0;
   /// The largest sum of engine data held at once, as checked against the budget.
   std::size_t peak_bytes = 0;
 };
 
-/// Scores `costs.structure()` on one thread within `options.budget`. A structure whose state is
+/// Scores `costs.structure()` within `options.budget`. A structure whose state is
 /// too wide for the engines throws std::length_error.
 CandidateScore score_candidate(const CostEvaluator& costs, const ScoreOptions& options);
 
