@@ -284,13 +284,15 @@ py::dict plan(const Structure& s, const std::string& cost, const std::string& me
 }
 
 py::dict enumerate_states(const Structure& s, const std::optional<std::string>& first,
-                          const RunSettings& settings) {
+                          bool reachable, const RunSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   Run run(settings);
   EnumerationOptions options = run.enumeration_options();
   options.first_piece = piece_of(s, "first", first);
-  const apps::EnumerationReport report =
-      run([&] { return apps::enumerate_structure(s, options, first.value_or(""), start); });
+  CanonicalPasses canonical;
+  canonical.reachable = reachable;
+  const apps::EnumerationReport report = run(
+      [&] { return apps::enumerate_structure(s, options, first.value_or(""), start, canonical); });
   py::dict d = outcome(report.status, run);
   d["text"] = apps::enumeration_json(report).dump();
   return d;

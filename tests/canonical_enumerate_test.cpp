@@ -356,6 +356,34 @@ TEST(CanonicalEnumerate, TheScoreFromEachFirstPieceWiderStatesAndMoreThreads) {
               1e-12);
 }
 
+TEST(CanonicalEnumerate, AStopInTheReachablePassKeepsTheCountsBeforeItAndItsFinishedLayers) {
+  const Structure s = generate::hexagon(1);
+  const RuleTables<4> rules(s);
+  const DirectCounts d = direct_counts(rules, std::nullopt);
+  const int tasks = rules.task_count();
+  std::atomic<bool> stop{false};
+  StopAtPhase observer("reachable 3/" + std::to_string(tasks), stop);
+  EnumerationOptions options;
+  options.budget.interrupt = &stop;
+  options.progress = &observer;
+  CanonicalPasses passes;
+  passes.reachable = true;
+  const CanonicalEnumeration c =
+      enumerate_canonical(rules, enumeration_symmetries(rules, std::nullopt), options, passes);
+  EXPECT_EQ(c.status, RunStatus::Interrupted);
+  EXPECT_EQ(c.stopped_in, "the reachable pass");
+  EXPECT_FALSE(c.reachable_counted());
+  // The alive pass had finished: its counts stand.
+  EXPECT_TRUE(c.alive_counted());
+  EXPECT_EQ(c.sequences(), d.sequences);
+  // The layers the reachable pass finished (0 to 2), as the direct forward pass counts them.
+  ASSERT_EQ(c.forward->layers.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(c.forward->layers[k].states, d.reachable[k].states);
+    EXPECT_EQ(c.forward->layers[k].edges, d.reachable[k].edges);
+  }
+}
+
 TEST(CanonicalEnumerate, AStopInTheScorePassReportsTheBackwardLayersAndNoAliveOne) {
   const Structure s = generate::hexagon(2);
   const int tasks = s.task_count();

@@ -133,6 +133,17 @@ TEST_F(CliTest, EnumerateStoppedInTheBackwardPassClaimsNoCountItDidNotMake) {
   EXPECT_EQ(text.out.find("are exact"), std::string::npos) << text.out;
 }
 
+TEST_F(CliTest, EnumerateReachableStoppedBeforeItsPassClaimsNoReachableCount) {
+  // Past two words the flag adds the reachable pass (tested in canonical_enumerate_test); a run
+  // stopped before it reports no reachable layer or total.
+  const Result r = run("enumerate --hexagon 3 --reachable --time-limit 1 --json -q");
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stopped_in"], "the backward pass");
+  EXPECT_TRUE(j["layers"].empty());
+  EXPECT_TRUE(j["reachable_states"].is_null());
+}
+
 TEST_F(CliTest, EnumerateStopsCleanlyOnSigint) {
   // timeout sends SIGINT after 0.4 s and, with --preserve-status, exits as the program does.
   const std::string command = "timeout --preserve-status -s INT 0.4 " + quoted(TRUSSPLAN_EXE) +

@@ -691,11 +691,17 @@ def enumerate(
     max_memory: Union[int, str, None] = None,
     threads: Optional[int] = None,
     progress: Optional[ProgressCallback] = None,
+    reachable: bool = False,
 ) -> Enumeration:
     """Every assembly state reachable from the empty one (or through the `first` piece), layer by
-    layer, as ``trussplan enumerate``. A budget or Ctrl-C raises with the counts made so far."""
+    layer, as ``trussplan enumerate``; past two state words the reachable states are counted only
+    with `reachable` (``--reachable``). A budget or Ctrl-C raises with the counts made so far."""
     outcome = _native_call(
-        _native.enumerate, structure._native, first, _settings(time_limit, max_memory, threads, progress)
+        _native.enumerate,
+        structure._native,
+        first,
+        reachable,
+        _settings(time_limit, max_memory, threads, progress),
     )
     result = Enumeration._from_json(json.loads(outcome["text"]))
     _raise_if_stopped(outcome, "enumerate", result)
