@@ -50,6 +50,8 @@ trussplan_add_test(newcomer_cli_test newcomer_cli_test.cpp LIBS nlohmann_json::n
 target_compile_definitions(newcomer_cli_test PRIVATE TRUSSPLAN_EXE="$<TARGET_FILE:trussplan>")
 add_dependencies(newcomer_cli_test trussplan)
 trussplan_add_test(planner_test planner_test.cpp LIBS trussplan::search EVERY_KERNEL)
+trussplan_add_test(plan_improvement_test plan_improvement_test.cpp LIBS trussplan::io)
+target_include_directories(plan_improvement_test PRIVATE ${PROJECT_SOURCE_DIR}/search/src)
 trussplan_add_test(completion_oracle_test completion_oracle_test.cpp LIBS trussplan::io)
 # The flat state memo the cost model memoises inertias and deflections in.
 trussplan_add_test(state_set_test state_set_test.cpp LIBS trussplan::search)

@@ -13,6 +13,7 @@
 #include "first_piece_orbits.hpp"
 #include "layered_closure.hpp"  // run_on_threads
 #include "node_symmetry.hpp"
+#include "plan_improvement.hpp"
 #include "successor_frontier.hpp"
 #include "trussplan/search/heuristics.hpp"
 #include "trussplan/search/reference_rules.hpp"
@@ -482,6 +483,7 @@ PlanResult plan_dp(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
           rules, model, completable,
           first ? std::vector<PieceId>{*first} : first_pieces(rules, options), until);
       if (c.cost < partial.cost) partial = std::move(c);
+      partial = PlanImprover<W>(rules, model).improve(partial, until);
       break;
     }
     if (o.value < best) {
@@ -781,9 +783,14 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
   result.stats.states_generated = search.generated();
   result.stats.memory_bytes = search.memory_bytes() + assembly.memory_bytes();
   if (outcome.run_status != RunStatus::Complete) {
-    // The best plan so far: the incumbent, or a dive from one of the best open nodes.
+    // The best plan so far: the incumbent improved, or a dive from one of the best open nodes.
+    // The improvement has the first half of the completions' time: a dive on a large truss can
+    // run to their end.
     result.run_status = outcome.run_status;
+    const auto now = std::chrono::steady_clock::now();
     const auto until = start_completions(oracle, options.budget);
+    search.offer_plan(
+        PlanImprover<W>(rules, model).improve(search.incumbent(), now + (until - now) / 2));
     search.complete_best_open(until, [&](auto id) { return assembly.dive(id, until); });
     result.stats.stability_analyses = model.analyses();
     finish_incomplete(result, std::move(search.incumbent()), outcome.lower_bound);
