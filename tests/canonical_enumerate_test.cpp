@@ -187,20 +187,25 @@ TEST(CanonicalEnumerate, AStopReportsTheLayersTheBackwardPassFinished) {
   EXPECT_EQ(c.sequences(), 0);
 }
 
-/// Asks the run to stop (through the budget's interrupt flag) when a pass begins the phase of
-/// that name ("alive 3/7": the alive pass's step out of layer 3).
+/// Enumeration options whose run is asked to stop (through the budget's interrupt flag) when a
+/// pass begins the phase of that name ("alive 3/7": the alive pass's step out of layer 3).
 class StopAtPhase : public ProgressObserver {
  public:
-  StopAtPhase(std::string phase, std::atomic<bool>& stop) : phase_(std::move(phase)), stop_(stop) {}
+  explicit StopAtPhase(std::string phase) : phase_(std::move(phase)) {
+    options.budget.interrupt = &stop;
+    options.progress = this;
+  }
   void begin(std::string_view phase, std::uint64_t) override {
-    if (phase == phase_) stop_ = true;
+    if (phase == phase_) stop = true;
   }
   void advance(std::uint64_t) override {}
   void end() override {}
 
+  std::atomic<bool> stop{false};
+  EnumerationOptions options;
+
  private:
   std::string phase_;
-  std::atomic<bool>& stop_;
 };
 
 TEST(CanonicalEnumerate, AStopInTheAlivePassReportsTheBackwardLayersAndTheAliveOnesBelow) {
@@ -213,13 +218,9 @@ TEST(CanonicalEnumerate, AStopInTheAlivePassReportsTheBackwardLayersAndTheAliveO
   const int tasks = rules.task_count();
   const int stop_at = 3;
   ASSERT_LT(stop_at, tasks);
-  std::atomic<bool> stop{false};
-  StopAtPhase observer("alive " + std::to_string(stop_at) + "/" + std::to_string(tasks), stop);
-  EnumerationOptions options;
-  options.budget.interrupt = &stop;
-  options.progress = &observer;
-  const CanonicalEnumeration c = enumerate_canonical(rules, group, options);
-  EXPECT_TRUE(stop.load());
+  StopAtPhase stopping("alive " + std::to_string(stop_at) + "/" + std::to_string(tasks));
+  const CanonicalEnumeration c = enumerate_canonical(rules, group, stopping.options);
+  EXPECT_TRUE(stopping.stop.load());
   EXPECT_EQ(c.status, RunStatus::Interrupted);
   EXPECT_EQ(c.stopped_in, "the alive pass");
   EXPECT_FALSE(c.alive_counted());
@@ -361,15 +362,12 @@ TEST(CanonicalEnumerate, AStopInTheReachablePassKeepsTheCountsBeforeItAndItsFini
   const RuleTables<4> rules(s);
   const DirectCounts d = direct_counts(rules, std::nullopt);
   const int tasks = rules.task_count();
-  std::atomic<bool> stop{false};
-  StopAtPhase observer("reachable 3/" + std::to_string(tasks), stop);
-  EnumerationOptions options;
-  options.budget.interrupt = &stop;
-  options.progress = &observer;
+  StopAtPhase stopping("reachable 3/" + std::to_string(tasks));
   CanonicalPasses passes;
   passes.reachable = true;
-  const CanonicalEnumeration c =
-      enumerate_canonical(rules, enumeration_symmetries(rules, std::nullopt), options, passes);
+  const CanonicalEnumeration c = enumerate_canonical(
+      rules, enumeration_symmetries(rules, std::nullopt), stopping.options, passes);
+  EXPECT_TRUE(stopping.stop.load());
   EXPECT_EQ(c.status, RunStatus::Interrupted);
   EXPECT_EQ(c.stopped_in, "the reachable pass");
   EXPECT_FALSE(c.reachable_counted());
@@ -387,13 +385,9 @@ TEST(CanonicalEnumerate, AStopInTheReachablePassKeepsTheCountsBeforeItAndItsFini
 TEST(CanonicalEnumerate, AStopInTheScorePassReportsTheBackwardLayersAndNoAliveOne) {
   const Structure s = generate::hexagon(2);
   const int tasks = s.task_count();
-  std::atomic<bool> stop{false};
-  StopAtPhase observer("score 10/" + std::to_string(tasks), stop);
-  EnumerationOptions options;
-  options.budget.interrupt = &stop;
-  options.progress = &observer;
-  const CanonicalEnumeration c = with_score<1>(s, std::nullopt, options);
-  EXPECT_TRUE(stop.load());
+  StopAtPhase stopping("score 10/" + std::to_string(tasks));
+  const CanonicalEnumeration c = with_score<1>(s, std::nullopt, stopping.options);
+  EXPECT_TRUE(stopping.stop.load());
   EXPECT_EQ(c.status, RunStatus::Interrupted);
   EXPECT_EQ(c.stopped_in, "the score pass");
   EXPECT_FALSE(c.completion_probability.has_value());

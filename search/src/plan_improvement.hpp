@@ -178,15 +178,19 @@ class PlanImprover {
     const int lo = std::min(from, to);
     const int hi = std::max(from, to) + length - 1;
     const int last = static_cast<int>(steps_.size()) - 1;
-    // The stretch's steps in their new order, by the positions they come from.
-    std::vector<int> order;
+    // The stretch's steps in their new order, by the positions they come from: the block
+    // before the tasks it passes when it moves earlier, after them when it moves later.
+    order_.clear();
+    const auto add_block = [&] {
+      for (int k = from; k < from + length; ++k)
+        order_.push_back(k);
+    };
+    if (to < from) add_block();
     for (int k = lo; k <= hi; ++k) {
-      if (k < from || k >= from + length) order.push_back(k);
+      if (k < from || k >= from + length) order_.push_back(k);
     }
-    std::vector<int> block;
-    for (int k = from; k < from + length; ++k)
-      block.push_back(k);
-    order.insert(to > from ? order.end() : order.begin(), block.begin(), block.end());
+    if (to > from) add_block();
+    const std::vector<int>& order = order_;
     const auto pose_at = [&](int k) { return pose(steps_[static_cast<std::size_t>(k)]); };
 
     double before = 0.0;
@@ -232,6 +236,7 @@ class PlanImprover {
   std::vector<std::vector<int>> rules_of_piece_;
   std::vector<Step> steps_;
   std::vector<State> states_;  // states_[k]: after the first k steps
+  std::vector<int> order_;     // saving_of's, kept for its capacity
   double tolerance_ = 0.0;
   std::uint64_t moves_ = 0;
 };
