@@ -42,7 +42,7 @@ struct CompareOptions {
 
 void write_charts(const CompareOptions& options, const Structure& s,
                   const std::vector<CostTerm>& terms, const std::vector<OptimalPlan>& plans,
-                  const std::pair<CostTerm, CostTerm>& pair, const ParetoResult* front) {
+                  const std::pair<CostTerm, CostTerm>& pair, const FrontChart* front) {
   const fs::path dir = options.charts_dir;
   std::error_code error;
   fs::create_directories(dir, error);
@@ -79,12 +79,10 @@ void write_charts(const CompareOptions& options, const Structure& s,
   io::ParetoChart chart;
   chart.title = "Pareto front of " + std::string(to_string(pair.first)) + " and " +
                 to_string(pair.second) + ": " + name;
-  chart.subtitle = std::to_string(front->points.size()) +
-                   " plans, exact (bi-objective dynamic programming); no plan is cheaper in both";
+  chart.subtitle = front->subtitle;
   chart.x_label = term_heading(pair.first);
   chart.y_label = term_heading(pair.second);
-  for (const ParetoPoint& p : front->points)
-    chart.points.emplace_back(p.first, p.second);
+  chart.points = front->points;
   for (io::ChartFormat f : formats) {
     const std::string ext = f == io::ChartFormat::Svg ? ".svg" : ".png";
     io::write_file_atomically(
@@ -135,9 +133,8 @@ ExitCode run_compare(const CompareOptions& options) {
       io::write_file_atomically(fs::path(options.plans_dir) / name, text);
   }
   if (!options.charts_dir.empty() && !comparison.plans.empty()) {
-    const bool complete = comparison.front && comparison.front->run_status == RunStatus::Complete;
     write_charts(options, s, terms, comparison.plans, pair,
-                 complete ? &*comparison.front : nullptr);
+                 comparison.chart ? &*comparison.chart : nullptr);
     comparison.text += "charts written to " + options.charts_dir + "\n";
   }
   progress.reset();  // clears the bar before the tables are printed
@@ -152,8 +149,8 @@ ExitCode run_compare(const CompareOptions& options) {
 Subcommand add_compare_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "compare",
-      "The optimal plan under each cost term and its cost under every term, and the exact Pareto "
-      "front of two terms");
+      "The optimal plan under each cost term and its cost under every term, and the Pareto front "
+      "of two terms (exact; past 64 state bits its supported points)");
   auto options = std::make_shared<CompareOptions>();
   options->source.add_options(*command);
   options->control.add_options(*command);

@@ -14,6 +14,7 @@
 #include "trussplan/search/completion_oracle.hpp"
 #include "trussplan/search/pareto.hpp"
 #include "trussplan/search/reference_rules.hpp"
+#include "trussplan/search/supported_front.hpp"
 
 namespace trussplan::apps {
 namespace {
@@ -122,11 +123,165 @@ void start_report(const Structure& s, const ComparisonRequest& request, ordered_
        << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
 }
 
+/// Which engine gave a front: the exact one, or the supported points of weighted sums.
+enum class FrontKind { Exact, Supported };
+
+/// The front table's heading; the supported points' has a status column.
+std::string front_table_heading(const std::pair<CostTerm, CostTerm>& pair, FrontKind kind) {
+  return fmt::format("{:>4} {:>18} {:>18}  {}{}\n", "#", term_heading(pair.first),
+                     term_heading(pair.second),
+                     kind == FrontKind::Supported ? fmt::format("{:<15} ", "proven") : "",
+                     "plan (piece@approach hour)");
+}
+
+/// Front point k (from 0), checked: its plan replays and its totals recomputed from the plan are
+/// the point. Then its row of the table, its JSON and its plan file pareto-NNN.json.
+void write_front_point(const Structure& s, const CostEvaluator& costs,
+                       const std::pair<CostTerm, CostTerm>& pair, std::size_t k, double first,
+                       double second, const std::vector<PlannedTask>& tasks, FrontKind kind,
+                       bool pareto_optimal, std::ostringstream& text, ordered_json& points,
+                       TermComparison& out) {
+  if (const auto v = find_violation(s, tasks)) {
+    throw std::logic_error("Pareto point " + std::to_string(k + 1) +
+                           " does not replay: " + v->problem);
+  }
+  const CostVector totals = totals_of(s, costs, tasks);
+  const auto off = [](double x, double y) {
+    return std::abs(x - y) > 1e-6 * std::max(1.0, std::abs(y));
+  };
+  if (off(totals[index_of(pair.first)], first) || off(totals[index_of(pair.second)], second)) {
+    throw std::logic_error("Pareto point " + std::to_string(k + 1) +
+                           ": the replayed plan costs differ from the point");
+  }
+  const std::string proven =
+      kind == FrontKind::Exact
+          ? std::string()
+          : fmt::format("{:<15} ", pareto_optimal ? "Pareto-optimal" : "not proven");
+  text << fmt::format("{:>4} {:>18} {:>18}  {}{}\n", k + 1, format_cost(first), format_cost(second),
+                      proven, tasks_line(s, tasks));
+  ordered_json point;
+  point[to_string(pair.first)] = first;
+  point[to_string(pair.second)] = second;
+  point["pareto_optimal"] = pareto_optimal;
+  ordered_json all;
+  for (CostTerm t : kAllCostTerms)
+    all[to_string(t)] = io::number_or_null(totals[index_of(t)]);
+  point["totals"] = all;
+  point["tasks"] = tasks_json(s, tasks);
+  points.push_back(std::move(point));
+  // The plan file's words: the engine (bi-objective DP, or A* on a weighted sum), and a plan
+  // that is a point of the front, which the file's single objective cannot say: "feasible".
+  PlanResult r;
+  r.status = PlanStatus::Feasible;
+  r.method = kind == FrontKind::Exact ? "dp" : "astar";
+  r.tasks = tasks;
+  r.objective = r.upper_bound = first;
+  r.lower_bound = first;
+  out.plan_files.emplace_back(fmt::format("pareto-{:03}.json", k + 1),
+                              plan_file_text(s, costs, single_term_weights(pair.first), r));
+}
+
+/// The supported points of the front of the request's two terms past one state word: each
+/// weighted sum solved by A* on the lazy oracle; a term alone is the row already planned for it.
+template <int W>
+SupportedFront supported_front_past_one_word(const Structure& s, const CostEvaluator& costs,
+                                             const ComparisonRequest& request,
+                                             const RuleTables<W>& rules,
+                                             CompletionOracle<W>& oracle,
+                                             const std::vector<OptimalPlan>& rows) {
+  const auto [first, second] = request.pareto;
+  const WeightedSolver solve = [&](const CostWeights& weights, const Budget& budget) {
+    for (const OptimalPlan& row : rows) {
+      if (single_term_weights(row.term).weights == weights.weights) return row.result;
+    }
+    PlanOptions plan = term_plan_options(request, first, PlanMethod::AStar, budget);
+    plan.weights = weights;
+    return plan_assembly(rules, oracle, costs, plan);
+  };
+  const FrontObjectives objectives = [&](const std::vector<PlannedTask>& tasks) {
+    const CostVector totals = totals_of(s, costs, tasks);
+    return std::pair{totals[index_of(first)], totals[index_of(second)]};
+  };
+  SupportedFrontOptions options;
+  options.first = single_term_weights(first);
+  options.second = single_term_weights(second);
+  options.budget = request.enumeration.budget;
+  return supported_front(solve, objectives, options);
+}
+
+/// "0.02 rotation + translation": the terms of positive weight, a weight of 1 left out.
+std::string weighted_terms(double w1, CostTerm first, double w2, CostTerm second) {
+  std::string out;
+  for (const auto& [w, term] : {std::pair{w1, first}, std::pair{w2, second}}) {
+    if (w <= 0.0) continue;
+    if (!out.empty()) out += " + ";
+    out += (w == 1.0 ? std::string() : fmt::format("{:.6g} ", w)) + to_string(term);
+  }
+  return out;
+}
+
+/// The supported front's table, its JSON ("pareto") and its points' plan files.
+void write_supported_front(const Structure& s, const CostEvaluator& costs,
+                           const std::pair<CostTerm, CostTerm>& pair, const SupportedFront& front,
+                           std::ostringstream& text, ordered_json& j, TermComparison& out) {
+  const std::size_t proven = static_cast<std::size_t>(
+      std::count_if(front.points.begin(), front.points.end(),
+                    [](const SupportedPoint& p) { return p.pareto_optimal; }));
+  ordered_json pj;
+  pj["terms"] = {to_string(pair.first), to_string(pair.second)};
+  pj["method"] = "supported points (A* on weighted sums)";
+  pj["status"] = to_string(front.run_status);
+  pj["seconds"] = front.seconds;
+  pj["solves"] = front.solves;
+  auto& points = pj["points"] = ordered_json::array();
+  text << "\nPareto front of " << term_heading(pair.first) << " and " << term_heading(pair.second)
+       << ": its supported points, each the proven optimum of a weighted sum of the two\n("
+       << (front.run_status == RunStatus::Complete
+               ? std::string("all found")
+               : std::string("incomplete: ") + to_string(front.run_status))
+       << "; " << front.solves << " A* solves, " << fmt::format("{:.2f}", front.seconds) << " s); "
+       << proven << " of " << front.points.size() << " plans proven Pareto-optimal\n";
+  if (!front.points.empty()) text << front_table_heading(pair, FrontKind::Supported);
+  for (std::size_t k = 0; k < front.points.size(); ++k) {
+    const SupportedPoint& p = front.points[k];
+    write_front_point(s, costs, pair, k, p.first, p.second, p.tasks, FrontKind::Supported,
+                      p.pareto_optimal, text, points, out);
+  }
+  auto& cuts = pj["cuts"] = ordered_json::array();
+  for (const FrontCut& c : front.cuts) {
+    cuts.push_back(
+        {{"weights",
+          {{to_string(pair.first), c.weight_first}, {to_string(pair.second), c.weight_second}}},
+         {"bound", io::number_or_null(c.bound)},
+         {"tight", c.tight}});
+    text << (&c == &front.cuts.front() ? "proven, no plan has " : ",\n                    ")
+         << weighted_terms(c.weight_first, pair.first, c.weight_second, pair.second) << " < "
+         << format_cost(c.bound);
+  }
+  if (!front.cuts.empty()) text << "\n";
+  text << "The front's other points, if any, lie above the segments joining the supported ones: "
+          "past one state word\n(64 bits) the completable states are not enumerated, and the "
+          "exact front's dynamic programming needs them.\n";
+  pj["reason"] =
+      "past one state word the exact front's dynamic programming needs every "
+      "completable state; the points between two supported ones are not searched for";
+  j["pareto"] = pj;
+  if (!front.points.empty()) {
+    out.chart =
+        FrontChart{{},
+                   std::to_string(front.points.size()) + " supported points, " +
+                       std::to_string(proven) + " proven Pareto-optimal (A* on weighted sums)"};
+    for (const SupportedPoint& p : front.points)
+      out.chart->points.emplace_back(p.first, p.second);
+  }
+}
+
 /// Past one state word the completable states are not enumerated (the 3-ring has 5.8 x 10^8 of
 /// them): each term's plan comes from A* on the lazy completion oracle, proven optimal or, at
 /// its equal share of the time limit, the best plan found and the proven bounds on the optimum.
-/// Choosing among a term's optimal plans the one cheapest in the others, and the Pareto front,
-/// take every completable state: they are left out, and the report says so.
+/// The Pareto front gets the supported points (supported_front.hpp) in a share of its own.
+/// Choosing among a term's optimal plans the one cheapest in the others takes every completable
+/// state: the rows are each term's plan found.
 template <int W>
 void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
                            const ComparisonRequest& request, const RuleTables<W>& rules,
@@ -140,9 +295,10 @@ void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
   for (std::size_t k = 0; k < request.terms.size(); ++k) {
     const CostTerm term = request.terms[k];
     // A* only: dynamic programming needs every alive state.
+    // The Pareto front's supported points get a share like each term's.
     const PlanOptions plan =
         term_plan_options(request, term, PlanMethod::AStar,
-                          request.enumeration.budget.share_of_time(request.terms.size() - k));
+                          request.enumeration.budget.share_of_time(request.terms.size() + 1 - k));
     OptimalPlan p{term, plan_assembly(rules, oracle, costs, plan), {}};
     if (p.result.status == PlanStatus::Infeasible) {
       out.infeasible = true;
@@ -177,15 +333,13 @@ void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
                     "says so)\nand its total under every term (columns). In brackets: the total "
                     "divided by the\ncolumn term's row total.\n",
               text, j, out);
-  const std::string why =
-      "past one state word (64 bits) the completable states are not enumerated, and the Pareto "
-      "front and the choice among a term's optimal plans need them";
-  text << "\nnot computed: the Pareto front of " << term_heading(request.pareto.first) << " and "
-       << term_heading(request.pareto.second) << ", and of each term's optimal plans\nthe one "
-       << "cheapest in the others: " << why << "\n";
-  j["pareto"] = {{"terms", {to_string(request.pareto.first), to_string(request.pareto.second)}},
-                 {"status", "not computed"},
-                 {"reason", why}};
+  if (stopped != RunStatus::Interrupted) {
+    const SupportedFront front =
+        supported_front_past_one_word(s, costs, request, rules, oracle, out.plans);
+    if (front.run_status != RunStatus::Complete && stopped != RunStatus::Interrupted)
+      stopped = front.run_status;
+    write_supported_front(s, costs, request.pareto, front, text, j, out);
+  }
   j["status"] = to_string(stopped);
   out.status = stopped;
   out.json = std::move(j);
@@ -298,6 +452,7 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
     front = pareto_front(rules, backward, costs, po);
     ordered_json pj;
     pj["terms"] = {to_string(pair.first), to_string(pair.second)};
+    pj["method"] = "exact (bi-objective dynamic programming)";
     pj["status"] = to_string(front->run_status);
     pj["seconds"] = front->stats.seconds;
     pj["labels"] = front->stats.labels;
@@ -317,48 +472,20 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
                           front->stats.seconds, front->stats.labels, front->stats.nodes,
                           front->stats.max_labels, format_bytes(front->stats.memory_bytes))
            << ")\n";
-      text << fmt::format("{:>4} {:>18} {:>18}  {}\n", "#", term_heading(pair.first),
-                          term_heading(pair.second), "plan (piece@approach hour)");
+      text << front_table_heading(pair, FrontKind::Exact);
       for (std::size_t k = 0; k < front->points.size(); ++k) {
         const ParetoPoint& p = front->points[k];
-        // Every point is checked: its plan replays and its recomputed totals are the point.
-        if (const auto v = find_violation(s, p.tasks)) {
-          throw std::logic_error("Pareto point " + std::to_string(k + 1) +
-                                 " does not replay: " + v->problem);
-        }
-        const CostVector totals = totals_of(s, costs, p.tasks);
-        const auto off = [](double x, double y) {
-          return std::abs(x - y) > 1e-6 * std::max(1.0, std::abs(y));
-        };
-        if (off(totals[index_of(pair.first)], p.first) ||
-            off(totals[index_of(pair.second)], p.second)) {
-          throw std::logic_error("Pareto point " + std::to_string(k + 1) +
-                                 ": the replayed plan costs differ from the point");
-        }
-        text << fmt::format("{:>4} {:>18} {:>18}  {}\n", k + 1, format_cost(p.first),
-                            format_cost(p.second), tasks_line(s, p.tasks));
-        ordered_json point;
-        point[to_string(pair.first)] = p.first;
-        point[to_string(pair.second)] = p.second;
-        ordered_json all;
-        for (CostTerm t : kAllCostTerms)
-          all[to_string(t)] = io::number_or_null(totals[index_of(t)]);
-        point["totals"] = all;
-        point["tasks"] = tasks_json(s, p.tasks);
-        points.push_back(std::move(point));
-        // The plan file's words: the engine is dynamic programming (bi-objective), and the
-        // plan is Pareto-optimal, which the file's single objective cannot say: "feasible".
-        PlanResult r;
-        r.status = PlanStatus::Feasible;
-        r.method = "dp";
-        r.tasks = p.tasks;
-        r.objective = r.upper_bound = p.first;
-        r.lower_bound = p.first;
-        out.plan_files.emplace_back(fmt::format("pareto-{:03}.json", k + 1),
-                                    plan_file_text(s, costs, single_term_weights(pair.first), r));
+        write_front_point(s, costs, pair, k, p.first, p.second, p.tasks, FrontKind::Exact, true,
+                          text, points, out);
       }
       text << "every point's plan replays, and its totals recomputed from the plan are the "
               "point\n";
+      out.chart = FrontChart{{},
+                             std::to_string(front->points.size()) +
+                                 " plans, exact (bi-objective dynamic programming); no plan "
+                                 "is cheaper in both"};
+      for (const ParetoPoint& p : front->points)
+        out.chart->points.emplace_back(p.first, p.second);
     }
     j["pareto"] = pj;
   }

@@ -1,8 +1,9 @@
 // How `trussplan compare` compares the cost terms, shared with the Python module: the optimal
 // plan under each term (of its optimal plans, the one that costs least in the others), the matrix
-// of every such plan's totals under all five terms, and the exact Pareto front of two terms with
-// the plan behind each point, each checked by replay; as the command's tables, its JSON and its
-// plan files.
+// of every such plan's totals under all five terms, and the Pareto front of two terms with the
+// plan behind each point, each checked by replay; as the command's tables, its JSON and its plan
+// files. The front is exact where the state graph is enumerated (one state word); past it, its
+// supported points (supported_front.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -34,6 +35,12 @@ struct OptimalPlan {
   CostVector totals{};
 };
 
+/// The front's points as its chart draws them, and what the chart says they are.
+struct FrontChart {
+  std::vector<std::pair<double, double>> points;
+  std::string subtitle;
+};
+
 struct TermComparison {
   /// Complete, or the budget that stopped the run (the front is then missing or incomplete).
   RunStatus status = RunStatus::Complete;
@@ -42,7 +49,8 @@ struct TermComparison {
   /// No complete assembly exists (from the first piece, if given).
   bool infeasible = false;
   std::vector<OptimalPlan> plans;     // the matrix's rows, in the order of the terms
-  std::optional<ParetoResult> front;  // run once every term's plan was found
+  std::optional<ParetoResult> front;  // the exact front, run once every term's plan was found
+  std::optional<FrontChart> chart;    // a complete exact front, or supported points found
   nlohmann::ordered_json json;        // as `compare --json` prints it
   std::string text;                   // the tables `compare` prints
   /// Every plan as a plan file, as `compare --plans DIR` writes them: (file name, text).

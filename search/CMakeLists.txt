@@ -2,7 +2,7 @@
 add_library(trussplan_search src/rules.cpp src/budget.cpp src/enumerate.cpp
                              src/canonical_enumerate.cpp src/state_graph.cpp
                              src/reference_rules.cpp src/planner.cpp src/repair.cpp
-                             src/pareto.cpp src/score.cpp src/advisor.cpp src/rule_kernel.cpp
+                             src/pareto.cpp src/supported_front.cpp src/score.cpp src/advisor.cpp src/rule_kernel.cpp
                              src/rule_kernel_baseline.cpp src/rule_kernel_avx2.cpp
                              src/rule_kernel_avx512.cpp)
 # One rule kernel per instruction set, chosen at run time (rule_kernel.hpp). Each file's -march

@@ -85,6 +85,9 @@ target_include_directories(stability_solver_test PRIVATE ${PROJECT_SOURCE_DIR}/s
 trussplan_add_test(plan_file_test plan_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(facility_file_test facility_file_test.cpp LIBS trussplan::io)
 trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
+# The supported points of a front by weighted sums: on point sets, and A* past one word against
+# the exact DP.
+trussplan_add_test(supported_front_test supported_front_test.cpp LIBS trussplan::io)
 # Every engine and the checker against the facility's limits (the turntable's travel).
 trussplan_add_test(facility_limits_test facility_limits_test.cpp LIBS trussplan::io)
 # Plans through mechanisms: feasible, infinitely costly, accepted by check.

@@ -518,14 +518,15 @@ TEST_F(CliTest, AnytimePlanOnTheFourRingReturnsWithinItsTimeLimitWithAPlanAndABo
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
 }
 
-// Past one state word compare plans each term on the lazy oracle and says what it left out
-// (it stopped enumerating the 3-ring's 5.8 x 10^8 completable states, with nothing to show).
-TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndSaysWhatItLeftOut) {
+// Past one state word compare plans each term on the lazy oracle, and the Pareto front's
+// supported points by A* on weighted sums (it used to stop enumerating the 3-ring's 5.8 x 10^8
+// completable states, with nothing to show).
+TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndTheFrontsSupportedPointsFound) {
   const fs::path json = scratch_ / "compare.json";
   const fs::path plans = scratch_ / "plans";
   const Result r = run("compare --hexagon 3 --terms rotation,translation --time-limit 6 -q -o " +
                        quoted(json.string()) + " --plans " + quoted(plans.string()));
-  // Translation is not proven in its 3 s: the run stops as out of time, with both plans.
+  // Translation is not proven in its 2 s: the run stops as out of time, with both plans.
   EXPECT_EQ(r.exit_code, 21) << r.err;
   const nlohmann::json j = nlohmann::json::parse(read_text(json));
   ASSERT_EQ(j["plans"].size(), 2u) << j.dump(2);
@@ -536,10 +537,34 @@ TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndSaysWhatItLeftOut) {
   EXPECT_GT(j["plans"][1]["lower_bound"].get<double>(), 0.0);
   EXPECT_LE(j["plans"][1]["lower_bound"].get<double>(),
             j["plans"][1]["totals"]["translation"].get<double>());
-  EXPECT_EQ(j["pareto"]["status"], "not computed");
   for (const char* name : {"min-rotation.json", "min-translation.json"}) {
     const Result checked = run("check " + quoted((plans / name).string()));
     EXPECT_EQ(checked.exit_code, 0) << name << ": " << checked.err;
+  }
+  // The front: the two rows' plans are its ends; the segment between them is searched in the
+  // front's share and not finished, so no point is proven Pareto-optimal.
+  const nlohmann::json& front = j["pareto"];
+  EXPECT_EQ(front["method"], "supported points (A* on weighted sums)");
+  EXPECT_EQ(front["status"], "out of time");
+  EXPECT_EQ(front["solves"].get<int>(), 3);
+  ASSERT_GE(front["points"].size(), 2u);
+  EXPECT_DOUBLE_EQ(front["points"][0]["rotation"].get<double>(), 240.0);
+  for (std::size_t k = 0; k < front["points"].size(); ++k) {
+    EXPECT_FALSE(front["points"][k]["pareto_optimal"].get<bool>());
+    std::string name = std::to_string(k + 1);
+    name = "pareto-" + std::string(3 - std::min<std::size_t>(3, name.size()), '0') + name + ".json";
+    const Result checked = run("check " + quoted((plans / name).string()));
+    EXPECT_EQ(checked.exit_code, 0) << name << ": " << checked.err;
+  }
+  // The cuts: each end's bound (rotation's tight), then the segment's proven bound.
+  ASSERT_EQ(front["cuts"].size(), 3u);
+  EXPECT_TRUE(front["cuts"][0]["tight"].get<bool>());
+  EXPECT_DOUBLE_EQ(front["cuts"][0]["bound"].get<double>(), 240.0);
+  const nlohmann::json& segment = front["cuts"][2];
+  for (const nlohmann::json& p : front["points"]) {
+    EXPECT_GE(segment["weights"]["rotation"].get<double>() * p["rotation"].get<double>() +
+                  segment["weights"]["translation"].get<double>() * p["translation"].get<double>(),
+              segment["bound"].get<double>());
   }
 }
 

@@ -764,12 +764,15 @@ def score(
 
 @dataclass(frozen=True)
 class ParetoPoint:
-    """A point of the Pareto front: the two terms' totals, every term's total, and its plan."""
+    """A point of the Pareto front: the two terms' totals, every term's total, and its plan.
+    ``pareto_optimal``: proven so (always, on the exact front; past 64 state bits the front's
+    supported points are searched for, and a point from a search that stopped is not proven)."""
 
     first: float
     second: float
     totals: Dict[str, Optional[float]]
     plan: Plan
+    pareto_optimal: bool = True
 
 
 @dataclass(frozen=True)
@@ -777,7 +780,8 @@ class Comparison:
     """What ``trussplan compare`` finds. ``matrix[row][column]``: the total under the column term
     of the optimal plan of the row term (``relative``: divided by the column term's optimum);
     ``pandas.DataFrame(c.matrix).T`` has the plans as rows. ``plans``: each term's optimal plan.
-    ``pareto``: the two terms; ``front``: the exact Pareto front by increasing first term.
+    ``pareto``: the two terms; ``front``: the Pareto front by increasing first term, exact up
+    to 64 state bits, past them its supported points (``data["pareto"]["method"]`` says which).
     ``table`` is the command's text, ``data`` its JSON."""
 
     status: str
@@ -833,6 +837,7 @@ def compare(
             second=p[pair[1]],
             totals=dict(p["totals"]),
             plan=Plan(files[f"pareto-{k + 1:03}.json"]),
+            pareto_optimal=bool(p.get("pareto_optimal", True)),
         )
         for k, p in builtins.enumerate(pj.get("points", []))
     )
