@@ -541,30 +541,30 @@ TEST_F(CliTest, CompareOnTheThreeRingGivesEachTermsPlanAndTheFrontsSupportedPoin
     const Result checked = run("check " + quoted((plans / name).string()));
     EXPECT_EQ(checked.exit_code, 0) << name << ": " << checked.err;
   }
-  // The front: the two rows' plans are its ends; the segment between them is searched in the
-  // front's share and not finished, so no point is proven Pareto-optimal.
+  // The front: the two rows' plans are its ends. Their refinements and the segments between
+  // them are searched in the front's share of about 2 s, and not all finish.
   const nlohmann::json& front = j["pareto"];
   EXPECT_EQ(front["method"], "supported points (A* on weighted sums)");
   EXPECT_EQ(front["status"], "out of time");
-  EXPECT_EQ(front["solves"].get<int>(), 3);
+  EXPECT_GE(front["solves"].get<int>(), 3);
   ASSERT_GE(front["points"].size(), 2u);
   EXPECT_DOUBLE_EQ(front["points"][0]["rotation"].get<double>(), 240.0);
   for (std::size_t k = 0; k < front["points"].size(); ++k) {
-    EXPECT_FALSE(front["points"][k]["pareto_optimal"].get<bool>());
     std::string name = std::to_string(k + 1);
     name = "pareto-" + std::string(3 - std::min<std::size_t>(3, name.size()), '0') + name + ".json";
     const Result checked = run("check " + quoted((plans / name).string()));
     EXPECT_EQ(checked.exit_code, 0) << name << ": " << checked.err;
   }
-  // The cuts: each end's bound (rotation's tight), then the segment's proven bound.
-  ASSERT_EQ(front["cuts"].size(), 3u);
+  // The cuts: one per solve, rotation's tight; no point lies below any.
+  ASSERT_EQ(front["cuts"].size(), front["solves"].get<std::size_t>());
   EXPECT_TRUE(front["cuts"][0]["tight"].get<bool>());
   EXPECT_DOUBLE_EQ(front["cuts"][0]["bound"].get<double>(), 240.0);
-  const nlohmann::json& segment = front["cuts"][2];
-  for (const nlohmann::json& p : front["points"]) {
-    EXPECT_GE(segment["weights"]["rotation"].get<double>() * p["rotation"].get<double>() +
-                  segment["weights"]["translation"].get<double>() * p["translation"].get<double>(),
-              segment["bound"].get<double>());
+  for (const nlohmann::json& cut : front["cuts"]) {
+    for (const nlohmann::json& p : front["points"]) {
+      EXPECT_GE(cut["weights"]["rotation"].get<double>() * p["rotation"].get<double>() +
+                    cut["weights"]["translation"].get<double>() * p["translation"].get<double>(),
+                cut["bound"].get<double>() - 1e-9);
+    }
   }
 }
 

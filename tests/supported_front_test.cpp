@@ -65,12 +65,11 @@ void expect_corners(const SupportedFront& r, const std::vector<Pair>& front) {
         << k << ": " << r.points[k].second << " against " << corners[k].second;
     EXPECT_TRUE(r.points[k].pareto_optimal) << k;
   }
-  // The two ends, a solve that finds each corner that is no end's plan and one that proves each
-  // edge: 2k + 1 less the ends that are corners (an end's plan may be dominated by a corner of the
-  // same cost in its objective).
+  // The two ends and, unless one dominates the other, their two refinements; then a solve that
+  // finds each corner that none of those four gave, and one that proves each edge.
   const int k = static_cast<int>(corners.size());
   EXPECT_GE(r.solves, k >= 2 ? 2 * k - 1 : 2);
-  EXPECT_LE(r.solves, 2 * k + 1);
+  EXPECT_LE(r.solves, k >= 2 ? 2 * k + 5 : 4);
   for (const FrontCut& c : r.cuts) {
     for (const Pair& p : front) {
       const double v = c.weight_first * p.first + c.weight_second * p.second;
@@ -172,13 +171,16 @@ TEST(SupportedFront, OnePlanCheapestInBothIsTheWholeFront) {
 }
 
 TEST(SupportedFront, AStoppedSolveLeavesItsPlanUnprovenItsCutAndTheSegmentOpen) {
-  // The corners are (0, 10), (2, 4), (10, 0); the third solve, below the segment from the first
-  // end to the second, stops with the plan (3, 5) and the bound 4.
+  // The corners are (0, 10), (2, 4), (10, 0). The ends and their refinements are solved; the
+  // solve below the segment between the ends, whose weights are both far from 0, stops with the
+  // plan (3, 5) and the bound 4.
   const PointSet set({{0, 10}, {2, 4}, {10, 0}, {3, 5}});
-  int calls = 0;
   const SupportedFront r = supported_front(
       [&](const CostWeights& w, const Budget&) {
-        if (++calls < 3) return set.solve(w);
+        if (std::min(w.weights[index_of(CostTerm::Rotation)],
+                     w.weights[index_of(CostTerm::Translation)]) < 0.1) {
+          return set.solve(w);
+        }
         PlanResult stopped;
         stopped.status = PlanStatus::Feasible;
         stopped.run_status = RunStatus::OutOfTime;
@@ -189,16 +191,43 @@ TEST(SupportedFront, AStoppedSolveLeavesItsPlanUnprovenItsCutAndTheSegmentOpen) 
       },
       [&](const std::vector<PlannedTask>& t) { return set.objectives(t); }, rotation_translation());
   EXPECT_EQ(r.run_status, RunStatus::OutOfTime);
-  EXPECT_EQ(r.solves, 3);
+  EXPECT_EQ(r.solves, 5);
   ASSERT_EQ(r.points.size(), 3u);
   EXPECT_EQ(r.points[1].first, 3);
   EXPECT_FALSE(r.points[1].pareto_optimal);  // a stopped solve's plan
-  // The ends' own solves are proven, but no edge beside them is: not proven Pareto-optimal.
-  EXPECT_FALSE(r.points[0].pareto_optimal);
-  EXPECT_FALSE(r.points[2].pareto_optimal);
-  ASSERT_EQ(r.cuts.size(), 3u);
-  EXPECT_FALSE(r.cuts[2].tight);
-  EXPECT_EQ(r.cuts[2].bound, 4.0);
+  // The refinements weigh both objectives, so their plans, the ends, are Pareto-optimal.
+  EXPECT_TRUE(r.points[0].pareto_optimal);
+  EXPECT_TRUE(r.points[2].pareto_optimal);
+  ASSERT_EQ(r.cuts.size(), 5u);
+  EXPECT_FALSE(r.cuts[4].tight);
+  EXPECT_EQ(r.cuts[4].bound, 4.0);
+  EXPECT_TRUE(r.cuts[2].tight);
+}
+
+TEST(SupportedFront, AnEndsPlanDearInTheOtherObjectiveIsReplacedByItsRefinement) {
+  // Least rotation 60 has plans of translation 9, 5 and 3; the solve of rotation alone keeps
+  // the dearest (PointSet breaks ties so). The third solve, the end's refinement, finds the
+  // cheapest, (60, 3), Pareto-optimal; every solve after it stops. (Below the segment between
+  // the ends the least weighted sum is (100, 1.2): without the refinement, the third solve would
+  // have found that point and (60, 3) not at all.)
+  const PointSet set({{60, 9}, {60, 5}, {60, 3}, {240, 1}, {100, 1.2}});
+  int calls = 0;
+  const SupportedFront r = supported_front(
+      [&](const CostWeights& w, const Budget&) {
+        if (++calls <= 3) return set.solve(w);
+        PlanResult stopped;
+        stopped.status = PlanStatus::Incomplete;
+        stopped.run_status = RunStatus::OutOfTime;
+        return stopped;
+      },
+      [&](const std::vector<PlannedTask>& t) { return set.objectives(t); }, rotation_translation());
+  EXPECT_EQ(r.run_status, RunStatus::OutOfTime);
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_EQ(r.points[0].first, 60);
+  EXPECT_EQ(r.points[0].second, 3);
+  EXPECT_TRUE(r.points[0].pareto_optimal);
+  EXPECT_EQ(r.points[1].first, 240);
+  EXPECT_FALSE(r.points[1].pareto_optimal);  // no edge beside it was proven
 }
 
 TEST(SupportedFront, AnInterruptEndsTheSearchAndNoPlanMeansInfeasible) {

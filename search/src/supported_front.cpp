@@ -11,6 +11,10 @@
 namespace trussplan {
 namespace {
 
+/// How much more steeply than the segment between the ends a refining solve weighs an end's own
+/// objective (start_between).
+constexpr double kRefinement = 1000.0;
+
 /// Two objective values closer than this are the same (sums of the same steps in another order
 /// differ in the last bits), as in the bi-objective DP.
 double tolerance(double v) {
@@ -37,11 +41,7 @@ class DichotomicSearch {
     const std::optional<std::size_t> b =
         out_.infeasible || stopped_at_once() ? std::nullopt : solve_end(0.0, 1.0, 1);
     if (a && b) start_between(*a, *b);
-    while (!segments_.empty() && !stopped_at_once()) {
-      if (options_.budget.check_time() != RunStatus::Complete) {
-        note_stop(options_.budget.check_time());
-        break;
-      }
+    while (!segments_.empty() && !stopped_at_once() && !out_of_time()) {
       const auto [left, right] = segments_.front();
       segments_.pop_front();
       search_below(left, right);
@@ -94,12 +94,61 @@ class DichotomicSearch {
   bool end_proven(std::size_t k) const { return proven_ends_.count(k) > 0; }
 
   /// The two ends: one plan may reach both optima (the front is that one point, proven so when
-  /// both solves are), or the segment between them is the first to search below.
+  /// both solves are). Otherwise an end's objective alone has many optimal plans in general, and
+  /// the one its solve kept may cost far more in the other objective than the best of them (the
+  /// 3-ring's least rotation, 240 degrees: 193.7 m of translation, where 132.6 m will do). So
+  /// each end is refined by a solve that also weighs the other objective, kRefinement times as
+  /// steeply as the segment between the ends does: a Pareto-optimal plan (both weights positive),
+  /// in general the end's lexicographic optimum. The segments between the ends and the refined
+  /// ends are then searched.
   void start_between(std::size_t a, std::size_t b) {
-    if (!push_segment(a, b)) {
+    if (dominates(a, b) || dominates(b, a)) {
       const std::size_t ideal = dominates(b, a) ? b : a;
       found_[ideal].pareto_optimal = end_proven(a) && end_proven(b);
+      return;
     }
+    const std::size_t left = found_[a].first < found_[b].first ? a : b;
+    const std::size_t right = left == a ? b : a;
+    // The second objective's fall per unit of the first along the segment: positive.
+    const double slope =
+        (found_[left].second - found_[right].second) / (found_[right].first - found_[left].first);
+    std::vector<std::size_t> chain{left, right};
+    // Each refining solve shares the time with the other and with one segment at least.
+    std::size_t waiting = 3;
+    for (const auto& [w1, w2] :
+         {std::pair{1.0, 1.0 / (kRefinement * slope)}, std::pair{slope / kRefinement, 1.0}}) {
+      if (out_of_time()) break;
+      const double scale = std::max(w1, w2);
+      const PlanResult r = solve(w1 / scale, w2 / scale, waiting--);
+      if (r.status == PlanStatus::Optimal) {
+        chain.push_back(add(r, true));
+      } else if (!r.tasks.empty()) {
+        add(r, false);
+      }
+      if (stopped_at_once()) return;
+    }
+    // The chain's points that no other dominates (of equal ones the latest, a refined end's),
+    // by increasing first objective, and a segment between each two neighbours.
+    std::vector<std::size_t> kept;
+    for (std::size_t x : chain) {
+      const bool dropped = std::any_of(chain.begin(), chain.end(), [&](std::size_t y) {
+        return y != x && dominates(y, x) && (!dominates(x, y) || y > x);
+      });
+      if (!dropped) kept.push_back(x);
+    }
+    std::sort(kept.begin(), kept.end(),
+              [&](std::size_t x, std::size_t y) { return found_[x].first < found_[y].first; });
+    for (std::size_t k = 1; k < kept.size(); ++k)
+      push_segment(kept[k - 1], kept[k]);
+  }
+
+  /// True, and noted as the stop, once the front's time is out: no solve starts after it (a
+  /// solve started late would still take its quarter second of completions).
+  bool out_of_time() {
+    const RunStatus status = options_.budget.check_time();
+    if (status == RunStatus::Complete) return false;
+    note_stop(status);
+    return true;
   }
 
   /// x at most as dear as y in both objectives (within the tolerance).

@@ -4,7 +4,9 @@
 // of the front (P cheaper in the first objective), the weights normal to the segment PQ,
 // (P.second - Q.second, Q.first - P.first), either find a plan strictly below the segment's line,
 // a new point to search either side of, or prove that no plan lies below it: the segment is an
-// edge of the front's lower convex hull. The ends are each objective's optimum alone.
+// edge of the front's lower convex hull. The ends are each objective's optimum alone, each then
+// refined by a solve that weighs the other objective a little (an objective alone has many
+// optimal plans, and the one a solve keeps may be dear in the other objective).
 //
 // What this proves: every point found with both weights positive is Pareto-optimal; an end is,
 // once the edge beside it is proven (a plan as cheap in its objective and cheaper in the other
