@@ -45,9 +45,15 @@ bool exceeds(double h, double v) {
   return h > v + 1e-9 * (1.0 + v);
 }
 
-/// The objectives: each assembly term alone and two weighted sums (stability's bound is 0).
-const char* const kObjectives[] = {"rotation", "translation",         "time",
-                                   "energy",   "1*rotation+0.5*time", "2*translation+energy"};
+/// The objectives: each assembly term alone and three weighted sums (stability's bound is 0), one
+/// of them the kind a supported Pareto front solves.
+const char* const kObjectives[] = {"rotation",
+                                   "translation",
+                                   "time",
+                                   "energy",
+                                   "1*rotation+0.5*time",
+                                   "2*translation+energy",
+                                   "0.03*rotation+translation"};
 
 const std::vector<CostWeights>& objectives() {
   static const std::vector<CostWeights> out = [] {
@@ -395,6 +401,51 @@ TEST(EngineTables, AreTheSameWhateverTheThreadsThatBuildThem) {
     pose = static_cast<int>(rules.rule(next_rule).unit) * 6;
   }
   EXPECT_GT(pose, 0);
+}
+
+// A sum of motion terms prices each remaining unit's entry whole: along a walk of assembly of the
+// NASA truss the bound of 0.03 rotation + translation is never below the weighted sum of the two
+// terms' own bounds, and above it at most nodes (where the entries that each term's bound counts
+// free, pure turns or steps at one heading, add up). (Admissibility is checked above.)
+TEST(EngineTables, AMixOfMotionTermsPricesTheEntriesWhole) {
+  const Structure s = io::read_truss_file(truss_path("nasa-102"));
+  const Rules rules(s);
+  const CostEvaluator costs(s, default_facility());
+  const RemainingCostBound<1> mixed(rules, costs,
+                                    parse_cost_expression("0.03*rotation+translation"));
+  const RemainingCostBound<1> rotation(rules, costs, parse_cost_expression("rotation"));
+  const RemainingCostBound<1> translation(rules, costs, parse_cost_expression("translation"));
+  int nodes = 0;
+  int above = 0;
+  for (int walk = 0; walk < 20; ++walk) {
+    State state;
+    for (int step = 0; step < 60; ++step) {
+      for (int q = 0; q < static_cast<int>(s.units().size()) * 6; q += 5) {
+        const double sum = 0.03 * rotation.lower_bound(state, q, 0.0, 0) +
+                           translation.lower_bound(state, q, 0.0, 0);
+        const double h = mixed.lower_bound(state, q, 0.0, 0);
+        if (!std::isfinite(sum)) {  // a unit left that no pose reaches: no plan
+          ASSERT_FALSE(std::isfinite(h));
+          continue;
+        }
+        ASSERT_GE(h, sum - 1e-9 * (1.0 + sum)) << walk << " " << step << " " << q;
+        ++nodes;
+        above += h > sum * (1.0 + 1e-6) ? 1 : 0;
+      }
+      int next_rule = -1;
+      State next;
+      rules.for_each_successor(state, [&](int rule, const State& n, unsigned) {
+        if (next_rule < 0 || (rule * 7 + step + walk) % 5 == 0) {
+          next_rule = rule;
+          next = n;
+        }
+      });
+      if (next_rule < 0) break;
+      state = next;
+    }
+  }
+  EXPECT_GT(nodes, 2000);
+  EXPECT_GT(above, nodes / 2) << above << " of " << nodes;
 }
 
 TEST(EngineTables, KeepTheWeightsTheyWereGiven) {

@@ -76,6 +76,15 @@
 //   On the 3-ring at 60 s these raised A*'s proven bound from 5,270 to 5,916 J, the runs to
 //   6,080 J and the inertia the entries add to 6,430 J.
 // - stability: 0 (a deflection is never negative).
+// - a weighted sum of two or more motion terms: installing only, every remaining unit is entered
+//   by a step of its own from another unit's pose (as for time), and that step costs, in the
+//   weighted sum, at least the cheapest weighted step into the unit (its energy at rest: energy
+//   only grows with the inertia). The terms' own bounds may count such entries free, a pure turn
+//   translating nothing and a step at one heading turning nothing; priced whole, no entry is
+//   free. So the rest costs at least the sum of the entries plus the weighted install time, and
+//   the larger of that and the weighted sum of the terms' bounds is taken. On the 3-ring under
+//   0.0324 rotation + translation (a supported Pareto front's segment) it raised A*'s proven
+//   bound after 60 s from 56.7 to 98.5.
 //
 // Plans that take pieces off (repair.hpp) use the same bounds over the units they must still
 // visit. A unit with anything installed must be visited to remove it: a pentahedron P_m and a
@@ -146,8 +155,9 @@ class RemainingCostBound {
   /// The bytes its tables over pairs of poses and units hold.
   std::size_t table_bytes() const {
     std::size_t doubles = 0;
-    for (const auto* v : {&nearest_translation_, &nearest_time_, &nearest_moving_energy_,
-                          &unit_distance_, &unit_time_, &unit_energy_, &entry_energy_})
+    for (const auto* v :
+         {&nearest_translation_, &nearest_time_, &nearest_moving_energy_, &unit_distance_,
+          &unit_time_, &unit_energy_, &entry_energy_, &entry_mixed_})
       doubles += v->capacity();
     return doubles * sizeof(double);
   }
@@ -193,7 +203,10 @@ class RemainingCostBound {
     // cheapest such steps.
     double entering_time = 0.0;
     double entering_energy = 0.0;
-    const bool entering_counts = weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy);
+    double entering_mixed = 0.0;
+    const bool mixed = !entry_mixed_.empty();
+    const bool entering_counts =
+        weights_.uses(CostTerm::Time) || weights_.uses(CostTerm::Energy) || mixed;
     const double* entries = weights_.uses(CostTerm::Energy)
                                 ? &entry_energy_[inertia_step(inertia) * (poses_ + units_)]
                                 : nullptr;
@@ -231,6 +244,7 @@ class RemainingCostBound {
         // nothing.
         if (from / 6 != u) {
           entering_time += entry_time_[q];
+          if (mixed) entering_mixed += entry_mixed_[q];
           if (entries != nullptr) {
             entering_energy += entries[q];
             if (entries_left.complete) {
@@ -381,7 +395,37 @@ class RemainingCostBound {
     bound[index_of(CostTerm::Time)] = time + install_per_strut_ * struts_to_move;
     bound[index_of(CostTerm::Energy)] = energy;
     bound[index_of(CostTerm::Stability)] = 0.0;
-    return weights_.combine(bound);
+    const double terms = weights_.combine(bound);
+    if (!mixed || !installs_only) return terms;
+    // Each remaining unit's entry is a step of its own, whose weighted terms together cost at
+    // least the cheapest such step: where the weights mix terms, no step is free in all of them
+    // (a pure turn costs rotation, a step with no turn translation), which the sum of the terms'
+    // bounds cannot see.
+    return std::max(terms, entering_mixed + weights_.weights[index_of(CostTerm::Time)] *
+                                                install_per_strut_ * struts_to_move);
+  }
+
+  /// Two or more of the motion terms weighed: each step's cheapest entry is then priced whole.
+  static bool mixes_motion_terms(const CostWeights& w) {
+    int used = 0;
+    for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation, CostTerm::Time, CostTerm::Energy})
+      used += w.uses(t) ? 1 : 0;
+    return used >= 2;
+  }
+
+  /// A step's weighted motion terms, its energy at rest (it only grows with the inertia
+  /// carried). `step` holds the terms the weights read (tabulate_motion).
+  double weighted_motion(std::size_t p, std::size_t q, const MotionStep& step) const {
+    const CostVector& w = weights_.weights;
+    double cost = 0.0;
+    if (weights_.uses(CostTerm::Rotation))
+      cost += w[index_of(CostTerm::Rotation)] * motion_.rotation(p, q);
+    if (weights_.uses(CostTerm::Translation))
+      cost += w[index_of(CostTerm::Translation)] * step.translation;
+    if (weights_.uses(CostTerm::Time)) cost += w[index_of(CostTerm::Time)] * step.time;
+    if (weights_.uses(CostTerm::Energy))
+      cost += w[index_of(CostTerm::Energy)] * step.energy_at_rest;
+    return cost;
   }
 
   /// The translation, time and energy tables of the bound (`usable`: some task is done from the
@@ -426,6 +470,8 @@ class RemainingCostBound {
     // unit (entry_time_[poses_ + u]); in energy at each tabulated inertia, as between units.
     entry_time_.assign(poses_ + units_, kInf);
     if (energy) entry_energy_.assign(kInertiaSteps * (poses_ + units_), kInf);
+    if (mixes_motion_terms(weights_)) entry_mixed_.assign(poses_ + units_, kInf);
+    const bool mixed = !entry_mixed_.empty();
     // The poses p are split among the threads by whole units: each writes its own rows of the
     // tables by p and by p's unit, and keeps its own least entries into every pose, merged after.
     const std::size_t parts = std::clamp<std::size_t>(threads, 1, units_ == 0 ? 1 : units_);
@@ -460,6 +506,7 @@ class RemainingCostBound {
             // The step from p into q, which costs what the step from q into p does
             // (motion_costs.hpp).
             e.time[q] = std::min(e.time[q], step.time);
+            if (mixed) e.mixed[q] = std::min(e.mixed[q], weighted_motion(p, q, step));
             if (energy) {
               const std::size_t by_direction = q * 6 + p % 6;
               e.at_rest[by_direction] = std::min(e.at_rest[by_direction], step.energy_at_rest);
@@ -511,6 +558,7 @@ class RemainingCostBound {
     for (std::size_t q = 0; q < poses_; ++q) {
       const std::size_t unit = poses_ + q / 6;
       entry_time_[unit] = std::min(entry_time_[unit], entry_time_[q]);
+      if (mixed) entry_mixed_[unit] = std::min(entry_mixed_[unit], entry_mixed_[q]);
       for (std::size_t k = 0; energy && k < kInertiaSteps; ++k) {
         double* entries = &entry_energy_[k * (poses_ + units_)];
         entries[unit] = std::min(entries[unit], entries[q]);
@@ -538,11 +586,12 @@ class RemainingCostBound {
   /// With energy, also the least energy at rest and per inertia of the steps into each pose from
   /// each direction (by pose * 6 + direction).
   struct EntryMinima {
-    std::vector<double> time, level, turning, at_rest, slope;
+    std::vector<double> time, mixed, level, turning, at_rest, slope;
     double turn_slope = kInf;
 
     void take(RemainingCostBound& b, bool energy) {
       time = std::move(b.entry_time_);
+      mixed = std::move(b.entry_mixed_);
       level = std::move(b.entry_level_);
       turning = std::move(b.entry_turning_);
       turn_slope = b.entry_turn_slope_;
@@ -553,14 +602,15 @@ class RemainingCostBound {
     }
     void give(RemainingCostBound& b) {
       b.entry_time_ = std::move(time);
+      b.entry_mixed_ = std::move(mixed);
       b.entry_level_ = std::move(level);
       b.entry_turning_ = std::move(turning);
       b.entry_turn_slope_ = turn_slope;
     }
     void merge(const EntryMinima& o) {
-      for (auto [mine, theirs] :
-           {std::pair{&time, &o.time}, std::pair{&level, &o.level}, std::pair{&turning, &o.turning},
-            std::pair{&at_rest, &o.at_rest}, std::pair{&slope, &o.slope}}) {
+      for (auto [mine, theirs] : {std::pair{&time, &o.time}, std::pair{&mixed, &o.mixed},
+                                  std::pair{&level, &o.level}, std::pair{&turning, &o.turning},
+                                  std::pair{&at_rest, &o.at_rest}, std::pair{&slope, &o.slope}}) {
         for (std::size_t k = 0; k < mine->size(); ++k)
           (*mine)[k] = std::min((*mine)[k], (*theirs)[k]);
       }
@@ -1228,7 +1278,10 @@ class RemainingCostBound {
   std::vector<std::size_t> point_pairs_at_;  // [group a][group b]: where their pairs start
   std::array<std::vector<double>, kMetrics> group_least_;  // [metric][group][group]
   std::vector<double> entry_time_;                         // [pose, then unit]
-  std::vector<double> nearest_moving_energy_;              // [from pose][unit]: linear axes
+  // [pose, then unit], where the weights mix motion terms: the cheapest step into it from
+  // another unit's pose, priced by the weighted sum (energy at rest).
+  std::vector<double> entry_mixed_;
+  std::vector<double> nearest_moving_energy_;  // [from pose][unit]: linear axes
   struct Turn {
     double time, energy0, energy1;  // energy at structure inertia I: energy0 + I * energy1
   };
