@@ -259,6 +259,9 @@ void write_supported_front(const Structure& s, const CostEvaluator& costs,
          << format_cost(c.bound);
   }
   if (!front.cuts.empty()) text << "\n";
+  if (!front.points.empty()) {
+    text << "every point's plan replays, and its totals recomputed from the plan are the point\n";
+  }
   text << "The front's other points, if any, lie above the segments joining the supported ones: "
           "past one state word\n(64 bits) the completable states are not enumerated, and the "
           "exact front's dynamic programming needs them.\n";
@@ -276,12 +279,36 @@ void write_supported_front(const Structure& s, const CostEvaluator& costs,
   }
 }
 
+/// A row optimal under one of the front's two terms takes the front's Pareto-optimal plan of the
+/// same optimum where it is cheaper in the other term (an end's refinement): of the term's
+/// optimal plans the rows show one no other dominates in the two, as far as the front found.
+void take_refined_ends(const Structure& s, const CostEvaluator& costs,
+                       const std::pair<CostTerm, CostTerm>& pair, const SupportedFront& front,
+                       std::vector<OptimalPlan>& rows) {
+  for (OptimalPlan& row : rows) {
+    if (row.result.status != PlanStatus::Optimal) continue;
+    if (row.term != pair.first && row.term != pair.second) continue;
+    const bool first = row.term == pair.first;
+    const CostTerm other = first ? pair.second : pair.first;
+    const double optimum = row.totals[index_of(row.term)];
+    for (const SupportedPoint& p : front.points) {
+      const double own = first ? p.first : p.second;
+      const double cheaper = first ? p.second : p.first;
+      if (p.pareto_optimal && std::abs(own - optimum) <= 1e-9 * std::max(1.0, std::abs(optimum)) &&
+          cheaper < row.totals[index_of(other)]) {
+        row.result.tasks = p.tasks;
+        row.totals = totals_of(s, costs, p.tasks);
+      }
+    }
+  }
+}
+
 /// Past one state word the completable states are not enumerated (the 3-ring has 5.8 x 10^8 of
 /// them): each term's plan comes from A* on the lazy completion oracle, proven optimal or, at
 /// its equal share of the time limit, the best plan found and the proven bounds on the optimum.
 /// The Pareto front gets the supported points (supported_front.hpp) in a share of its own.
 /// Choosing among a term's optimal plans the one cheapest in the others takes every completable
-/// state: the rows are each term's plan found.
+/// state: the rows are each term's plan found, or for the front's two terms its refined end.
 template <int W>
 void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
                            const ComparisonRequest& request, const RuleTables<W>& rules,
@@ -324,6 +351,13 @@ void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
     out.plans.push_back(std::move(p));
     if (stopped == RunStatus::Interrupted) break;
   }
+  std::optional<SupportedFront> front;
+  if (stopped != RunStatus::Interrupted) {
+    front = supported_front_past_one_word(s, costs, request, rules, oracle, out.plans);
+    if (front->run_status != RunStatus::Complete && stopped != RunStatus::Interrupted)
+      stopped = front->run_status;
+    take_refined_ends(s, costs, request.pareto, *front, out.plans);
+  }
   write_plans(s, costs, out.plans,
               all_optimal
                   ? "\nThe optimal plan found under each term (rows) and its total under every "
@@ -333,13 +367,7 @@ void compare_past_one_word(const Structure& s, const CostEvaluator& costs,
                     "says so)\nand its total under every term (columns). In brackets: the total "
                     "divided by the\ncolumn term's row total.\n",
               text, j, out);
-  if (stopped != RunStatus::Interrupted) {
-    const SupportedFront front =
-        supported_front_past_one_word(s, costs, request, rules, oracle, out.plans);
-    if (front.run_status != RunStatus::Complete && stopped != RunStatus::Interrupted)
-      stopped = front.run_status;
-    write_supported_front(s, costs, request.pareto, front, text, j, out);
-  }
+  if (front) write_supported_front(s, costs, request.pareto, *front, text, j, out);
   j["status"] = to_string(stopped);
   out.status = stopped;
   out.json = std::move(j);

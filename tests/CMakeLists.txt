@@ -88,6 +88,8 @@ trussplan_add_test(pareto_test pareto_test.cpp LIBS trussplan::io)
 # The supported points of a front by weighted sums: on point sets, and A* past one word against
 # the exact DP.
 trussplan_add_test(supported_front_test supported_front_test.cpp LIBS trussplan::io)
+# compare past one word against the exact front at the same width.
+trussplan_add_test(term_comparison_test term_comparison_test.cpp LIBS trussplan_commands)
 # Every engine and the checker against the facility's limits (the turntable's travel).
 trussplan_add_test(facility_limits_test facility_limits_test.cpp LIBS trussplan::io)
 # Plans through mechanisms: feasible, infinitely costly, accepted by check.

@@ -37,9 +37,9 @@ class DichotomicSearch {
 
   SupportedFront run() {
     const auto started = std::chrono::steady_clock::now();
-    const std::optional<std::size_t> a = solve_end(1.0, 0.0, 2);
+    const std::optional<std::size_t> a = solve_end(1.0, 0.0, 4);
     const std::optional<std::size_t> b =
-        out_.infeasible || stopped_at_once() ? std::nullopt : solve_end(0.0, 1.0, 1);
+        out_.infeasible || stopped_at_once() ? std::nullopt : solve_end(0.0, 1.0, 3);
     if (a && b) start_between(*a, *b);
     while (!segments_.empty() && !stopped_at_once() && !out_of_time()) {
       const auto [left, right] = segments_.front();
