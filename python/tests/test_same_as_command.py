@@ -166,7 +166,9 @@ def test_comparison_and_pareto_plans_are_the_commands(command, data, tmp_path):
     assert without_run_fields(comparison.data) == without_run_fields(expected)
     assert comparison.pareto == ("rotation", "translation")
     assert len(comparison.front) == len(expected["pareto"]["points"]) > 1
+    assert expected["pareto"]["method"] == "exact (bi-objective dynamic programming)"
     for k, point in enumerate(comparison.front, start=1):
+        assert point.pareto_optimal  # the exact front's every point
         assert point.plan.to_json() == (tmp_path / f"pareto-{k:03}.json").read_text()
         assert trussplan.check(point.plan).totals["rotation"] == pytest.approx(point.first)
     for term, plan in comparison.plans.items():
