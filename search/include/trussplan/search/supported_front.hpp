@@ -15,9 +15,11 @@
 // between two supported ones) are not searched for; a user sees where they may lie, between the
 // cuts and the points found.
 //
-// Anytime: each solve gets an equal share of the time left among the solves waiting (breadth
-// first along the front); a solve that stops leaves its plan (a point, not proven Pareto-optimal)
-// and its bound (a cut), and the segment it was searching stays open.
+// Anytime: the ends take a quarter and then a third of the time, the refinements a third and
+// then a half of what is left, and each segment's solve an equal share of the time left among
+// the solves waiting (breadth first along the front); a solve that stops leaves its plan (a
+// point, not proven Pareto-optimal) and its bound (a cut), and the segment it was searching
+// stays open. A caller that has an end already (a row of `compare`) answers its solve at once.
 #pragma once
 
 #include <cstdint>
