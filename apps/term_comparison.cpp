@@ -189,7 +189,8 @@ SupportedFront supported_front_past_one_word(const Structure& s, const CostEvalu
                                              const RuleTables<W>& rules,
                                              CompletionOracle<W>& oracle,
                                              const std::vector<OptimalPlan>& rows) {
-  const auto [first, second] = request.pareto;
+  const CostTerm first = request.pareto.first;
+  const CostTerm second = request.pareto.second;
   const WeightedSolver solve = [&](const CostWeights& weights, const Budget& budget) {
     for (const OptimalPlan& row : rows) {
       if (single_term_weights(row.term).weights == weights.weights) return row.result;
