@@ -806,8 +806,10 @@ def compare(
     threads: Optional[int] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> Comparison:
-    """The optimal plan under each term and its cost under every term, and the exact Pareto front
-    of the two `pareto` terms with the plan behind each point, as ``trussplan compare``."""
+    """The optimal plan under each term and its cost under every term, and the Pareto front of
+    the two `pareto` terms with the plan behind each point, as ``trussplan compare``: exact up to
+    64 state bits, past them its supported points (each point says whether it is proven
+    Pareto-optimal)."""
     outcome = _native_call(
         _native.compare,
         structure._native,
