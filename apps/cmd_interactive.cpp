@@ -101,6 +101,12 @@ class Session {
       }
     } catch (const AdvisorStopped& e) {
       std::cout << e.what() << "\n";
+      // Past one word a menu is a search per option, which a newcomer does not expect of it.
+      if (e.status() == RunStatus::OutOfTime && StateLayout(s_).word_count() > 1) {
+        std::cout << "past 64 state bits each option's cost-to-go is a search of its own: give "
+                     "more --time-limit, or plan\nthe whole truss with `trussplan plan`, which "
+                     "returns a plan and its proven bounds within any time limit\n";
+      }
       code = RunControl::exit_code(e.status());
     }
     if (!output_.empty()) {

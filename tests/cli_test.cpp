@@ -1125,6 +1125,17 @@ class InteractiveCliTest : public CliTest {
   std::string path(const std::string& name) const { return (scratch_ / name).string(); }
 };
 
+// Past one state word the first menu under translation is a search per orbit of first tasks;
+// out of time, the session says so and what to do instead.
+TEST_F(InteractiveCliTest, OnTheThreeRingOutOfTimeSaysWhyAndWhatToDo) {
+  const Result r = session("q\n", "--hexagon 3 --cost translation --time-limit 2");
+  EXPECT_EQ(r.exit_code, 21) << r.err;
+  EXPECT_NE(r.out.find("the cost-to-go was not finished: out of time"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("past 64 state bits each option's cost-to-go is a search of its own"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFile) {
   const Result r = session("1\nd " + path("state.svg") + "\no\ns " + path("plan.json") + "\nq\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
