@@ -178,6 +178,21 @@ def test_comparison_and_pareto_plans_are_the_commands(command, data, tmp_path):
     assert set(pd.DataFrame(comparison.matrix).T.index) == set(comparison.terms)
 
 
+def test_comparison_past_one_word_carries_the_supported_points():
+    # The 3-ring (163 state bits): the front is its supported points, searched within the time
+    # limit; stopped, the comparison comes with the exception, every point's plan checkable.
+    with pytest.raises(trussplan.OutOfTime) as stopped:
+        trussplan.compare(trussplan.Structure.hexagon(3), terms=("rotation",), time_limit=4)
+    comparison = stopped.value.partial
+    assert comparison.data["pareto"]["method"] == "supported points (A* on weighted sums)"
+    assert comparison.data["pareto"]["status"] == "out of time"
+    assert len(comparison.front) == len(comparison.data["pareto"]["points"]) >= 2
+    assert comparison.front[0].first == 240.0  # the rotation optimum, proven by its row
+    for point, raw in zip(comparison.front, comparison.data["pareto"]["points"]):
+        assert point.pareto_optimal == raw["pareto_optimal"]
+        assert trussplan.check(point.plan).totals["translation"] == pytest.approx(point.second)
+
+
 def test_restructuring_plans_are_the_commands(command, data, tmp_path):
     truss = data / "hexagon-1.json"
     s = trussplan.Structure.from_file(truss)
