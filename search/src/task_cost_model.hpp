@@ -305,18 +305,9 @@ class TaskCostModel {
 
  private:
   /// The weighted motion of a step with no structure on the turntable, from its weighted
-  /// rotation and its row entry: translation, motion time and energy at rest added in
-  /// CostWeights::combine's order.
+  /// rotation and its row entry.
   double motion_at_rest(double weighted_rotation, const MotionStep& step) const {
-    const CostVector& w = weights_.weights;
-    constexpr std::size_t kTranslation = index_of(CostTerm::Translation);
-    constexpr std::size_t kTime = index_of(CostTerm::Time);
-    constexpr std::size_t kEnergy = index_of(CostTerm::Energy);
-    double cost = weighted_rotation;
-    if (w[kTranslation] != 0.0) cost += w[kTranslation] * step.translation;
-    if (w[kTime] != 0.0) cost += w[kTime] * step.time;
-    if (w[kEnergy] != 0.0) cost += w[kEnergy] * step.energy_at_rest;
-    return cost;
+    return weighted_motion_at_rest(weights_.weights, weighted_rotation, step);
   }
   /// combine's first term: 0 + w * rotation, or 0 when rotation is not weighted.
   double weighted_rotation(std::size_t p, std::size_t q) const {

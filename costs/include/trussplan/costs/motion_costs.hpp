@@ -36,6 +36,21 @@ struct MotionStep {
   double energy_per_inertia = 0.0;  // E(1) - E(0): the energy at inertia I is E(0) + I * this
 };
 
+/// A step's weighted motion with no structure on the turntable: its weighted rotation (0 when
+/// rotation is not weighted), then translation, motion time and energy at rest, added in
+/// CostWeights::combine's order so that the sum has the bits a plan's cost adds up to.
+inline double weighted_motion_at_rest(const CostVector& w, double weighted_rotation,
+                                      const MotionStep& step) {
+  constexpr std::size_t kTranslation = index_of(CostTerm::Translation);
+  constexpr std::size_t kTime = index_of(CostTerm::Time);
+  constexpr std::size_t kEnergy = index_of(CostTerm::Energy);
+  double cost = weighted_rotation;
+  if (w[kTranslation] != 0.0) cost += w[kTranslation] * step.translation;
+  if (w[kTime] != 0.0) cost += w[kTime] * step.time;
+  if (w[kEnergy] != 0.0) cost += w[kEnergy] * step.energy_at_rest;
+  return cost;
+}
+
 /// Whether a weighted sum reads the rows: it weighs translation, time or energy. Rotation alone
 /// (or with stability) needs only MotionCosts::rotation.
 inline bool reads_step_rows(const CostWeights& weights) {

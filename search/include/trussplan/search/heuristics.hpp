@@ -416,16 +416,9 @@ class RemainingCostBound {
   /// A step's weighted motion terms, its energy at rest (it only grows with the inertia
   /// carried). `step` holds the terms the weights read (tabulate_motion).
   double weighted_motion(std::size_t p, std::size_t q, const MotionStep& step) const {
-    const CostVector& w = weights_.weights;
-    double cost = 0.0;
-    if (weights_.uses(CostTerm::Rotation))
-      cost += w[index_of(CostTerm::Rotation)] * motion_.rotation(p, q);
-    if (weights_.uses(CostTerm::Translation))
-      cost += w[index_of(CostTerm::Translation)] * step.translation;
-    if (weights_.uses(CostTerm::Time)) cost += w[index_of(CostTerm::Time)] * step.time;
-    if (weights_.uses(CostTerm::Energy))
-      cost += w[index_of(CostTerm::Energy)] * step.energy_at_rest;
-    return cost;
+    const double w = weights_.weights[index_of(CostTerm::Rotation)];
+    return weighted_motion_at_rest(weights_.weights, w != 0.0 ? w * motion_.rotation(p, q) : 0.0,
+                                   step);
   }
 
   /// The translation, time and energy tables of the bound (`usable`: some task is done from the
