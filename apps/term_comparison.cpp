@@ -123,6 +123,15 @@ void start_report(const Structure& s, const ComparisonRequest& request, ordered_
        << " tasks, first piece " << (first ? request.first_text : std::string("free")) << "\n";
 }
 
+/// The chart of a front's points (exact or supported: each has `first` and `second`).
+template <typename Points>
+FrontChart front_chart(const Points& points, std::string subtitle) {
+  FrontChart chart{{}, std::move(subtitle)};
+  for (const auto& p : points)
+    chart.points.emplace_back(p.first, p.second);
+  return chart;
+}
+
 /// Which engine gave a front: the exact one, or the supported points of weighted sums.
 enum class FrontKind { Exact, Supported };
 
@@ -271,12 +280,9 @@ void write_supported_front(const Structure& s, const CostEvaluator& costs,
       "completable state; the points between two supported ones are not searched for";
   j["pareto"] = pj;
   if (!front.points.empty()) {
-    out.chart =
-        FrontChart{{},
-                   std::to_string(front.points.size()) + " supported points, " +
-                       std::to_string(proven) + " proven Pareto-optimal (A* on weighted sums)"};
-    for (const SupportedPoint& p : front.points)
-      out.chart->points.emplace_back(p.first, p.second);
+    out.chart = front_chart(front.points, std::to_string(front.points.size()) +
+                                              " supported points, " + std::to_string(proven) +
+                                              " proven Pareto-optimal (A* on weighted sums)");
   }
 }
 
@@ -509,12 +515,10 @@ void compare_with(const Structure& s, const CostEvaluator& costs, const Comparis
       }
       text << "every point's plan replays, and its totals recomputed from the plan are the "
               "point\n";
-      out.chart = FrontChart{{},
-                             std::to_string(front->points.size()) +
-                                 " plans, exact (bi-objective dynamic programming); no plan "
-                                 "is cheaper in both"};
-      for (const ParetoPoint& p : front->points)
-        out.chart->points.emplace_back(p.first, p.second);
+      out.chart = front_chart(front->points,
+                              std::to_string(front->points.size()) +
+                                  " plans, exact (bi-objective dynamic programming); no plan is "
+                                  "cheaper in both");
     }
     j["pareto"] = pj;
   }
