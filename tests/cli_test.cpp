@@ -1126,8 +1126,8 @@ class InteractiveCliTest : public CliTest {
 };
 
 // Past one state word the first menu under translation is a search per orbit of first tasks;
-// out of time, the session says so and what to do instead.
-TEST_F(InteractiveCliTest, OnTheThreeRingOutOfTimeSaysWhyAndWhatToDo) {
+// out of time, the session says so and what else to run.
+TEST_F(InteractiveCliTest, OnTheThreeRingOutOfTimeSaysWhyAndWhatElseToRun) {
   const Result r = session("q\n", "--hexagon 3 --cost translation --time-limit 2");
   EXPECT_EQ(r.exit_code, 21) << r.err;
   EXPECT_NE(r.out.find("the cost-to-go was not finished: out of time"), std::string::npos) << r.out;
