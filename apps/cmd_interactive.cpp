@@ -1,7 +1,9 @@
 // `trussplan interactive` (docs/model.md section 8). After every task it shows the state
 // on the grid and a numbered menu of the feasible next tasks, ranked by the cost criterion, each
-// with its immediate cost, its exact optimal cost-to-go and a dead-end mark (TaskAdvisor). Reads
-// commands line by line from standard input, so it works as well with a pipe as with a person.
+// with its immediate cost, its exact optimal cost-to-go and a dead-end mark (TaskAdvisor); past
+// one state word, where a value's search runs out of the answer's time, the best completion found
+// and its proven bound. Reads commands line by line from standard input, so it works as well with
+// a pipe as with a person.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -65,13 +67,17 @@ class CostFormat {
 template <int W>
 class Session {
  public:
+  /// `control`: past one state word every answer searches, and each gets --time-limit anew.
   Session(const Structure& s, const CostEvaluator& costs, const CostWeights& weights,
-          TaskAdvisor<W>& advisor, const Budget& budget, std::size_t menu_size, std::string output)
+          TaskAdvisor<W>& advisor, const Budget& budget, const RunControl& control,
+          std::size_t menu_size, std::string output)
       : s_(s),
         costs_(costs),
         weights_(weights),
         advisor_(advisor),
-        budget_(budget),
+        session_budget_(budget),
+        control_(control),
+        answer_budget_(budget),
         menu_size_(menu_size),
         output_(std::move(output)),
         format_(weights),
@@ -82,15 +88,20 @@ class Session {
   ExitCode run() {
     ExitCode code = ExitCode::kSuccess;
     try {
-      optimum_ = advisor_.cost_to_go({}, budget_);
-      std::cout << fmt::format("{}: {}; cost {}; the optimum is {}\n", s_.name(),
+      optimum_ = advisor_.cost_to_go_bounds({}, answer_budget_);
+      std::cout << fmt::format("{}: {}; cost {}; {}\n", s_.name(),
                                io::counted(s_.task_count(), "task"), weights_.expression,
-                               format_(optimum_))
+                               optimum_.proven()
+                                   ? "the optimum is " + format_(optimum_.best)
+                                   : fmt::format("the best plan found costs {}, the optimum is "
+                                                 "at least {} (not proven in --time-limit)",
+                                                 format_(optimum_.best), format_(optimum_.bound)))
                 << kCommandHelp << "\n";
       show(false);
       std::string line;
       // A stop signal ends the read at once (run_control.hpp: stop signals interrupt reads).
       while (!interrupted() && (prompt(), std::getline(std::cin, line)) && !interrupted()) {
+        start_answer();
         if (!execute(line)) break;
       }
       if (interrupted()) {
@@ -101,12 +112,6 @@ class Session {
       }
     } catch (const AdvisorStopped& e) {
       std::cout << e.what() << "\n";
-      // Past one word a menu is a search per option, which a newcomer does not expect of it.
-      if (e.status() == RunStatus::OutOfTime && StateLayout(s_).word_count() > 1) {
-        std::cout << "past 64 state bits each option's cost-to-go is a search of its own: give "
-                     "more --time-limit, or plan\nthe whole truss with `trussplan plan`, which "
-                     "returns a plan and its proven bounds within any time limit\n";
-      }
       code = RunControl::exit_code(e.status());
     }
     if (!output_.empty()) {
@@ -120,7 +125,15 @@ class Session {
 
  private:
   void prompt() const { std::cout << "> " << std::flush; }
-  bool interrupted() const { return budget_.interrupt != nullptr && budget_.interrupt->load(); }
+  bool interrupted() const {
+    return session_budget_.interrupt != nullptr && session_budget_.interrupt->load();
+  }
+  /// Past one word each answer is new searches: they get the whole --time-limit, from now. With
+  /// one word the tables built by the first answer serve the session, under its budget.
+  void start_answer() {
+    if (StateLayout(s_).word_count() > 1)
+      answer_budget_ = control_.with_deadline_from_now(session_budget_);
+  }
 
   /// One command; false to end the session.
   bool execute(const std::string& line) {
@@ -183,7 +196,7 @@ class Session {
   }
 
   bool choose(std::size_t n) {
-    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    const std::vector<TaskOption> menu = advisor_.options(done_, answer_budget_);
     if (menu.empty()) {
       std::cout << (advisor_.complete(done_) ? "the truss is complete: s FILE saves the plan, q "
                                                "quits\n"
@@ -208,11 +221,13 @@ class Session {
       std::cout << "a dead end: no completion exists; u undoes\n";
       return true;
     }
-    const std::vector<PlannedTask> rest = advisor_.optimal_completion(done_, budget_);
-    for (const PlannedTask& t : rest) {
+    const AdvisedCompletion rest = advisor_.best_completion(done_, answer_budget_);
+    for (const PlannedTask& t : rest.tasks) {
       done_.push_back(t);
       std::cout << fmt::format("step {}: {}\n", done_.size(), describe(t));
     }
+    if (!rest.proven)
+      std::cout << "(the best completion found in --time-limit, not proven optimal)\n";
     show(false);
     return true;
   }
@@ -223,7 +238,7 @@ class Session {
       return;
     }
     const PlanResult result =
-        interactive_plan(s_, costs_, weights_, done_, advisor_.complete(done_), optimum_);
+        interactive_plan(s_, costs_, weights_, done_, advisor_.complete(done_), optimum_.bound);
     try {
       write_output(file, io::plan_json(s_, costs_, weights_, result).dump(2) + "\n");
       std::cout << fmt::format("saved {} ({}) to {}\n", io::counted(done_.size(), "task"),
@@ -245,7 +260,7 @@ class Session {
     io::StateDrawing drawing;
     for (const PlannedTask& t : done_)
       drawing.installed.push_back(t.piece);
-    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    const std::vector<TaskOption> menu = advisor_.options(done_, answer_budget_);
     for (std::size_t k = 0; k < menu.size(); ++k) {
       const PlannedTask& t = menu[k].task;
       const auto same_piece = [&](const io::DrawnTask& d) { return d.piece == t.piece; };
@@ -302,7 +317,7 @@ class Session {
     AssemblyReplay replay(s_);
     for (const PlannedTask& t : done_)
       replay.install(t.piece);
-    const std::vector<TaskOption> menu = advisor_.options(done_, budget_);
+    const std::vector<TaskOption> menu = advisor_.options(done_, answer_budget_);
     // Each unit shows the number of its best option on the menu.
     std::vector<std::size_t> best_option(s_.units().size(), 0);
     for (std::size_t k = menu.size(); k-- > 0;) {
@@ -329,20 +344,30 @@ class Session {
                          numbered ? "#" + std::to_string(option) : "", grid_cells_.number);
     };
     const double spent_so_far = spent();
+    const CostToGoBounds to_go = advisor_.cost_to_go_bounds(done_, answer_budget_);
     std::cout << "\n"
-              << fmt::format("after {} of {} tasks: spent {}, optimal cost to go {}{}\n",
-                             done_.size(), s_.task_count(), format_(spent_so_far),
-                             format_(advisor_.cost_to_go(done_, budget_)),
+              << fmt::format("after {} of {} tasks: spent {}, {}{}\n", done_.size(),
+                             s_.task_count(), format_(spent_so_far),
+                             to_go.proven()
+                                 ? "optimal cost to go " + format_(to_go.best)
+                                 : fmt::format("cost to go {} (the best found), at "
+                                               "least {}",
+                                               format_(to_go.best), format_(to_go.bound)),
                              advisor_.completable(done_) ? "" : " (a dead end)")
               << io::draw_grid(s_, drawing)
               << "[X] installed, [Pm] half octahedron, #N: the unit's best option on the menu\n";
     if (menu.empty()) {
       if (advisor_.complete(done_)) {
-        const double excess = spent_so_far - optimum_;
-        std::cout << fmt::format("complete: {} in all; the optimum is {}", format_(spent_so_far),
-                                 format_(optimum_));
-        if (optimum_ > 0) {
-          std::cout << fmt::format(" ({:+.1f}%)", 100.0 * excess / optimum_);
+        if (optimum_.proven()) {
+          const double excess = spent_so_far - optimum_.best;
+          std::cout << fmt::format("complete: {} in all; the optimum is {}", format_(spent_so_far),
+                                   format_(optimum_.best));
+          if (optimum_.best > 0) {
+            std::cout << fmt::format(" ({:+.1f}%)", 100.0 * excess / optimum_.best);
+          }
+        } else {
+          std::cout << fmt::format("complete: {} in all; the optimum is at least {}",
+                                   format_(spent_so_far), format_(optimum_.bound));
         }
         std::cout << "\n";
       } else {
@@ -350,15 +375,36 @@ class Session {
       }
       return;
     }
-    // 80 columns: a dead end says so where its cost to go would be.
-    std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", "#", "next task", "now",
-                             "to go", "total");
     const std::size_t shown = all ? menu.size() : std::min(menu.size(), menu_size_);
+    const bool bounded =
+        std::any_of(menu.begin(), menu.begin() + static_cast<std::ptrdiff_t>(shown),
+                    [](const TaskOption& o) { return !o.proven(); });
+    // 80 columns: a dead end says so where its cost to go would be. Where a search ran out of
+    // time its option shows the best completion found and, in a column of its own, the proven
+    // least cost to go.
+    if (bounded) {
+      std::cout << fmt::format("{:>4}  {:<30} {:>10} {:>10} {:>10} {:>10}\n", "#", "next task",
+                               "now", "at least", "to go", "total");
+    } else {
+      std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", "#", "next task", "now",
+                               "to go", "total");
+    }
     for (std::size_t k = 0; k < shown; ++k) {
       const TaskOption& o = menu[k];
-      std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", k + 1, describe(o.task),
-                               format_(o.immediate),
-                               o.dead_end ? "dead end" : format_(o.cost_to_go), format_(o.total()));
+      const std::string to_go = o.dead_end ? "dead end" : format_(o.cost_to_go);
+      if (bounded) {
+        std::cout << fmt::format("{:>4}  {:<30} {:>10} {:>10} {:>10} {:>10}\n", k + 1,
+                                 describe(o.task), format_(o.immediate),
+                                 o.dead_end ? "" : format_(o.cost_to_go_bound), to_go,
+                                 format_(o.total()));
+      } else {
+        std::cout << fmt::format("{:>4}  {:<30} {:>12} {:>12} {:>12}\n", k + 1, describe(o.task),
+                                 format_(o.immediate), to_go, format_(o.total()));
+      }
+    }
+    if (bounded) {
+      std::cout << "      at least: the proven least cost to go, where a search ran out of "
+                   "--time-limit\n";
     }
     if (shown < menu.size()) {
       std::size_t dead = 0;
@@ -373,14 +419,16 @@ class Session {
   const CostEvaluator& costs_;
   const CostWeights& weights_;
   TaskAdvisor<W>& advisor_;
-  const Budget& budget_;
+  const Budget& session_budget_;
+  const RunControl& control_;
+  Budget answer_budget_;  // what the advisor's searches for the current answer may use
   std::size_t menu_size_;
   std::string output_;
   CostFormat format_;
   GridCells grid_cells_;
   bool output_failed_ = false;  // an `s` or `d` could not write: the exit code says so
   std::vector<PlannedTask> done_;
-  double optimum_ = 0.0;
+  CostToGoBounds optimum_;
 };
 
 ExitCode run_interactive(const InteractiveOptions& options) {
@@ -399,7 +447,8 @@ ExitCode run_interactive(const InteractiveOptions& options) {
                                                                    options.control.threads())
                                 : std::make_unique<TaskAdvisor<W>>(rules, costs, weights);
         TaskAdvisor<W>& advisor = *made;
-        Session<W> session(s, costs, weights, advisor, budget, options.menu_size, options.output);
+        Session<W> session(s, costs, weights, advisor, budget, options.control, options.menu_size,
+                           options.output);
         return session.run();
       });
 }

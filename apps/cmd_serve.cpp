@@ -131,9 +131,11 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
   out["cost_so_far"] = io::number_or_null(add_task_costs(s, costs, weights, done, done_list));
   out["step"] = done.size();
   out["complete"] = advisor.complete(done);
-  const double to_go = advisor.cost_to_go(done, budget);
-  out["cost_to_go"] = io::number_or_null(to_go);
-  out["dead_end"] = !out["complete"].get<bool>() && !std::isfinite(to_go);
+  const CostToGoBounds to_go = advisor.cost_to_go_bounds(done, budget);
+  out["cost_to_go"] = io::number_or_null(to_go.best);
+  out["cost_to_go_bound"] = io::number_or_null(to_go.bound);
+  out["proven"] = to_go.proven();
+  out["dead_end"] = !out["complete"].get<bool>() && !std::isfinite(to_go.bound);
   auto& options = out["options"] = ordered_json::array();
   AssemblyReplay replay(s);
   for (const PlannedTask& t : done)
@@ -142,6 +144,8 @@ ordered_json options_json(const Structure& s, const CostEvaluator& costs,
     ordered_json j = next_task_json(s, replay, o.task, done.size() + 1);
     j["immediate"] = io::number_or_null(o.immediate);
     j["cost_to_go"] = io::number_or_null(o.cost_to_go);
+    j["cost_to_go_bound"] = io::number_or_null(o.cost_to_go_bound);
+    j["proven"] = o.proven();
     j["total"] = io::number_or_null(o.total());
     j["dead_end"] = o.dead_end;
     options.push_back(std::move(j));
@@ -302,11 +306,16 @@ ExitCode run_serve(const ServeOptions& options) {
   const CostEvaluator costs(s, facility);
   const Budget budget = options.control.budget();
   const std::unique_ptr<ProgressObserver> progress = options.control.progress();
-  // The advisor's tables have no deadline: --time-limit bounds the start-up only.
+  // With one state word the advisor's tables have no deadline: --time-limit bounds the start-up
+  // only. Past one word every answer is new searches, and each gets --time-limit from its start.
   Budget advice_budget;
   advice_budget.max_memory_bytes = budget.max_memory_bytes;
   advice_budget.max_resident_bytes = budget.max_resident_bytes;
   advice_budget.interrupt = budget.interrupt;
+  const bool searches = StateLayout(s).word_count() > 1;
+  const auto answer_budget = [&] {
+    return searches ? options.control.with_deadline_from_now(advice_budget) : advice_budget;
+  };
 
   return with_completable_states(
       options.control, s, budget, progress.get(),
@@ -324,9 +333,13 @@ ExitCode run_serve(const ServeOptions& options) {
                 plan_view_json(s, costs, weights, plan->tasks, options.plan_file, plan->status)
                     .dump();
           } else {
-            const std::vector<PlannedTask> best = advisor.optimal_completion({}, budget);
-            const std::string status = best.empty() ? "infeasible" : "optimal";
-            plan_body = plan_view_json(s, costs, weights, best, "optimal", status).dump();
+            const AdvisedCompletion best = advisor.best_completion({}, budget);
+            const std::string status = best.tasks.empty() ? "infeasible"
+                                       : best.proven      ? "optimal"
+                                                          : "best found in --time-limit";
+            plan_body = plan_view_json(s, costs, weights, best.tasks,
+                                       best.proven ? "optimal" : "search", status)
+                            .dump();
           }
         } catch (const AdvisorStopped& e) {
           std::cout << "stopped while planning: " << to_string(e.status()) << "\n";
@@ -334,14 +347,14 @@ ExitCode run_serve(const ServeOptions& options) {
         }
         Advice advice;
         advice.options = [&](const std::vector<PlannedTask>& done) {
-          return options_json(s, costs, weights, advisor, done, advice_budget);
+          return options_json(s, costs, weights, advisor, done, answer_budget());
         };
         advice.plan_file = [&](const std::vector<PlannedTask>& done) {
           // A session part-way is a partial plan, which `check` replays and `resume --plan`
           // completes.
           const PlanResult result =
               interactive_plan(s, costs, weights, done, advisor.complete(done),
-                               advisor.cost_to_go({}, advice_budget));
+                               advisor.cost_to_go_bounds({}, answer_budget()).bound);
           return io::plan_json(s, costs, weights, result);
         };
         return serve(options, s, advice, plan_body, advice_budget.interrupt);

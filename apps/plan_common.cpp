@@ -60,19 +60,19 @@ void emit_plan(const Structure& s, const CostEvaluator& costs, const CostWeights
 
 PlanResult interactive_plan(const Structure& structure, const CostEvaluator& costs,
                             const CostWeights& weights, const std::vector<PlannedTask>& done,
-                            bool complete, double optimum) {
+                            bool complete, double optimum_bound) {
   PlanResult result;
   result.method = "interactive";
   result.tasks = done;
   for (const CostVector& v : task_cost_breakdown(structure, costs, done))
     result.objective += weights.combine(v);
   const bool optimal =
-      complete && result.objective <= optimum + 1e-9 * std::max(1.0, std::abs(optimum));
+      complete && result.objective <= optimum_bound + 1e-9 * std::max(1.0, std::abs(optimum_bound));
   result.status = !complete ? PlanStatus::Partial
                   : optimal ? PlanStatus::Optimal
                             : PlanStatus::Feasible;
   result.upper_bound = result.objective;
-  result.lower_bound = complete ? std::min(optimum, result.objective) : 0.0;
+  result.lower_bound = complete ? std::min(optimum_bound, result.objective) : 0.0;
   return result;
 }
 

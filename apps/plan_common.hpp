@@ -35,10 +35,11 @@ void emit_plan(const Structure& structure, const CostEvaluator& costs, const Cos
 
 /// The plan of an interactive session (a person chose the tasks `done`, an assembly from the
 /// empty state): method "interactive"; status partial until it installs the whole truss
-/// (`complete`), then optimal when its cost is the proven `optimum`, else feasible.
+/// (`complete`), then optimal when its cost is at most `optimum_bound`, a proven lower bound on
+/// the optimum (the optimum itself where it is known), else feasible.
 PlanResult interactive_plan(const Structure& structure, const CostEvaluator& costs,
                             const CostWeights& weights, const std::vector<PlannedTask>& done,
-                            bool complete, double optimum);
+                            bool complete, double optimum_bound);
 
 /// 0 for a plan, 10 proven infeasible, 11 greedy dead end, 20-22 a budget or signal stop.
 ExitCode exit_code_of(const PlanResult& result);

@@ -109,14 +109,20 @@ Budget RunControl::budget() const {
   Budget b;
   b.max_memory_bytes = max_memory_bytes();
   b.max_resident_bytes = b.max_memory_bytes;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  b.interrupt = &g_interrupted;
+  return with_deadline_from_now(b);
+}
+
+Budget RunControl::with_deadline_from_now(const Budget& budget) const {
+  Budget b = budget;
+  b.deadline.reset();
   if (time_limit_seconds_ > 0.0) {
     b.deadline = std::chrono::steady_clock::now() +
                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                      std::chrono::duration<double>(time_limit_seconds_));
   }
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  b.interrupt = &g_interrupted;
   return b;
 }
 

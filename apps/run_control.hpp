@@ -22,6 +22,10 @@ class RunControl {
 
   /// The budget from the options; installs the SIGINT/SIGTERM handlers that interrupt it.
   Budget budget() const;
+  /// `budget` with its deadline --time-limit from now (none without one): what each answer of a
+  /// session gets that searches anew for every answer (interactive and serve past one state
+  /// word), so that the time a person takes to choose counts against no search.
+  Budget with_deadline_from_now(const Budget& budget) const;
   /// Worker threads: the --threads value, or one per core.
   int threads() const;
   /// A progress bar on stderr, or nullptr when stderr is no terminal or --quiet was given.

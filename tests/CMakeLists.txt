@@ -117,6 +117,10 @@ if(TARGET trussplan_web)
            COMMAND "${TRUSSPLAN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/bad_requests.test.mjs"
                    ${browser_args})
   set_tests_properties(browser_bad_requests PROPERTIES LABELS browser TIMEOUT 120)
+  add_test(NAME browser_past_one_word
+           COMMAND "${TRUSSPLAN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/past_one_word.test.mjs"
+                   ${browser_args})
+  set_tests_properties(browser_past_one_word PROPERTIES LABELS browser TIMEOUT 120)
   if(TRUSSPLAN_CHROMIUM)
     add_test(NAME browser_viewer
              COMMAND "${TRUSSPLAN_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs"

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -266,6 +268,100 @@ TEST(Advisor, ABudgetStopsTheTableWithItsStatus) {
   } catch (const AdvisorStopped& e) {
     EXPECT_EQ(e.status(), RunStatus::Interrupted);
   }
+}
+
+// A searched value whose time ran out is the best completion found and a proven bound: against
+// the table's exact values on trusses where both run, bound <= exact <= best along walks, with
+// the time already spent (each search then stops at its first poll), and the bounds of the
+// state (cost_to_go_bounds) the least over its options.
+TEST(Advisor, SearchesOutOfTimeGiveTheirBestCompletionAndAProvenBound) {
+  for (const Structure& s : {generate::hexagon(1), generate::hexagon(2)}) {
+    const CostEvaluator costs(s, default_facility());
+    for (const CostWeights& w :
+         {single_term_weights(CostTerm::Translation), single_term_weights(CostTerm::Time),
+          single_term_weights(CostTerm::Energy)}) {
+      SCOPED_TRACE(s.name() + " / " + w.expression);
+      Advised table(s, costs, w);
+      TaskAdvisor<1> searched(table.rules, costs, w);
+      Budget spent;
+      spent.deadline = std::chrono::steady_clock::now();
+      std::size_t unproven = 0;
+      std::vector<PlannedTask> done;
+      while (!table.advisor.complete(done) && done.size() < 6) {
+        const std::vector<TaskOption> exact = table.advisor.options(done);
+        const std::vector<TaskOption> bounded = searched.options(done, spent);
+        ASSERT_EQ(bounded.size(), exact.size());
+        std::map<std::pair<PieceId, int>, const TaskOption*> by_task;
+        for (const TaskOption& o : exact)
+          by_task[{o.task.piece, o.task.direction.index()}] = &o;
+        double least_best = std::numeric_limits<double>::infinity();
+        double least_bound = least_best;
+        for (const TaskOption& o : bounded) {
+          const TaskOption* e = by_task[{o.task.piece, o.task.direction.index()}];
+          ASSERT_NE(e, nullptr);
+          EXPECT_EQ(o.dead_end, e->dead_end);
+          if (e->dead_end) continue;
+          const double tolerance = 1e-7 * (1 + e->cost_to_go);
+          EXPECT_LE(o.cost_to_go_bound, e->cost_to_go + tolerance) << "after " << done.size();
+          EXPECT_GE(o.cost_to_go, e->cost_to_go - tolerance) << "after " << done.size();
+          if (o.proven()) {
+            EXPECT_NEAR(o.cost_to_go, e->cost_to_go, tolerance);
+          }
+          unproven += o.proven() ? 0 : 1;
+          least_best = std::min(least_best, o.total());
+          least_bound = std::min(least_bound, o.total_bound());
+        }
+        const CostToGoBounds state = searched.cost_to_go_bounds(done, spent);
+        EXPECT_EQ(state.best, least_best);
+        EXPECT_EQ(state.bound, least_bound);
+        done.push_back(exact.front().task);
+      }
+      if (s.name() == "hexagon-2") {
+        EXPECT_GT(unproven, 0u) << "no search was stopped";
+      }
+      // A completion out of time is a whole plan, marked unproven where it is.
+      const AdvisedCompletion c = searched.best_completion(done, spent);
+      EXPECT_FALSE(find_violation(s,
+                                  [&] {
+                                    std::vector<PlannedTask> all = done;
+                                    all.insert(all.end(), c.tasks.begin(), c.tasks.end());
+                                    return all;
+                                  }())
+                       .has_value());
+      if (!c.proven) {
+        EXPECT_THROW(searched.optimal_completion(done, spent), AdvisorStopped);
+      }
+    }
+  }
+}
+
+// Past one word a menu's searches stop at its budget's time with what they have: the 3-ring's
+// first menu (one search per orbit of its first tasks, each of which alone takes seconds under
+// translation to prove) comes within a 1-second budget, every live option with a completion and
+// a proven bound below it. (Before, the first search the time stopped ended the menu.)
+TEST(Advisor, TheSearchesOfAMenuShareItsTime) {
+  const Structure s = generate::hexagon(3);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Translation);
+  const RuleTables<4> rules(s);
+  TaskAdvisor<4> advisor(rules, costs, w);
+  Budget budget;
+  const auto started = std::chrono::steady_clock::now();
+  budget.deadline = started + std::chrono::seconds(1);
+  const std::vector<TaskOption> menu = advisor.options({}, budget);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(seconds, 6.0);
+  ASSERT_FALSE(menu.empty());
+  std::size_t live = 0;
+  for (const TaskOption& o : menu) {
+    if (o.dead_end) continue;
+    ++live;
+    EXPECT_LE(o.cost_to_go_bound, o.cost_to_go);
+    EXPECT_TRUE(std::isfinite(o.cost_to_go));
+  }
+  EXPECT_GT(live, 0u);
+  EXPECT_FALSE(menu.front().proven());  // its translation optimum takes some 14 s to prove
 }
 
 }  // namespace

@@ -1127,13 +1127,24 @@ class InteractiveCliTest : public CliTest {
 
 // Past one state word the first menu under translation is a search per orbit of first tasks;
 // out of time, the session says so and what else to run.
-TEST_F(InteractiveCliTest, OnTheThreeRingOutOfTimeSaysWhyAndWhatElseToRun) {
-  const Result r = session("q\n", "--hexagon 3 --cost translation --time-limit 2");
-  EXPECT_EQ(r.exit_code, 21) << r.err;
-  EXPECT_NE(r.out.find("the cost-to-go was not finished: out of time"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("past 64 state bits each option's cost-to-go is a search of its own"),
+// Past one state word each answer's searches get --time-limit anew (a session used to end when
+// its one deadline passed), and options they could not prove show the best completion found and
+// the proven least cost to go. Following the best completion gives a whole plan that `check`
+// accepts, saved as feasible: its optimum is not proven.
+TEST_F(InteractiveCliTest, OnTheThreeRingEachAnswerGetsTheTimeLimitAndShowsProvenBounds) {
+  const Result r = session("1\no\ns " + path("plan.json") + "\nq\n",
+                           "--hexagon 3 --cost translation --menu 3 --time-limit 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("the best plan found costs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("at least"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("   #  next task                             now   at least      to go"),
             std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("after 1 of 91 tasks"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("after 91 of 91 tasks"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saved 91 tasks (feasible)"), std::string::npos) << r.out;
+  const Result check = run("check " + quoted(path("plan.json")));
+  EXPECT_EQ(check.exit_code, 0) << check.err << check.out;
 }
 
 TEST_F(InteractiveCliTest, FollowingTheOptimumGivesTheReferencePlanAndACheckedFile) {

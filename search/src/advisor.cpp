@@ -5,6 +5,7 @@
 #include <memory>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "cost_to_go.hpp"
 #include "first_piece_orbits.hpp"
@@ -73,7 +74,11 @@ struct TaskAdvisor<W>::Impl {
       return k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 1) * 0x9e3779b97f4a7c15ULL);
     }
   };
-  std::unordered_map<SearchedPair, double, SearchedPairHash> searched;
+  std::unordered_map<SearchedPair, CostToGoBounds, SearchedPairHash> searched;
+  // Within options(), past one word: a first pass collects the searches the menu needs (so
+  // that each gets its share of the time), then the second runs them, `searches_left` to go.
+  std::optional<std::unordered_set<SearchedPair, SearchedPairHash>> counting;
+  std::size_t searches_left = 0;
   // With stability: the first pieces' orbits, so that the first menu needs one table per orbit.
   std::optional<FirstPieceOrbits<W>> orbits;
   CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
@@ -85,7 +90,7 @@ struct TaskAdvisor<W>::Impl {
   std::optional<Table> table;
   // With stability: the cost-to-go of each first task (rule, direction slot), kept when its
   // first piece's table is dropped, so that the empty state's menu is built once.
-  std::map<std::pair<int, int>, double> first_task_values;
+  std::map<std::pair<int, int>, CostToGoBounds> first_task_values;
 
   /// The table whose values hold after first piece `first`, built on first use.
   Table& table_for(PieceId first, const Budget& budget) {
@@ -118,7 +123,8 @@ struct TaskAdvisor<W>::Impl {
   /// The cost-to-go after the first task (`rule`, `slot`) into `next`. With stability, the value
   /// of its image under the symmetry that takes its piece to its orbit's representative
   /// (first_piece_orbits.hpp says why they are equal).
-  double first_task_value(int rule, int slot, int pose, const State& next, const Budget& budget) {
+  CostToGoBounds first_task_value(int rule, int slot, int pose, const State& next,
+                                  const Budget& budget) {
     const PieceId piece = rules.rule(rule).piece;
     if (!orbits)
       return value_after(piece, next, pose, budget, {piece}, planned_task(rules.rule(rule), slot));
@@ -130,33 +136,59 @@ struct TaskAdvisor<W>::Impl {
     const int image_pose = TaskCostModel<W>::pose_image(g.map(), pose);
     const TaskRule<W>& image_rule = rules.rule(rule_for(State{}, image));
     const PlannedTask image_task{image, image_rule.role, Hour::from_index(image_pose % 6)};
-    const double value = value_after(image, g.image(next), image_pose, budget, {image}, image_task);
-    first_task_values.emplace(key, value);
+    const CostToGoBounds value =
+        value_after(image, g.image(next), image_pose, budget, {image}, image_task);
+    if (!counting) first_task_values.emplace(key, value);
     return value;
   }
 
   /// V(next, pose) with `first` the first piece; +inf when `next` is no alive state. `pieces`:
   /// those of `next` in an installable order, the last one installed by `last`, at `pose`.
-  double value_after(PieceId first, const State& next, int pose, const Budget& budget,
-                     const std::vector<PieceId>& pieces, const PlannedTask& last) {
-    if (!completable.can_complete(next)) return kInfinity;
+  CostToGoBounds value_after(PieceId first, const State& next, int pose, const Budget& budget,
+                             const std::vector<PieceId>& pieces, const PlannedTask& last) {
+    if (!completable.can_complete(next)) return {};
     if (searches) return searched_value(first, next, pose, budget, pieces, last);
     Table& t = table_for(first, budget);
     const typename AliveGraph<W>::Id id = t.graph.find(next);
-    return id == AliveGraph<W>::kAbsent ? kInfinity : t.values->value(id, pose);
+    if (id == AliveGraph<W>::kAbsent) return {};
+    const double value = t.values->value(id, pose);
+    return {value, value};
   }
 
   /// V(next, pose) past one word: the optimum of a completion by installations alone after
-  /// the task `last`, searched once for each (state, pose) and kept.
-  double searched_value(PieceId first, const State& next, int pose, const Budget& budget,
-                        const std::vector<PieceId>& pieces, const PlannedTask& last) {
+  /// the task `last`, searched once for each (state, pose) and kept; where the search's share
+  /// of the time ran out, its best completion and proven bound.
+  CostToGoBounds searched_value(PieceId first, const State& next, int pose, const Budget& budget,
+                                const std::vector<PieceId>& pieces, const PlannedTask& last) {
     const SearchedPair key{next, pose};
     if (const auto found = searched.find(key); found != searched.end()) return found->second;
-    const PlanResult r = searches->complete(pieces, last, first, budget);
-    if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
-    const double value = r.status == PlanStatus::Optimal ? r.objective : kInfinity;
+    if (counting) {
+      counting->insert(key);
+      return {};
+    }
+    const PlanResult r = searches->complete(pieces, last, first, next_share(budget));
+    CostToGoBounds value;
+    if (r.status == PlanStatus::Incomplete) {
+      if (r.run_status != RunStatus::OutOfTime) throw AdvisorStopped(r.run_status);
+      value = {r.upper_bound, r.lower_bound};
+    } else if (r.status == PlanStatus::Optimal) {
+      value = {r.objective, r.objective};
+    }
     searched.emplace(key, value);
     return value;
+  }
+
+  /// The time of one of the `searches_left` searches still to run: an equal part of what is
+  /// left of `budget`'s, so that what a search does not use goes to those after it.
+  Budget next_share(const Budget& budget) {
+    Budget share = budget;
+    const std::size_t parts = std::max<std::size_t>(searches_left, 1);
+    if (searches_left > 0) --searches_left;
+    if (budget.deadline) {
+      const auto now = std::chrono::steady_clock::now();
+      if (*budget.deadline > now) share.deadline = now + (*budget.deadline - now) / parts;
+    }
+    return share;
   }
 
   /// The pieces `done` installs, in its order.
@@ -169,8 +201,8 @@ struct TaskAdvisor<W>::Impl {
 
   /// An optimal completion of `done` past one word: one search (A* from the empty state, or a
   /// completion by installations alone after the last task), not a search per menu.
-  std::vector<PlannedTask> searched_completion(const std::vector<PlannedTask>& done,
-                                               const Budget& budget) {
+  AdvisedCompletion searched_completion(const std::vector<PlannedTask>& done,
+                                        const Budget& budget) {
     const Position at = position(done);
     if (at.state == rules.complete_state() || !completable.can_complete(at.state)) return {};
     PlanResult r;
@@ -182,8 +214,13 @@ struct TaskAdvisor<W>::Impl {
     } else {
       r = searches->complete(pieces_of(done), done.back(), done.front().piece, budget);
     }
-    if (r.status == PlanStatus::Incomplete) throw AdvisorStopped(r.run_status);
-    return r.status == PlanStatus::Optimal ? r.tasks : std::vector<PlannedTask>{};
+    if (r.status == PlanStatus::Incomplete) {
+      if (r.run_status != RunStatus::OutOfTime || r.tasks.empty()) {
+        throw AdvisorStopped(r.run_status);
+      }
+      return {r.tasks, false};
+    }
+    return {r.status == PlanStatus::Optimal ? r.tasks : std::vector<PlannedTask>{}, true};
   }
 
   /// The rule that installs `piece` in `s` (its role follows from the state), -1 when none.
@@ -284,28 +321,40 @@ struct TaskAdvisor<W>::Impl {
       if (searches) out.push_back(rules.rule(rule).piece);
       return out;
     };
-    for (const Successor& s : successors) {
-      const TaskRule<W>& rule = rules.rule(s.rule);
-      const PieceId first = first_task ? rule.piece : at.first;
-      const double paid = first_task ? 0.0
-                                     : model.install(model.struts_added(present, s.rule)) +
-                                           model.stability(s.next, first);
-      for (int d = 0; d < rule.direction_count; ++d) {
-        if (!(s.directions & (1u << d))) continue;
-        const int q = model.pose_of(s.rule, d);
-        if (!model.reachable(q)) continue;
-        TaskOption option;
-        option.task = planned_task(rule, d);
-        option.immediate = first_task ? 0.0 : model.motion(at.pose, q, inertia) + paid;
-        // A dead end needs no table (value_after looks at the completable states first): a
-        // table for each first piece of an empty state would be wasted on the lone tetrahedra.
-        option.cost_to_go =
-            first_task ? first_task_value(s.rule, d, q, s.next, budget)
-                       : value_after(first, s.next, q, budget, pieces_after(s.rule), option.task);
-        option.dead_end = !(option.cost_to_go < kInfinity);
-        out.push_back(option);
+    const auto evaluate = [&](std::vector<TaskOption>* ranked) {
+      for (const Successor& s : successors) {
+        const TaskRule<W>& rule = rules.rule(s.rule);
+        const PieceId first = first_task ? rule.piece : at.first;
+        const double paid = first_task ? 0.0
+                                       : model.install(model.struts_added(present, s.rule)) +
+                                             model.stability(s.next, first);
+        for (int d = 0; d < rule.direction_count; ++d) {
+          if (!(s.directions & (1u << d))) continue;
+          const int q = model.pose_of(s.rule, d);
+          if (!model.reachable(q)) continue;
+          TaskOption option;
+          option.task = planned_task(rule, d);
+          option.immediate = first_task ? 0.0 : model.motion(at.pose, q, inertia) + paid;
+          // A dead end needs no table (value_after looks at the completable states first): a
+          // table for each first piece of an empty state would be wasted on the lone tetrahedra.
+          const CostToGoBounds value =
+              first_task ? first_task_value(s.rule, d, q, s.next, budget)
+                         : value_after(first, s.next, q, budget, pieces_after(s.rule), option.task);
+          option.cost_to_go = value.best;
+          option.cost_to_go_bound = value.bound;
+          option.dead_end = !(option.cost_to_go_bound < kInfinity);
+          if (ranked != nullptr) ranked->push_back(option);
+        }
       }
+    };
+    if (searches) {
+      // The searches still to run, counted first so that each gets an equal share of the time.
+      counting.emplace();
+      evaluate(nullptr);
+      searches_left = counting->size();
+      counting.reset();
     }
+    evaluate(&out);
     std::sort(out.begin(), out.end(), [](const TaskOption& a, const TaskOption& b) {
       const auto key = [](const TaskOption& o) {
         return std::make_tuple(o.dead_end, o.dead_end ? 0.0 : o.total(), o.immediate, o.task.piece,
@@ -317,6 +366,7 @@ struct TaskAdvisor<W>::Impl {
     for (TaskOption& option : out) {
       option.immediate = reported_cost(option.immediate);
       option.cost_to_go = reported_cost(option.cost_to_go);
+      option.cost_to_go_bound = reported_cost(option.cost_to_go_bound);
     }
     return out;
   }
@@ -367,8 +417,28 @@ double TaskAdvisor<W>::cost_to_go(const std::vector<PlannedTask>& done, const Bu
 }
 
 template <int W>
+CostToGoBounds TaskAdvisor<W>::cost_to_go_bounds(const std::vector<PlannedTask>& done,
+                                                 const Budget& budget) {
+  if (complete(done)) return {0.0, 0.0};
+  CostToGoBounds least;
+  for (const TaskOption& o : options(done, budget)) {
+    least.best = std::min(least.best, o.total());
+    least.bound = std::min(least.bound, o.total_bound());
+  }
+  return least;
+}
+
+template <int W>
 std::vector<PlannedTask> TaskAdvisor<W>::optimal_completion(const std::vector<PlannedTask>& done,
                                                             const Budget& budget) {
+  AdvisedCompletion c = best_completion(done, budget);
+  if (!c.proven) throw AdvisorStopped(RunStatus::OutOfTime);
+  return std::move(c.tasks);
+}
+
+template <int W>
+AdvisedCompletion TaskAdvisor<W>::best_completion(const std::vector<PlannedTask>& done,
+                                                  const Budget& budget) {
   if (impl_->searches) return impl_->searched_completion(done, budget);
   std::vector<PlannedTask> sequence = done;
   while (!complete(sequence)) {
@@ -376,7 +446,7 @@ std::vector<PlannedTask> TaskAdvisor<W>::optimal_completion(const std::vector<Pl
     if (ranked.empty() || ranked.front().dead_end) return {};
     sequence.push_back(ranked.front().task);
   }
-  return {sequence.begin() + static_cast<std::ptrdiff_t>(done.size()), sequence.end()};
+  return {{sequence.begin() + static_cast<std::ptrdiff_t>(done.size()), sequence.end()}, true};
 }
 
 #define TRUSSPLAN_INSTANTIATE(W) template class TaskAdvisor<W>;

@@ -124,6 +124,12 @@ async function ask() {
   }
 }
 
+// A cost to go a search did not prove in the server's --time-limit: the best found, and the
+// proven least beside it.
+function fmtToGo(a) {
+  return a.proven === false ? `${fmt(a.cost_to_go)} (at least ${fmt(a.cost_to_go_bound)})` : fmt(a.cost_to_go);
+}
+
 function showSession() {
   const a = viewer.answer;
   viewer.step = a.step;
@@ -131,7 +137,7 @@ function showSession() {
   $('session-step').textContent = a.step;
   $('cost-so-far').textContent = fmt(a.cost_so_far);
   const togo = $('cost-to-go');
-  togo.textContent = fmt(a.cost_to_go);
+  togo.textContent = fmtToGo(a);
   togo.dataset.value = a.cost_to_go === null ? 'inf' : String(a.cost_to_go);
   const flag = $('session-flag');
   flag.className = a.complete ? 'complete' : a.dead_end ? 'dead-end' : '';
@@ -152,7 +158,7 @@ function showSession() {
     tr.dataset.direction = o.direction;
     tr.dataset.costToGo = o.cost_to_go === null ? 'inf' : String(o.cost_to_go);
     tr.dataset.deadEnd = o.dead_end;
-    for (const text of [o.label, o.direction, fmt(o.immediate), fmt(o.cost_to_go), fmt(o.total),
+    for (const text of [o.label, o.direction, fmt(o.immediate), fmtToGo(o), fmt(o.total),
       o.dead_end ? '✗ dead end' : '']) {
       const td = document.createElement('td');
       td.textContent = text;
