@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -54,8 +55,11 @@ class CostFormat {
     }
     if (used != 1) unit_.clear();
   }
+  static constexpr double kRoundingZero = 1e-9;
   std::string operator()(double value) const {
     if (!(value < std::numeric_limits<double>::infinity())) return "-";
+    // A step between two poses at one lab point moves by rounding only (2.2e-16 m).
+    if (std::abs(value) < kRoundingZero) value = 0.0;
     const std::string number = fmt::format("{:.6g}", value);
     return unit_.empty() ? number : number + " " + unit_;
   }

@@ -1251,6 +1251,15 @@ TEST_F(InteractiveCliTest, BadCommandsAreAnsweredAndTheSessionGoesOn) {
   EXPECT_NE(r.out.find("complete: 240 deg in all"), std::string::npos) << r.out;
 }
 
+// A step between two poses at one lab point moves by rounding alone; the menu and the header say
+// 0 m, not 2.22045e-16 m.
+TEST_F(InteractiveCliTest, AMoveByRoundingAloneShowsAsZero) {
+  const Result r = session("\n\n\nq\n", "--hexagon 1 --cost translation");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("after 2 of 7 tasks: spent 0 m"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("e-16"), std::string::npos) << r.out;
+}
+
 TEST_F(InteractiveCliTest, AWeightedCostRanksByItsOwnOptimum) {
   const Result plan = run("plan --hexagon 1 --cost \"rotation+10*translation\" --json");
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
