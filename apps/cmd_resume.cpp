@@ -62,9 +62,17 @@ ExitCode run_resume(const ResumeOptions& options) {
         std::string pieces;
         for (int k = 0; k < removed; ++k)
           pieces += (k ? ", " : "") + piece_label(s.piece(result.tasks[k].piece));
-        std::cout << fmt::format(
-            "{} ({}) is a dead end: the cheapest escape takes {} off first: {}\n", start.described,
-            installed, removed, pieces);
+        // A completable state may still be completed more cheaply with pieces off first (they
+        // blocked approach directions, or a cheaper order needs them later).
+        if (session.planner.completable(start.installed)) {
+          std::cout << fmt::format(
+              "{} ({}) can be completed, but taking {} off first is cheaper: {}\n", start.described,
+              installed, removed, pieces);
+        } else {
+          std::cout << fmt::format(
+              "{} ({}) is a dead end: the cheapest escape takes {} off first: {}\n",
+              start.described, installed, removed, pieces);
+        }
       }
     }
     if (table && result.status == PlanStatus::Infeasible) {

@@ -986,6 +986,22 @@ TEST_F(RestructureCliTest, SurveyListsEveryStrutWorstFirst) {
               survey["repairs"][0]["cost"].get<double>(), 1e-9);
 }
 
+// The first 8 tasks of the NASA truss's translation optimum can be completed (the plan does), but
+// under rotation taking two pieces off first is cheaper: the report says so, not "a dead end".
+TEST_F(RestructureCliTest, AResumptionThatTakesPiecesOffACompletableStateSaysWhy) {
+  ASSERT_EQ(run("plan " + data("nasa-102.json") + " --cost translation -q -o " + scratch("t.json"))
+                .exit_code,
+            0);
+  const Result r = run("resume --plan " + scratch("t.json") + " --steps 8 --cost rotation -q -o " +
+                       scratch("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(8 pieces installed) can be completed, but taking 2 off first is cheaper"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("dead end"), std::string::npos) << r.out;
+  expect_checked("r.json", "resume plan");
+}
+
 TEST_F(RestructureCliTest, ResumptionRecognisesADeadEndAndEscapesIt) {
   // Both pentahedra beside the lone tetrahedron-up leave no way to attach the rest.
   {
