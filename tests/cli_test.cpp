@@ -653,6 +653,19 @@ TEST_F(CliTest, PlanAndCheckRefuseBadArguments) {
   EXPECT_NE(truss.err.find(": format: expected \"trussplan-plan\", got string \"trussplan-truss\""),
             std::string::npos)
       << truss.err;
+  EXPECT_NE(truss.err.find("(a truss file: give it as the FILE argument of plan"),
+            std::string::npos)
+      << truss.err;
+  // A plan file where a truss is read (the likely slip: `draw plan.json`) says what reads it.
+  ASSERT_EQ(run("plan " + hexagon + " -q -o " + quoted((scratch_ / "p.json").string())).exit_code,
+            0);
+  const Result plan_as_truss = run("draw " + quoted((scratch_ / "p.json").string()) + " -o " +
+                                   quoted((scratch_ / "p.svg").string()));
+  expect_one_line_error(plan_as_truss, 3, "draw of a plan file");
+  EXPECT_NE(plan_as_truss.err.find("(a plan file: `trussplan check PLAN` replays it, and draw, "
+                                   "resume and serve read it with --plan PLAN)"),
+            std::string::npos)
+      << plan_as_truss.err;
 }
 
 TEST_F(CliTest, ExitCodeTwelveIsDocumented) {

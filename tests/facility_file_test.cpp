@@ -103,7 +103,8 @@ TEST_F(FacilityFile, BadFilesNameFileItemAndProblem) {
   EXPECT_EQ(error_of("[]"),
             "expected a facility object {\"format\": \"trussplan-facility\", ...}, got array []");
   EXPECT_EQ(error_of(reference_with("\"trussplan-facility\"", "\"trussplan-truss\"")),
-            "format: expected \"trussplan-facility\", got string \"trussplan-truss\"");
+            "format: expected \"trussplan-facility\", got string \"trussplan-truss\" (a truss "
+            "file: give it as the FILE argument of plan, draw, compare and the others)");
   EXPECT_EQ(error_of(reference_with("\"version\": 1", "\"version\": 2")),
             "version: unsupported version 2 (this program reads version 1)");
   // A misspelt parameter, in an axis and at the top level.

@@ -199,6 +199,27 @@ Cell JsonReader::read_cell(const json& value, const std::string& item) const {
   return {ij[0], ij[1]};
 }
 
+namespace {
+
+/// For a file of another trussplan format given where one kind is read: what reads it, since
+/// a plan file given as a truss (`draw plan.json`) is the likely slip.
+std::string where_it_belongs(const json& format) {
+  if (!format.is_string()) return "";
+  const std::string name = format.get<std::string>();
+  if (name == "trussplan-plan") {
+    return " (a plan file: `trussplan check PLAN` replays it, and draw, resume and serve read it "
+           "with --plan PLAN)";
+  }
+  if (name == "trussplan-state") return " (a state file: resume and draw read it with --state)";
+  if (name == "trussplan-facility") return " (a facility file: give it with --facility)";
+  if (name == "trussplan-truss") {
+    return " (a truss file: give it as the FILE argument of plan, draw, compare and the others)";
+  }
+  return "";
+}
+
+}  // namespace
+
 void JsonReader::require_format(const json& document, std::string_view kind,
                                 std::string_view format_name, int format_version) const {
   if (!document.is_object()) {
@@ -208,7 +229,8 @@ void JsonReader::require_format(const json& document, std::string_view kind,
   const json& format =
       require(document, "format", "", fmt::format(" (is this a trussplan {} file?)", kind));
   if (!format.is_string() || format.get<std::string>() != format_name) {
-    fail("format", fmt::format("expected \"{}\", got {}", format_name, describe(format)));
+    fail("format", fmt::format("expected \"{}\", got {}{}", format_name, describe(format),
+                               where_it_belongs(format)));
   }
   const std::int64_t version = read_integer(require(document, "version", ""), "version");
   if (version != format_version) {
