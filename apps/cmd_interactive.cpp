@@ -451,6 +451,7 @@ ExitCode run_interactive(const InteractiveOptions& options) {
                                                                    options.control.threads())
                                 : std::make_unique<TaskAdvisor<W>>(rules, costs, weights);
         TaskAdvisor<W>& advisor = *made;
+        advisor.set_progress(progress.get());
         Session<W> session(s, costs, weights, advisor, budget, options.control, options.menu_size,
                            options.output);
         return session.run();

@@ -26,22 +26,29 @@ extern "C" void on_stop_signal(int) {
   g_interrupted.store(true);
 }
 
-/// Redraws one line on stderr at most ten times a second, and only once the work has run for a
-/// second: short runs print nothing.
+/// Redraws one line on stderr at most ten times a second, and only once a phase has run for a
+/// second: short phases print nothing.
 class ProgressBar final : public ProgressObserver {
  public:
   void begin(std::string_view phase, std::uint64_t total) override {
     phase_ = phase;
     total_ = total;
+    start_ = std::chrono::steady_clock::now();
     draw(0, true);
   }
   void advance(std::uint64_t done) override { draw(done, false); }
-  void end() override { draw(total_, false); }
-  ~ProgressBar() override {
-    if (drawn_) std::fputs("\r\033[K", stderr);
-  }
+  /// Clears the line: a session's output follows each phase on the same terminal.
+  void end() override { clear(); }
+  ~ProgressBar() override { clear(); }
 
  private:
+  void clear() {
+    if (!drawn_) return;
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    drawn_ = false;
+  }
+
   void draw(std::uint64_t done, bool force) {
     const auto now = std::chrono::steady_clock::now();
     if (now - start_ < std::chrono::seconds(1)) return;

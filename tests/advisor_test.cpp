@@ -10,6 +10,8 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
+#include <string_view>
 #include <tuple>
 
 #include "restructure_oracle.hpp"
@@ -345,6 +347,20 @@ TEST(Advisor, TheSearchesOfAMenuShareItsTime) {
   const CostWeights w = single_term_weights(CostTerm::Translation);
   const RuleTables<4> rules(s);
   TaskAdvisor<4> advisor(rules, costs, w);
+  // The menu's searches are a phase of one unit each for the progress bar.
+  struct Recorder final : ProgressObserver {
+    std::vector<std::string> phases;
+    std::uint64_t total = 0;
+    std::vector<std::uint64_t> done;
+    int ended = 0;
+    void begin(std::string_view phase, std::uint64_t n) override {
+      phases.emplace_back(phase);
+      total = n;
+    }
+    void advance(std::uint64_t d) override { done.push_back(d); }
+    void end() override { ++ended; }
+  } recorder;
+  advisor.set_progress(&recorder);
   Budget budget;
   const auto started = std::chrono::steady_clock::now();
   budget.deadline = started + std::chrono::seconds(1);
@@ -362,6 +378,15 @@ TEST(Advisor, TheSearchesOfAMenuShareItsTime) {
   }
   EXPECT_GT(live, 0u);
   EXPECT_FALSE(menu.front().proven());  // its translation optimum takes some 14 s to prove
+  EXPECT_EQ(recorder.phases, std::vector<std::string>{"cost-to-go"});
+  EXPECT_GT(recorder.total, 1u);
+  ASSERT_EQ(recorder.done.size(), recorder.total);  // one search per orbit of first tasks
+  for (std::size_t k = 0; k < recorder.done.size(); ++k)
+    EXPECT_EQ(recorder.done[k], k + 1);
+  EXPECT_EQ(recorder.ended, 1);
+  // A second look at the same menu is the values kept: no search, no phase.
+  (void)advisor.options({}, budget);
+  EXPECT_EQ(recorder.phases.size(), 1u);
 }
 
 }  // namespace

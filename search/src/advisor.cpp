@@ -79,6 +79,8 @@ struct TaskAdvisor<W>::Impl {
   // that each gets its share of the time), then the second runs them, `searches_left` to go.
   std::optional<std::unordered_set<SearchedPair, SearchedPairHash>> counting;
   std::size_t searches_left = 0;
+  std::size_t searches_total = 0;
+  ProgressObserver* progress = nullptr;  // told of each menu's searches past one word
   // With stability: the first pieces' orbits, so that the first menu needs one table per orbit.
   std::optional<FirstPieceOrbits<W>> orbits;
   CompletionOracle<W> completable;  // from the backward set: every table's graph is built on it
@@ -175,8 +177,12 @@ struct TaskAdvisor<W>::Impl {
       value = {r.objective, r.objective};
     }
     searched.emplace(key, value);
+    if (progress != nullptr) progress->advance(searched_this_menu());
     return value;
   }
+
+  /// How many of the current menu's searches are done (searches_left counts those to run).
+  std::uint64_t searched_this_menu() const { return searches_total - searches_left; }
 
   /// The time of one of the `searches_left` searches still to run: an equal part of what is
   /// left of `budget`'s, so that what a search does not use goes to those after it.
@@ -205,6 +211,7 @@ struct TaskAdvisor<W>::Impl {
                                         const Budget& budget) {
     const Position at = position(done);
     if (at.state == rules.complete_state() || !completable.can_complete(at.state)) return {};
+    if (progress != nullptr) progress->begin("completion", 0);
     PlanResult r;
     if (done.empty()) {
       PlanOptions options;
@@ -214,6 +221,7 @@ struct TaskAdvisor<W>::Impl {
     } else {
       r = searches->complete(pieces_of(done), done.back(), done.front().piece, budget);
     }
+    if (progress != nullptr) progress->end();
     if (r.status == PlanStatus::Incomplete) {
       if (r.run_status != RunStatus::OutOfTime || r.tasks.empty()) {
         throw AdvisorStopped(r.run_status);
@@ -354,7 +362,10 @@ struct TaskAdvisor<W>::Impl {
       searches_left = counting->size();
       counting.reset();
     }
+    const std::size_t searches_to_run = searches_total = searches_left;
+    if (progress != nullptr && searches_to_run > 0) progress->begin("cost-to-go", searches_to_run);
     evaluate(&out);
+    if (progress != nullptr && searches_to_run > 0) progress->end();
     std::sort(out.begin(), out.end(), [](const TaskOption& a, const TaskOption& b) {
       const auto key = [](const TaskOption& o) {
         return std::make_tuple(o.dead_end, o.dead_end ? 0.0 : o.total(), o.immediate, o.task.piece,
@@ -384,6 +395,11 @@ TaskAdvisor<W>::TaskAdvisor(const RuleTables<W>& rules, const CostEvaluator& cos
 
 template <int W>
 TaskAdvisor<W>::~TaskAdvisor() = default;
+
+template <int W>
+void TaskAdvisor<W>::set_progress(ProgressObserver* progress) {
+  impl_->progress = progress;
+}
 
 template <int W>
 std::optional<PlanViolation> TaskAdvisor<W>::find_violation(

@@ -92,6 +92,10 @@ class TaskAdvisor {
   TaskAdvisor(const TaskAdvisor&) = delete;
   TaskAdvisor& operator=(const TaskAdvisor&) = delete;
 
+  /// Past one word, where a menu's searches can take minutes, each menu reports them to
+  /// `progress` (nullptr: none) as a phase of one unit a search.
+  void set_progress(ProgressObserver* progress);
+
   /// The first task of `done` that is not a feasible installation after the ones before it.
   std::optional<PlanViolation> find_violation(const std::vector<PlannedTask>& done) const;
   /// Whether `done` installs the whole truss.
