@@ -41,13 +41,18 @@ ordered_json tasks_json(const Structure& s, const std::vector<PlannedTask>& task
   return out;
 }
 
-/// "T^(0,0)@12 P8(1,1)@2 ...": piece and approach hour of every task.
+/// How many tasks of a front point's plan its row shows: a whole plan (37 tasks on the NASA
+/// truss, 91 on the 3-ring) made every row hundreds of characters long. -o and --plans have it.
+constexpr std::size_t kTasksShown = 8;
+
+/// "T^(0,0)@12 P8(1,1)@2 ... (+29 more)": piece and approach hour of the first tasks.
 std::string tasks_line(const Structure& s, const std::vector<PlannedTask>& tasks) {
   std::string out;
-  for (const PlannedTask& t : tasks) {
+  for (std::size_t k = 0; k < std::min(tasks.size(), kTasksShown); ++k) {
     if (!out.empty()) out += ' ';
-    out += piece_label(s.piece(t.piece)) + "@" + std::to_string(t.direction.clock());
+    out += piece_label(s.piece(tasks[k].piece)) + "@" + std::to_string(tasks[k].direction.clock());
   }
+  if (tasks.size() > kTasksShown) out += fmt::format(" ... (+{} more)", tasks.size() - kTasksShown);
   return out;
 }
 
@@ -140,7 +145,7 @@ std::string front_table_heading(const std::pair<CostTerm, CostTerm>& pair, Front
   return fmt::format("{:>4} {:>18} {:>18}  {}{}\n", "#", term_heading(pair.first),
                      term_heading(pair.second),
                      kind == FrontKind::Supported ? fmt::format("{:<15} ", "proven") : "",
-                     "plan (piece@approach hour)");
+                     "plan (piece@approach hour; -o and --plans have it whole)");
 }
 
 /// Front point k (from 0), checked: its plan replays and its totals recomputed from the plan are

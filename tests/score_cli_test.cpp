@@ -3,14 +3,18 @@
 // the checker accepts, exit codes.
 #include <expat.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
+#include <sys/wait.h>
+#include <sstream>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,6 +236,26 @@ TEST_F(ScoreCliTest, CompareWritesChartsJsonAndPlansThatCheck) {
     ++checked;
   }
   EXPECT_EQ(checked, 12 + 4);
+}
+
+// A front point's row shows the first 8 tasks of its plan, not all of them (37 on the NASA truss
+// made rows of some 450 characters); the JSON has every task. The rhombus's plans have 9.
+TEST_F(ScoreCliTest, CompareFrontRowsShowThePlansFirstTasks) {
+  const Result r = run("compare -q " + data("rhombus-3x3.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t front = r.out.find("Pareto front of rotation (deg) and translation (m)");
+  ASSERT_NE(front, std::string::npos) << r.out;
+  std::istringstream lines(r.out.substr(front));
+  std::string line;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    if (line.find('@') == std::string::npos || line.find("piece@approach") != std::string::npos)
+      continue;
+    ++rows;
+    EXPECT_NE(line.find(" ... (+1 more)"), std::string::npos) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '@'), 8) << line;
+  }
+  EXPECT_EQ(rows, 12);
 }
 
 TEST_F(ScoreCliTest, CompareRowsAreTheBestOfTheirTermsOptimalPlans) {
