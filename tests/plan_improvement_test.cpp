@@ -1,12 +1,14 @@
-// The pass that moves blocks of tasks in a stopped search's plan (search/src/plan_improvement.hpp)
-// against the plan checker: from random complete assemblies, under each motion term and a sum,
-// every improved plan replays (each task applies where it lands, the truss is complete), costs
-// what the pass says it costs (the checker recomputes every step), keeps its first task, is never
-// dearer than the plan it started from and never cheaper than the proven optimum; most are
-// cheaper. A plan that weighs stability is returned as it is.
+// The pass that moves and reorders blocks of tasks in a stopped search's plan
+// (search/src/plan_improvement.hpp) against the plan checker: from random complete assemblies,
+// under each motion term and a sum, every improved plan replays (each task applies where it lands,
+// the truss is complete), costs what the pass says it costs (the checker recomputes every step),
+// keeps its first task, is never dearer than the plan it started from and never cheaper than the
+// proven optimum; most are cheaper. Where one window of the exact reorder spans the plan, the pass
+// ends at the optimum that keeps the first task. A plan that weighs stability is returned as it is.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <map>
 #include <random>
 
 #include "plan_improvement.hpp"  // search/src
@@ -123,6 +125,72 @@ TEST(PlanImprovement, MovedBlocksReplayCostWhatTheCheckerSaysAndNeverPassTheOpti
   // a pass that priced a term wrongly would give up on every plan of that cost).
   for (std::size_t c = 0; c < std::size(kCosts); ++c)
     EXPECT_GE(improved[c], 7) << kCosts[c];
+}
+
+/// The cheapest completion of `s` with the last task at `pose`, by a search over every sequence
+/// of tasks (memoised on the state and the pose): the optimum of the plans that keep their first
+/// task, priced as the improver prices them.
+double cheapest_rest(const RuleTables<1>& rules, detail::TaskCostModel<1>& model, const Bits<1>& s,
+                     int pose, std::map<std::pair<std::uint64_t, int>, double>& memo) {
+  if (s == rules.complete_state()) return 0.0;
+  const auto key = std::make_pair(s.w[0], pose);
+  if (const auto it = memo.find(key); it != memo.end()) return it->second;
+  double best = detail::kInfinity;
+  const double inertia = model.inertia(s);
+  rules.for_each_successor(s, [&](int rule, const Bits<1>& next, unsigned dirs) {
+    const double install = model.install(model.struts_added(model.present(s), rule));
+    for (int d = 0; d < rules.rule(rule).direction_count; ++d) {
+      const int q = model.pose_of(rule, d);
+      if (!(dirs & (1u << d)) || !model.reachable(q)) continue;
+      best = std::min(best, install + model.motion(pose, q, inertia) +
+                                cheapest_rest(rules, model, next, q, memo));
+    }
+  });
+  return memo[key] = best;
+}
+
+TEST(PlanImprovement, AWindowOverTheWholePlanFindsTheOptimumThatKeepsTheFirstTask) {
+  // Up to 15 tasks, the first window reorders every task after the first: whatever random plan
+  // it starts from, the pass ends at the cheapest plan with the same first task (block moves
+  // alone stop short of it on some of these).
+  for (const Structure& s : {io::read_truss_file(test::kDataDir / "hexagon-1.json"),
+                             io::read_truss_file(test::kDataDir / "rhombus-3x3.json"),
+                             generate::triangle(4), generate::parallelogram(3, 4)}) {
+    SCOPED_TRACE(s.name());
+    const CostEvaluator costs(s, default_facility());
+    const RuleTables<1> rules(s);
+    CompletionOracle<1> oracle(rules);
+    std::mt19937 rng(20261225);
+    for (const char* cost : kCosts) {
+      SCOPED_TRACE(cost);
+      detail::TaskCostModel<1> model(rules, costs, parse_cost_expression(cost));
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<PlannedTask> tasks = random_assembly(rules, oracle, model, rng);
+        ASSERT_FALSE(tasks.empty());
+        ASSERT_LE(tasks.size(), 1u + PlanImprover<1>::kReorderWindow);
+        const Completion plan{tasks, checked(s, costs, model.weights(), tasks, 0.0).objective};
+        const Completion out = PlanImprover<1>(rules, model)
+                                   .improve(plan, std::chrono::steady_clock::time_point::max());
+        int first = -1;
+        int first_slot = -1;
+        rules.for_each_successor(Bits<1>{}, [&](int rule, const Bits<1>&, unsigned dirs) {
+          for (int d = 0; d < rules.rule(rule).direction_count; ++d) {
+            if ((dirs & (1u << d)) && rules.rule(rule).piece == tasks.front().piece &&
+                rules.rule(rule).directions[static_cast<std::size_t>(d)] ==
+                    tasks.front().direction) {
+              first = rule;
+              first_slot = d;
+            }
+          }
+        });
+        ASSERT_GE(first, 0);
+        std::map<std::pair<std::uint64_t, int>, double> memo;
+        const double best = cheapest_rest(rules, model, rules.rule(first).adds,
+                                          model.pose_of(first, first_slot), memo);
+        EXPECT_NEAR(out.cost, best, 1e-9 * std::max(1.0, best));
+      }
+    }
+  }
 }
 
 TEST(PlanImprovement, AStabilityPlanIsLeftAsItIs) {

@@ -380,6 +380,20 @@ std::chrono::steady_clock::time_point start_completions(CompletionOracle<W>& ora
   return *completing.deadline;
 }
 
+/// How long a stopped A* improves its best plan (plan_improvement.hpp): half the completions'
+/// time, and a share of a time limit on top (its reorders took 0.35 s on the 3-ring's plans under
+/// energy and 1.3 s on the 4-ring's), reserved before the completions so the limit still holds.
+constexpr double kImprovementShare = 0.02;
+constexpr double kMostImprovementSeconds = 5.0;
+double improvement_seconds(const Budget& caller, std::chrono::steady_clock::time_point start) {
+  double share = 0.0;
+  if (caller.deadline) {
+    const double limit = std::chrono::duration<double>(*caller.deadline - start).count();
+    share = std::clamp(kImprovementShare * limit, 0.0, kMostImprovementSeconds);
+  }
+  return kCompletionSeconds / 2 + share;
+}
+
 /// Fills in an Incomplete result from the best plan found (`plan`, possibly none) and the proven
 /// lower bound.
 void finish_incomplete(PlanResult& result, Completion plan, double lower_bound) {
@@ -749,7 +763,8 @@ class AssemblySearch {
 
 template <int W>
 PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
-                      const CostEvaluator& costs, const PlanOptions& options) {
+                      const CostEvaluator& costs, const PlanOptions& options,
+                      double improvement_seconds) {
   PlanResult result;
   result.method = "astar";
   const auto infeasible = [&result] {
@@ -787,10 +802,12 @@ PlanResult plan_astar(const RuleTables<W>& rules, CompletionOracle<W>& oracle,
     // The improvement has the first half of the completions' time: a dive on a large truss can
     // run to their end.
     result.run_status = outcome.run_status;
-    const auto now = std::chrono::steady_clock::now();
-    const auto until = start_completions(oracle, options.budget);
+    const double improving =
+        outcome.run_status == RunStatus::Interrupted ? kCompletionSeconds / 2 : improvement_seconds;
     search.offer_plan(
-        PlanImprover<W>(rules, model).improve(search.incumbent(), now + (until - now) / 2));
+        PlanImprover<W>(rules, model)
+            .improve(search.incumbent(), std::chrono::steady_clock::now() + seconds(improving)));
+    const auto until = start_completions(oracle, options.budget);
     search.complete_best_open(until, [&](auto id) { return assembly.dive(id, until); });
     result.stats.stability_analyses = model.analyses();
     finish_incomplete(result, std::move(search.incumbent()), outcome.lower_bound);
@@ -905,9 +922,12 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
                          const CostEvaluator& costs, const PlanOptions& caller_options) {
   const auto start = std::chrono::steady_clock::now();
   // The engines stop kCompletionSeconds before the caller's deadline, so that the completions
-  // after a stop end by it, not after it.
+  // after a stop end by it, not after it; A* also the time it improves its best plan in.
   PlanOptions options = caller_options;
   options.budget = searching_budget(caller_options.budget, start);
+  const double improving = improvement_seconds(caller_options.budget, start);
+  if (options.method == PlanMethod::AStar && options.budget.deadline)
+    options.budget.deadline = std::max(start, *options.budget.deadline - seconds(improving));
   oracle.set_budget(options.budget);
   PlanResult result;
   switch (options.method) {
@@ -915,7 +935,7 @@ PlanResult plan_assembly(const RuleTables<W>& rules, CompletionOracle<W>& oracle
       result = plan_dp(rules, oracle, costs, options);
       break;
     case PlanMethod::AStar:
-      result = plan_astar(rules, oracle, costs, options);
+      result = plan_astar(rules, oracle, costs, options, improving);
       break;
     case PlanMethod::Greedy:
       result = plan_greedy(rules, oracle, costs, options);
