@@ -276,6 +276,34 @@ TEST(Advisor, ABudgetStopsTheTableWithItsStatus) {
 // the table's exact values on trusses where both run, bound <= exact <= best along walks, with
 // the time already spent (each search then stops at its first poll), and the bounds of the
 // state (cost_to_go_bounds) the least over its options.
+TEST(Advisor, AValueUnprovenInOneAnswerIsSearchedAgainInALaterOne) {
+  // The NASA truss's first menu under translation, first with no time (every search stopped),
+  // then come back to with time enough: the values kept from the first answer are searched
+  // again, and proven, rather than shown as they were.
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  const CostWeights w = single_term_weights(CostTerm::Translation);
+  Advised table(s, costs, w);
+  TaskAdvisor<1> searched(table.rules, costs, w);
+  Budget spent;
+  spent.deadline = std::chrono::steady_clock::now();
+  std::size_t unproven = 0;
+  for (const TaskOption& o : searched.options({}, spent))
+    unproven += o.proven() ? 0 : 1;
+  EXPECT_GT(unproven, 0u);
+  Budget later;
+  later.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  std::map<std::pair<PieceId, int>, double> exact;
+  for (const TaskOption& o : table.advisor.options({}))
+    exact[{o.task.piece, o.task.direction.index()}] = o.cost_to_go;
+  for (const TaskOption& o : searched.options({}, later)) {
+    const double value = exact[{o.task.piece, o.task.direction.index()}];
+    EXPECT_TRUE(o.proven());
+    EXPECT_EQ(o.dead_end, !(value < std::numeric_limits<double>::infinity()));
+    if (!o.dead_end) EXPECT_NEAR(o.cost_to_go, value, 1e-7);
+  }
+}
+
 TEST(Advisor, SearchesOutOfTimeGiveTheirBestCompletionAndAProvenBound) {
   for (const Structure& s : {generate::hexagon(1), generate::hexagon(2)}) {
     const CostEvaluator costs(s, default_facility());

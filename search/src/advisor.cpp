@@ -74,7 +74,12 @@ struct TaskAdvisor<W>::Impl {
       return k.state.hash() ^ (static_cast<std::uint64_t>(k.pose + 1) * 0x9e3779b97f4a7c15ULL);
     }
   };
-  std::unordered_map<SearchedPair, CostToGoBounds, SearchedPairHash> searched;
+  /// A searched value, and the deadline it was searched under (none: no time limit).
+  struct SearchedValue {
+    CostToGoBounds value;
+    std::optional<std::chrono::steady_clock::time_point> deadline;
+  };
+  std::unordered_map<SearchedPair, SearchedValue, SearchedPairHash> searched;
   // Within options(), past one word: a first pass collects the searches the menu needs (so
   // that each gets its share of the time), then the second runs them, `searches_left` to go.
   std::optional<std::unordered_set<SearchedPair, SearchedPairHash>> counting;
@@ -140,7 +145,8 @@ struct TaskAdvisor<W>::Impl {
     const PlannedTask image_task{image, image_rule.role, Hour::from_index(image_pose % 6)};
     const CostToGoBounds value =
         value_after(image, g.image(next), image_pose, budget, {image}, image_task);
-    if (!counting) first_task_values.emplace(key, value);
+    // An unproven value (past one word) is kept by searched_value, to be searched again.
+    if (!counting && value.proven()) first_task_values.emplace(key, value);
     return value;
   }
 
@@ -159,11 +165,15 @@ struct TaskAdvisor<W>::Impl {
 
   /// V(next, pose) past one word: the optimum of a completion by installations alone after
   /// the task `last`, searched once for each (state, pose) and kept; where the search's share
-  /// of the time ran out, its best completion and proven bound.
+  /// of the time ran out, its best completion and proven bound. Such a value is searched again
+  /// by a later answer (a budget with a later deadline: a menu come back to), and keeps the
+  /// better of each; within one answer it is searched once.
   CostToGoBounds searched_value(PieceId first, const State& next, int pose, const Budget& budget,
                                 const std::vector<PieceId>& pieces, const PlannedTask& last) {
     const SearchedPair key{next, pose};
-    if (const auto found = searched.find(key); found != searched.end()) return found->second;
+    const auto found = searched.find(key);
+    if (found != searched.end() && !searched_again(found->second, budget))
+      return found->second.value;
     if (counting) {
       counting->insert(key);
       return {};
@@ -176,9 +186,20 @@ struct TaskAdvisor<W>::Impl {
     } else if (r.status == PlanStatus::Optimal) {
       value = {r.objective, r.objective};
     }
-    searched.emplace(key, value);
+    if (found != searched.end()) {
+      value.best = std::min(value.best, found->second.value.best);
+      value.bound = std::max(value.bound, found->second.value.bound);
+    }
+    searched.insert_or_assign(key, SearchedValue{value, budget.deadline});
     if (progress != nullptr) progress->advance(searched_this_menu());
     return value;
+  }
+
+  /// Whether a kept value is searched again under `budget`: unproven, and `budget` is a later
+  /// answer's.
+  static bool searched_again(const SearchedValue& kept, const Budget& budget) {
+    return !kept.value.proven() && budget.deadline &&
+           (!kept.deadline || *budget.deadline > *kept.deadline);
   }
 
   /// How many of the current menu's searches are done (searches_left counts those to run).
