@@ -455,12 +455,12 @@ TEST_F(CliTest, ATrussPastTheStateWidthIsAnInputErrorNamingTheLimit) {
   // (The largest shapes the options accept, --hexagon 60 and --parallelogram 200x200, take
   // seconds to generate and end the same way.)
   for (const std::string args :
-       {"plan --hexagon 19", "enumerate --parallelogram 40x40", "disassemble --hexagon 19"}) {
+       {"plan --hexagon 26", "enumerate --parallelogram 60x60", "disassemble --hexagon 26"}) {
     const Result r = run(args);
     expect_one_line_error(r, 3, args);
     EXPECT_NE(r.err.find("the truss is too large: its assembly state needs"), std::string::npos)
         << r.err;
-    EXPECT_NE(r.err.find("more than the supported 8192"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("more than the supported 16384"), std::string::npos) << r.err;
   }
 }
 

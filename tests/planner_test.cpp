@@ -477,6 +477,41 @@ TEST(Planner, AStarEqualsDynamicProgrammingOnTheNasaTruss) {
   }
 }
 
+/// A* on the lazy oracle in W-word states, whatever the truss's own width.
+template <int W>
+PlanResult plan_in_width(const Structure& s, const CostEvaluator& costs,
+                         const CostWeights& weights) {
+  const RuleTables<W> rules(s);
+  CompletionOracle<W> oracle(rules);
+  PlanOptions options;
+  options.method = PlanMethod::AStar;
+  options.weights = weights;
+  return plan_assembly(rules, oracle, costs, options);
+}
+
+TEST(Planner, EveryCompiledWidthPlansTheSameOptimaAsTheNarrowest) {
+  // The wide widths serve trusses of thousands of struts, too slow for a test; here the NASA
+  // truss's one-word states run padded with zero words in each width compiled.
+  const Structure s = generate::hexagon(2);
+  const CostEvaluator costs(s, default_facility());
+  for (CostTerm t : {CostTerm::Rotation, CostTerm::Translation}) {
+    const CostWeights weights = single_term_weights(t);
+    const PlanResult narrow = plan_in_width<1>(s, costs, weights);
+    ASSERT_EQ(narrow.status, PlanStatus::Optimal) << to_string(t);
+    std::vector<std::pair<int, PlanResult>> wide;
+#define TRUSSPLAN_PLAN_IN_WIDTH(W) wide.emplace_back(W, plan_in_width<W>(s, costs, weights));
+    TRUSSPLAN_FOR_EACH_WORD_COUNT(TRUSSPLAN_PLAN_IN_WIDTH)
+#undef TRUSSPLAN_PLAN_IN_WIDTH
+    EXPECT_EQ(wide.back().first, kMaxStateWords);
+    for (const auto& [words, r] : wide) {
+      SCOPED_TRACE(std::string(to_string(t)) + " in " + std::to_string(words) + " words");
+      EXPECT_EQ(r.status, PlanStatus::Optimal);
+      EXPECT_EQ(r.objective, narrow.objective);
+      expect_valid(s, costs, weights, r);
+    }
+  }
+}
+
 /// A stopped engine reports what it has: A* and DP a feasible plan (the upper bound) and a proven
 /// lower bound around the optimum, greedy the best complete run so far (none when it stopped at
 /// once).

@@ -144,13 +144,13 @@ struct Bits {
   }
 };
 
-/// Largest number of words supported: 8192 bits. The 18-ring hexagon (8,694 struts) fits, the
-/// 19-ring needs 8,768; the 10-ring (2,670 struts), 2,368.
-inline constexpr int kMaxStateWords = 128;
+/// Largest number of words supported: 16,384 bits. The 25-ring hexagon (15,296 bits) fits, the
+/// 26-ring needs 16,576; the 10-ring (2,670 struts), 2,368.
+inline constexpr int kMaxStateWords = 256;
 
 /// Applies X(W) to every supported word count: the one list for the explicit instantiations of
 /// the engines. dispatch_word_count below picks among exactly these.
-#define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32) X(64) X(128)
+#define TRUSSPLAN_FOR_EACH_WORD_COUNT(X) X(1) X(2) X(4) X(8) X(16) X(32) X(64) X(128) X(256)
 
 /// A structure whose packed state is wider than kMaxStateWords words: an input limit, not a bug.
 class StateTooWide : public std::length_error {
@@ -172,6 +172,7 @@ decltype(auto) dispatch_word_count(int words, F&& f) {
   if (words <= 16) return f(std::integral_constant<int, 16>{});
   if (words <= 32) return f(std::integral_constant<int, 32>{});
   if (words <= 64) return f(std::integral_constant<int, 64>{});
+  if (words <= 128) return f(std::integral_constant<int, 128>{});
   if (words <= kMaxStateWords) return f(std::integral_constant<int, kMaxStateWords>{});
   throw StateTooWide(words);
 }
