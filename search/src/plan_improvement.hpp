@@ -31,6 +31,7 @@
 #include <cmath>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "best_first_search.hpp"
@@ -228,17 +229,8 @@ class PlanImprover {
     const bool plan_ends = hi == last;
     const int next_pose = plan_ends ? -1 : pose(steps_[static_cast<std::size_t>(hi) + 1]);
     const double inertia_after = plan_ends ? 0.0 : model_.inertia(after);
-    int best_end = -1;
-    double best_cost = kInfinity;
-    for (int e = 0; e < static_cast<int>(ends.size()); ++e) {
-      const Entry& end = ends[static_cast<std::size_t>(e)];
-      const double c =
-          end.cost + (plan_ends ? 0.0 : model_.motion(end.pose, next_pose, inertia_after));
-      if (c < best_cost) {
-        best_cost = c;
-        best_end = e;
-      }
-    }
+    const auto [best_end, best_cost] = cheapest_entry(
+        ends, plan_ends ? std::nullopt : std::optional<int>(next_pose), inertia_after);
     double current = 0.0;
     for (int k = lo; k <= std::min(hi + 1, last); ++k)
       current += motion_into(k);
@@ -319,20 +311,29 @@ class PlanImprover {
     return true;
   }
 
+  /// The entry of `entries` from which the step into pose `q` (none: no step follows) is
+  /// cheapest, carrying `inertia`, and its cost then; -1 when no entry has a finite cost.
+  std::pair<int, double> cheapest_entry(const std::vector<Entry>& entries, std::optional<int> q,
+                                        double inertia) {
+    int best = -1;
+    double best_cost = kInfinity;
+    for (int e = 0; e < static_cast<int>(entries.size()); ++e) {
+      const Entry& entry = entries[static_cast<std::size_t>(e)];
+      const double c = entry.cost + (q ? model_.motion(entry.pose, *q, inertia) : 0.0);
+      if (c < best_cost) {
+        best_cost = c;
+        best = e;
+      }
+    }
+    return {best, best_cost};
+  }
+
   /// Lowers the cost of reaching window state `to` at pose `q` by `step` from window state
   /// `from`'s cheapest entry for it.
   void relax(int from, double inertia, int to, int q, Step step) {
-    const std::vector<Entry>& here = window_entries_[static_cast<std::size_t>(from)];
-    int best_from = 0;
-    double best_cost = kInfinity;
-    for (int e = 0; e < static_cast<int>(here.size()); ++e) {
-      const Entry& entry = here[static_cast<std::size_t>(e)];
-      const double c = entry.cost + model_.motion(entry.pose, q, inertia);
-      if (c < best_cost) {
-        best_cost = c;
-        best_from = e;
-      }
-    }
+    const auto [best_from, best_cost] =
+        cheapest_entry(window_entries_[static_cast<std::size_t>(from)], q, inertia);
+    if (best_from < 0) return;
     std::vector<Entry>& into = window_entries_[static_cast<std::size_t>(to)];
     const auto at =
         std::find_if(into.begin(), into.end(), [q](const Entry& e) { return e.pose == q; });
